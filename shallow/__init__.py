@@ -1,0 +1,23 @@
+"""shallow: granular shallow water, planar and axisymmetric, with rain.
+
+Public API::
+
+    from shallow import Grid, Scene, Numerics, run
+    from shallow import EarthPressure, CoulombFriction, Rain, ExternalSource
+    from shallow import Uniform, Step, Column, CellValues, Profile
+    from shallow.problems import column_scene, dambreak_scene
+"""
+from .effects import CoulombFriction, EarthPressure, ExternalSource, Rain
+from .errors import DomainTooShortError, ParameterError, UnstableRunError
+from .grid import Grid
+from .initial import CellValues, Column, Profile, Step, Uniform
+from .numerics import Numerics
+from .result import Result, load_result
+from .riemann import SOLVERS
+from .scene import Scene
+from .solver import run
+
+__all__ = ["Grid", "Scene", "Numerics", "run", "Result", "load_result", "SOLVERS",
+           "EarthPressure", "CoulombFriction", "Rain", "ExternalSource",
+           "Uniform", "Step", "Column", "CellValues", "Profile",
+           "ParameterError", "DomainTooShortError", "UnstableRunError"]

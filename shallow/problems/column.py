@@ -1,0 +1,87 @@
+"""The paper's collapsing column (Larrieu, Staron & Hinch 2006, section 2).
+
+With rain: a squat layer ``h_i`` on r <= r0 over the prelayer, fed by the
+rain q = g t on r <= r0 for t <= t_f = sqrt(2 (h0 - h_i)/g). Without rain:
+the classical shallow-water collapse of the whole column h0 = a r0.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..effects import CoulombFriction, EarthPressure, Rain
+from ..errors import ParameterError, require_finite
+from ..grid import Grid
+from ..initial import Column
+from ..scene import Scene
+
+
+def auto_length(aspect: float, mu: float, K: float, geometry: str, rain: bool,
+                t_end: float, g: float = 2.0) -> float:
+    """A domain length (units of r0) that holds the front, from bounds.
+
+    The front of a collapse from rest cannot outrun the dam-break front
+    speed 2 sqrt(K g h0), which bounds it over ``t_end``; with friction the
+    runout is also bounded by an estimate well above the measured laws
+    (planar ~ 2.2 a^0.65 / mu, axisymmetric ~ 1.6 a^0.52 / mu with rain;
+    ~ 1.2 a / mu without). The smaller bound is used, with margin.
+    """
+    speed_bound = 1.0 + 2.0 * np.sqrt(K * g * aspect) * t_end
+    if mu > 0:
+        if rain:
+            law = (2.2 * aspect ** 0.65 if geometry == "planar" else 1.6 * aspect ** 0.52) / mu
+        else:
+            law = 1.2 * aspect / mu
+        friction_bound = 1.0 + 1.5 * law * max(K, 1.0) + 2.0
+        return float(min(speed_bound, friction_bound))
+    return float(speed_bound)
+
+
+def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45,
+                 K: float = 1.0, h_i: float = 0.1, eps: float = 1e-7, cells: int = 1000,
+                 length: float | None = None, rain: bool = True, t_end: float | None = None,
+                 r0: float = 1.0, g: float = 2.0, front_threshold: float = 1e-3) -> Scene:
+    """Build the column scene.
+
+    Parameters
+    ----------
+    aspect : float      a = h0 / r0
+    geometry : str      'planar' (symmetry line at x = 0) or 'axisymmetric'
+    mu, K : float       basal friction (0: no friction effect) and earth pressure
+    h_i : float         initial squat layer, in r0 (rain only)
+    eps : float         prelayer depth, in r0
+    cells : int
+    length : float      domain length in r0 (None: chosen by :func:`auto_length`)
+    rain : bool         the paper's model (True) or the classical collapse (False)
+    t_end : float       time limit in t0 (default 60, the flow stops well before)
+    r0, g : float       dimensional scales (defaults: the paper's units)
+    front_threshold : float  in r0, above eps
+    """
+    aspect = require_finite("aspect", aspect, positive=True)
+    mu = require_finite("mu", mu, nonnegative=True)
+    K = require_finite("K", K, positive=True)
+    r0 = require_finite("r0", r0, positive=True)
+    g = require_finite("g", g, positive=True)
+    h_i = require_finite("h_i", h_i, positive=True)
+    t0 = np.sqrt(2.0 * r0 / g)
+    t_end = 60.0 if t_end is None else require_finite("t_end", t_end, positive=True)
+    if rain and h_i >= aspect:
+        raise ParameterError("h_i", f"the initial layer h_i = {h_i} must be below the column "
+                             f"height a = {aspect} (or run without rain)")
+    if length is None:
+        length = auto_length(aspect, mu, K, geometry, rain, t_end, g=2.0)
+    length = require_finite("length", length, positive=True)
+    if length <= 1.0:
+        raise ParameterError("length", f"the domain ({length} r0) must extend beyond the column")
+    grid = Grid(geometry, length * r0, cells)
+    effects = [EarthPressure(K)]
+    if mu > 0:
+        effects.append(CoulombFriction(mu))
+    if rain:
+        initial = Column(radius=r0, height=h_i * r0, base=0.0)
+        effects.append(Rain(radius=r0, fall_height=(aspect - h_i) * r0))
+    else:
+        initial = Column(radius=r0, height=aspect * r0, base=0.0)
+    return Scene(grid=grid, initial=initial, effects=tuple(effects), t_end=t_end * t0,
+                 eps=eps * r0, g=g, left="symmetry", right="wall",
+                 front_threshold=front_threshold * r0,
+                 name="column" if rain else "column-norain")

@@ -1,0 +1,79 @@
+"""Atomic, checksummed npz files with JSON metadata.
+
+Every file carries ``format`` (name and version) and the sha256 of its
+arrays; :func:`load_npz` refuses a truncated or altered file with a
+``ValueError`` naming it.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import zipfile
+
+import numpy as np
+
+FORMAT_VERSION = 1
+
+
+def _digest(arrays: dict) -> str:
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(name.encode())
+        h.update(str(a.dtype).encode())
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def atomic_write_bytes(path: str, data: bytes) -> None:
+    """Write ``data`` to ``path`` via a temporary file and a rename."""
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=os.path.basename(path))
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def save_npz(path: str, arrays: dict, meta: dict, kind: str) -> None:
+    """Save arrays and metadata atomically, with format version and checksum."""
+    import io as _io
+    meta = dict(meta)
+    meta["format"] = {"kind": kind, "version": FORMAT_VERSION}
+    meta["sha256"] = _digest(arrays)
+    buf = _io.BytesIO()
+    np.savez_compressed(buf, __meta__=np.array(json.dumps(meta, default=_jsonable)), **arrays)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def load_npz(path: str, kind: str):
+    """Load and verify a file written by :func:`save_npz`: (arrays, meta)."""
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            meta = json.loads(str(f["__meta__"]))
+            arrays = {k: f[k] for k in f.files if k != "__meta__"}
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile, EOFError, json.JSONDecodeError) as e:
+        raise ValueError(f"{path}: not a readable {kind} file ({type(e).__name__}: {e})") from None
+    fmt = meta.get("format", {})
+    if fmt.get("kind") != kind or fmt.get("version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: expected format {kind} v{FORMAT_VERSION}, found {fmt}")
+    if _digest(arrays) != meta.get("sha256"):
+        raise ValueError(f"{path}: checksum mismatch, the file is corrupted")
+    return arrays, meta
+
+
+def _jsonable(obj):
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    return str(obj)

@@ -7,6 +7,10 @@ import os
 import tempfile
 
 
+#: Permissions of written files (mkstemp creates 0600).
+FILE_MODE = 0o644
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path next to ``path``; rename it onto ``path`` on success.
@@ -20,6 +24,7 @@ def atomic_path(path):
     os.close(fd)
     try:
         yield tmp
+        os.chmod(tmp, FILE_MODE)
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, path)

@@ -1,6 +1,6 @@
 """The collapse: both walls removed at t = 0, grains spread on the flat floor.
 
-Every ``snapshot_interval`` the collapse is monitored: stability, the deposit
+Every ``monitor_interval`` the collapse is monitored: stability, the deposit
 measures (:class:`grains.deposit.DepositMeasure`) and the rest condition.
 
 Stop rule: once the contiguous mass has moved (some grain of it faster than
@@ -63,8 +63,8 @@ def begin_collapse(scene: Scene, params: RunParams) -> CollapseState:
 
 
 def steps_per_monitor(params: RunParams) -> int:
-    """Steps between monitor times (snapshot_interval t0)."""
-    return max(1, round(params.snapshot_interval * free_fall_time(params.r0) / params.dt))
+    """Steps between monitor times (monitor_interval t0, rounded)."""
+    return max(1, round(params.monitor_interval * free_fall_time(params.r0) / params.dt))
 
 
 def monitor(scene: Scene, state: CollapseState, params: RunParams):

@@ -48,8 +48,12 @@ class RunParams:
         Allowed overlap [d] (pymunk default 0.1 is too large for d = 1).
     polydispersity : float
         Radii are uniform in ``0.5 (1 +- polydispersity)`` [d]; mean diameter 1.
+    monitor_interval : float
+        Interval of monitoring (front series, rest test, stability checks) [t0],
+        rounded to a whole number of steps.
     snapshot_interval : float
-        Interval of monitoring (front, rest, stability) and of stored snapshots [t0].
+        Interval of stored snapshots [t0]; rounded to a whole number of monitor
+        intervals (at least one).
     snapshots : bool
         Store snapshots of positions and velocities (else only the front series).
     velocity_dtype : str
@@ -86,6 +90,7 @@ class RunParams:
     iterations: int = 10
     collision_slop: float = 0.01
     polydispersity: float = 0.2
+    monitor_interval: float = 0.05
     snapshot_interval: float = 0.05
     snapshots: bool = True
     velocity_dtype: str = "float32"
@@ -105,7 +110,7 @@ class RunParams:
             raise ValueError(f"{name} {what}, got {getattr(self, name)!r}")
 
         for name in ("aspect", "width", "dt", "collision_slop", "polydispersity",
-                     "snapshot_interval", "max_time", "rest_speed", "rest_hold",
+                     "monitor_interval", "snapshot_interval", "max_time", "rest_speed", "rest_hold",
                      "front_gap", "thick_threshold", "settle_energy",
                      "checkpoint_interval", "rolling_resistance"):
             if isinstance(getattr(self, name), bool) or not _finite(getattr(self, name)):
@@ -134,7 +139,7 @@ class RunParams:
             bad("dt", f"is too large for stability (max {self.max_stable_dt:.4g} sqrt(d/g))")
         if not 0 < self.collision_slop <= 0.1:
             bad("collision_slop", "must be in (0, 0.1] d")
-        for name in ("snapshot_interval", "max_time", "rest_speed", "front_gap",
+        for name in ("monitor_interval", "snapshot_interval", "max_time", "rest_speed", "front_gap",
                      "thick_threshold", "settle_energy", "checkpoint_interval"):
             if getattr(self, name) <= 0:
                 bad(name, "must be positive")
@@ -144,8 +149,10 @@ class RunParams:
             bad("rolling_resistance", "must be >= 0")
         if self.velocity_dtype not in VELOCITY_DTYPES:
             bad("velocity_dtype", f"must be one of {VELOCITY_DTYPES}")
-        if self.snapshot_interval > self.max_time:
-            bad("snapshot_interval", "must not exceed max_time")
+        if self.monitor_interval > self.max_time:
+            bad("monitor_interval", "must not exceed max_time")
+        if self.snapshot_interval < self.monitor_interval:
+            bad("snapshot_interval", "must not be shorter than monitor_interval")
         if self.expected_grains > MAX_GRAINS:
             bad("aspect", f"with width {self.width:g} needs more than {MAX_GRAINS} grains")
 
@@ -175,6 +182,11 @@ class RunParams:
         """Number of grains rained in: fills width x aspect*r0 at PACKING_GUESS."""
         return max(1, round(PACKING_GUESS * self.width * self.aspect * self.r0
                             / self.mean_grain_area))
+
+    @property
+    def monitors_per_snapshot(self) -> int:
+        """Monitor intervals between stored snapshots."""
+        return max(1, round(self.snapshot_interval / self.monitor_interval))
 
     def to_dict(self) -> dict:
         """Return the parameters as a JSON-ready dict."""

@@ -10,8 +10,8 @@ npz members
     ``times`` (n,) [t0]; ``x``, ``y`` (n, N) float32 [d], x from the centre line,
     y up from the floor; ``vx``, ``vy`` (n, N) float32 or float16 [sqrt(g d)];
     ``radius`` (N,) float32 [d]; ``front_t`` [t0], ``front`` and ``front_thick``
-    (n,) folded fronts as (r - r0) / r0. Without snapshots, x..vy have n = 0
-    rows except the final state (one row).
+    (n,) folded fronts as (r - r0) / r0 at every monitor time. Without
+    snapshots, x..vy hold only the initial (t = 0) and final states.
 """
 
 import json
@@ -124,9 +124,13 @@ def write_run(npz_path, frames: dict, radius, series: dict, meta: dict) -> None:
             _write_member(zf, "radius", np.asarray(radius, np.float32))
             for name, arr in series.items():
                 _write_member(zf, name, np.asarray(arr, np.float64))
-    meta = dict(meta, format=FORMAT, format_version=FORMAT_VERSION,
-                npz=os.path.basename(npz_path), npz_sha256=sha256_file(npz_path))
-    write_json(sidecar_path(npz_path), meta)
+    try:
+        meta = dict(meta, format=FORMAT, format_version=FORMAT_VERSION,
+                    npz=os.path.basename(npz_path), npz_sha256=sha256_file(npz_path))
+        write_json(sidecar_path(npz_path), meta)
+    except BaseException:
+        os.remove(npz_path)  # no result without its sidecar
+        raise
 
 
 @dataclass(frozen=True)

@@ -23,11 +23,12 @@ One step from :math:`t^n` to :math:`t^n + \Delta t`, for every cell i
 Static deposits. At rest the upwind part of a Roe or HLLE flux is a pure
 mass diffusion :math:`-\bar c \Delta h/2` that would make a stopped pile
 creep for ever. With friction on, a face between two cells at rest whose
-slope can be held by friction, :math:`K|\Delta h|/\Delta x \le \mu`, carries
-the exact flux of that static state instead: no mass, the mean pressure.
-A cell at rest whose two faces are held and which the projection returns to
-rest has done no work (u = 0 throughout): no friction dissipation is booked
-for it (the explicit momentum increment it received was never motion).
+slope friction can hold, :math:`K|\Delta h|/\Delta x \le \mu` (the pressure
+difference across it, :math:`K g \bar h |\Delta h|`, is at most the friction
+:math:`\mu g \bar h \Delta x` of the material between the two centres), is
+*held*: no mass crosses it and it pushes neither cell, because basal friction
+balances the pressure difference there. A pile whose slopes are all below
+mu/K is therefore exactly static, while one steeper anywhere flows.
 
 The loop runs entirely in compiled code; Python only sets it up.
 """
@@ -150,7 +151,6 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
     frozen_l = friction and hug == 0.0 and hu[0] == 0.0 and abs(h[0] - hg) <= hold_slope
     if frozen_l:
         Fh_l = 0.0
-        Fhu_l = 0.25 * gK * (hg * hg + h[0] * h[0])
     c = smax * dt / cfl_width[0]
     if c > courant:
         courant = c
@@ -172,7 +172,6 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
         frozen_r = friction and hui == 0.0 and hur == 0.0 and abs(hr - hi) <= hold_slope
         if frozen_r:
             Fh_r = 0.0
-            Fhu_r = 0.25 * gK * (hi * hi + hr * hr)
         c = smax * dt / min(cfl_width[i], wr)
         if c > courant:
             courant = c
@@ -182,7 +181,9 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
         lam = dt / vol
         p = 0.5 * gK * hi * hi
         hn = hi - lam * (area[i + 1] * Fh_r - area[i] * Fh_l)
-        hun = hui - lam * (area[i + 1] * (Fhu_r - p) - area[i] * (Fhu_l - p))
+        push_r = 0.0 if frozen_r else area[i + 1] * (Fhu_r - p)
+        push_l = 0.0 if frozen_l else area[i] * (Fhu_l - p)
+        hun = hui - lam * (push_r - push_l)
 
         if external:
             hn += dt * src_h[i]
@@ -203,10 +204,8 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
             hun = 0.0
         elif friction:
             cap = mu * g * hn * dt
-            held = hui == 0.0 and frozen_l and frozen_r
             if abs(hun) <= cap:
-                if not held:
-                    out[L.D_FRICTION] += vol * 0.5 * hun * hun / hn
+                out[L.D_FRICTION] += vol * 0.5 * hun * hun / hn
                 hun = 0.0
             else:
                 slowed = hun - cap if hun > 0.0 else hun + cap

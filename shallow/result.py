@@ -137,8 +137,8 @@ class Result:
         arrays = {"r": self.r, "h": self.h, "hu": self.hu,
                   "t_front": self.t_front, "front": self.front,
                   "profile_times": ptimes,
-                  "profile_h": np.array([self.profiles[t][0] for t in ptimes]).reshape(len(ptimes), -1),
-                  "profile_hu": np.array([self.profiles[t][1] for t in ptimes]).reshape(len(ptimes), -1),
+                  "profile_h": np.array([self.profiles[t][0] for t in ptimes]).reshape(len(ptimes), self.h.size),
+                  "profile_hu": np.array([self.profiles[t][1] for t in ptimes]).reshape(len(ptimes), self.h.size),
                   "ledger": self.ledger}
         meta = {"summary": self.summary(), "scene": self.scene.describe(),
                 "numerics": self.numerics.__dict__, "versions": versions()}

@@ -85,3 +85,29 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
                  eps=eps * r0, g=g, left="symmetry", right="wall",
                  front_threshold=front_threshold * r0,
                  name="column" if rain else "column-norain")
+
+
+def solve_column(params: dict, numerics=None, times=(), progress=None, max_retries: int = 6):
+    """Build and run a column; with an automatic length, grow the domain
+    (keeping the cell size) until the front stays inside.
+
+    ``params`` are the keyword arguments of :func:`column_scene`. Returns the
+    :class:`~shallow.result.Result`; its scene records the length used.
+    """
+    from ..errors import DomainTooShortError
+    from ..solver import run
+
+    params = dict(params)
+    auto = params.get("length") is None
+    scene = column_scene(**params)
+    for _ in range(max_retries + 1):
+        try:
+            return run(scene, numerics, times=times, progress=progress)
+        except DomainTooShortError:
+            if not auto:
+                raise
+            grid = scene.grid
+            length = grid.length * 1.5
+            cells = int(round(grid.cells * 1.5))
+            scene = scene.replace(grid=Grid(grid.geometry, length, cells, origin=grid.origin))
+    raise DomainTooShortError("length", "the front kept reaching the boundary; give --length")

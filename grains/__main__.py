@@ -1,0 +1,7 @@
+"""``python -m grains``: see :mod:`grains.cli`."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

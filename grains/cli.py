@@ -1,0 +1,204 @@
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,manifest} ...``.
+
+Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
+unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
+"""
+
+import argparse
+import json
+import math
+import sys
+
+from .errors import InstabilityError
+
+EXIT_BAD_INPUT = 2
+EXIT_UNSTABLE = 3
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        sys.stderr.write(f"error: {message}\n")
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+def _float_list(text):
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r}")
+    if not values:
+        raise argparse.ArgumentTypeError("empty list")
+    return values
+
+
+def _add_physics(p):
+    p.add_argument("--dt", type=float, default=0.02, help="time step [sqrt(d/g)] (default 0.02)")
+    p.add_argument("--iterations", type=int, default=10, help="solver iterations (default 10)")
+    p.add_argument("--monitor-interval", type=float, default=0.05,
+                   help="interval of the front series and rest/stability checks [t0] (default 0.05)")
+    p.add_argument("--snapshot-interval", type=float, default=0.05,
+                   help="interval of stored snapshots [t0] (default 0.05)")
+    p.add_argument("--velocity-dtype", choices=("float32", "float16"), default="float32",
+                   help="dtype of stored velocities (default float32)")
+    p.add_argument("--no-snapshots", action="store_true",
+                   help="store only the initial and final frames (front series kept)")
+    p.add_argument("--max-time", type=float, default=40.0, help="longest collapse [t0]")
+    p.add_argument("--rough-floor", action="store_true", help="optional effect: rough floor")
+    p.add_argument("--rolling-resistance", type=float, default=0.0,
+                   help="optional effect: rolling-resistance coefficient (default 0 = off)")
+    p.add_argument("--sleeping", action="store_true", help="optional effect: pymunk sleeping")
+
+
+def _physics_kw(args) -> dict:
+    return {"dt": args.dt, "iterations": args.iterations,
+            "monitor_interval": args.monitor_interval, "snapshot_interval": args.snapshot_interval, "velocity_dtype": args.velocity_dtype,
+            "snapshots": not args.no_snapshots, "max_time": args.max_time,
+            "rough_floor": args.rough_floor, "rolling_resistance": args.rolling_resistance,
+            "sleeping": args.sleeping}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the argument parser of ``python -m grains``."""
+    parser = _Parser(prog="python -m grains",
+                     description="pymunk discrete-grain collapses of planar columns "
+                                 "(lengths in r0, times in t0 = sqrt(2 r0/g)).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="one collapse", description="Rain, settle and collapse "
+                       "one column; print results (--json) and write FILE.npz + FILE.json.")
+    p.add_argument("--aspect", type=float, required=True, help="target aspect ratio h0/r0")
+    p.add_argument("--width", type=float, default=40.0, help="box width 2 r0 [d] (default 40)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--out", help="output FILE.npz (sidecar FILE.json; checkpoints FILE.npz.partial/)")
+    p.add_argument("--resume", action="store_true", help="continue from FILE.npz's checkpoint")
+    p.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--checkpoint-interval", type=float, default=2.0,
+                   help="simulated time between checkpoints [t0] (default 2)")
+    _add_physics(p)
+
+    e = sub.add_parser("ensemble", help="many independent runs in parallel",
+                       description="Run every (width, aspect, seed); write DIR/ensemble.csv.")
+    e.add_argument("--aspects", type=_float_list, required=True, help="e.g. 2,3,4,6,7.7")
+    e.add_argument("--seeds", type=int, default=5, help="seeds 0..N-1 (default 5)")
+    e.add_argument("--seed-start", type=int, default=0, help="first seed (default 0)")
+    e.add_argument("--widths", type=_float_list, default=[40.0], help="box widths [d]")
+    e.add_argument("--workers", type=int, default=1, help="parallel processes (default 1)")
+    e.add_argument("--out", required=True, help="output directory")
+    e.add_argument("--resume", action="store_true", help="reuse finished runs in DIR")
+    e.add_argument("--json", action="store_true", help="print the rows as JSON")
+    e.add_argument("--no-progress", action="store_true")
+    _add_physics(e)
+
+    n = sub.add_parser("numerics", help="dt / iterations / optional-effect study",
+                       description="Run a baseline and variants over seeds; write a CSV.")
+    n.add_argument("--aspect", type=float, default=4.0)
+    n.add_argument("--width", type=float, default=40.0)
+    n.add_argument("--seeds", type=int, default=3)
+    n.add_argument("--variants", default="baseline,half_dt,triple_iterations",
+                   help="comma list from: baseline,half_dt,triple_iterations,rough_floor,"
+                        "rolling_resistance,sleeping")
+    n.add_argument("--workers", type=int, default=1)
+    n.add_argument("--out", required=True, help="output CSV (run files go to CSV_runs/)")
+    n.add_argument("--keep-runs", action="store_true", help="keep the run files")
+    n.add_argument("--resume", action="store_true")
+    n.add_argument("--no-progress", action="store_true")
+
+    f = sub.add_parser("fit", help="fit runout = k a^n to an ensemble CSV",
+                       description="Log-log least squares with 95%% intervals.")
+    f.add_argument("csv", nargs="+", help="ensemble CSV file(s)")
+    f.add_argument("--column", default="runout", help="column to fit (default runout)")
+    f.add_argument("--min-aspect", type=float, default=0.0)
+    f.add_argument("--max-aspect", type=float, default=math.inf)
+    f.add_argument("--json", action="store_true")
+
+    m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
+    m.add_argument("directory")
+    m.add_argument("--verify", action="store_true", help="verify instead of writing")
+    return parser
+
+
+def _cmd_run(args) -> int:
+    from .params import RunParams
+    from .runner import result_line, run
+
+    params = RunParams(aspect=args.aspect, width=args.width, seed=args.seed,
+                       checkpoint_interval=args.checkpoint_interval, **_physics_kw(args))
+    meta = run(params, out=args.out, resume=args.resume, progress=not args.no_progress)
+    line = result_line(meta)
+    if args.json:
+        print(json.dumps(line))
+    else:
+        for k, v in line.items():
+            print(f"{k:18s} {v}")
+    return 0
+
+
+def _cmd_ensemble(args) -> int:
+    from .ensemble import run_ensemble
+
+    if args.seeds < 1:
+        raise ValueError(f"seeds must be >= 1, got {args.seeds}")
+    seeds = range(args.seed_start, args.seed_start + args.seeds)
+    rows = run_ensemble(args.aspects, list(seeds), args.out, widths=args.widths,
+                        workers=args.workers, resume=args.resume,
+                        progress=not args.no_progress, **_physics_kw(args))
+    if args.json:
+        print(json.dumps(rows))
+    else:
+        print(f"{len(rows)} runs written to {args.out}")
+    return 0
+
+
+def _cmd_numerics(args) -> int:
+    from .numerics import run_study
+
+    variants = [v.strip() for v in args.variants.split(",") if v.strip()]
+    run_study(args.aspect, args.width, range(args.seeds), variants, args.out, args.workers,
+              keep_runs=args.keep_runs, resume=args.resume, progress=not args.no_progress)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _cmd_fit(args) -> int:
+    from .analysis import fit_csv
+
+    fit = fit_csv(args.csv, args.column, args.min_aspect, args.max_aspect)
+    if args.json:
+        print(json.dumps(fit.to_dict()))
+    else:
+        print(fit)
+    return 0
+
+
+def _cmd_manifest(args) -> int:
+    from .manifest import verify_manifest, write_manifest
+
+    if args.verify:
+        verify_manifest(args.directory)
+        print("manifest OK")
+    else:
+        path = write_manifest(args.directory)
+        print(f"wrote {path}")
+    return 0
+
+
+COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
+            "fit": _cmd_fit, "manifest": _cmd_manifest}
+
+
+def main(argv=None) -> int:
+    """Run the command line; return the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except InstabilityError as exc:
+        sys.stderr.write(f"unstable: {exc}\n")
+        return EXIT_UNSTABLE
+    except (ValueError, OSError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        sys.stderr.write(f"error: {msg}\n")
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        sys.stderr.write("error: interrupted (rerun with --resume to continue)\n")
+        return 130

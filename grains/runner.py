@@ -1,0 +1,239 @@
+"""One complete run: rain and settle, collapse, measure, write; with checkpoints.
+
+:func:`run` is the entry point used by the CLI and the ensemble. Results are
+dimensionless (lengths in r0, times in t0 = sqrt(2 r0 / g)).
+"""
+
+import math
+import os
+import shutil
+import time
+from dataclasses import dataclass, field
+
+from tqdm import tqdm
+
+from .atomic import check_writable
+from .checkpoint import CHECKPOINT_NAME, load_checkpoint, save_checkpoint
+from .collapse import begin_collapse, monitor, steps_per_monitor, summarise
+from .errors import CheckpointError, InstabilityError
+from .params import RunParams
+from .prepare import advance_preparation, measure_column, start_preparation
+from .provenance import provenance
+from .snapshots import FrameWriter, sidecar_path, write_run
+from .units import GRAVITY, free_fall_time
+
+#: Floor surface height on the optional rough floor (tops of the fixed disks) [d].
+ROUGH_FLOOR_LEVEL = 0.5
+
+
+@dataclass
+class RunState:
+    """Everything needed to continue a run (pickled in checkpoints)."""
+
+    params: RunParams
+    scene: object
+    prep: object
+    phase: str = "prepare"
+    column: object = None
+    collapse: object = None
+    writer: FrameWriter = None
+    frame_times: list = field(default_factory=list)
+    next_checkpoint: float = 0.0
+    wall_s: float = 0.0
+    resumed: int = 0
+
+
+def work_dir(out) -> str:
+    """Return the work directory ``OUT.npz.partial`` of a run writing ``out``."""
+    return os.fspath(out) + ".partial"
+
+
+def _new_state(params: RunParams, out) -> RunState:
+    scene, prep = start_preparation(params)
+    state = RunState(params=params, scene=scene, prep=prep)
+    state.next_checkpoint = params.checkpoint_interval * free_fall_time(params.r0)
+    if out is not None:
+        wd = work_dir(out)
+        if os.path.exists(wd):
+            shutil.rmtree(wd)
+        os.makedirs(wd)
+        state.writer = FrameWriter(wd, len(scene.bodies), params.velocity_dtype)
+    return state
+
+
+def _load_state(params: RunParams, out) -> RunState:
+    path = os.path.join(work_dir(out), CHECKPOINT_NAME)
+    state = load_checkpoint(path)
+    if not isinstance(state, RunState):
+        raise CheckpointError(f"corrupted checkpoint {path}: not a run state")
+    if state.params != params:
+        raise CheckpointError(f"checkpoint {path} was written with different parameters")
+    state.resumed += 1
+    return state
+
+
+def _checkpoint(state: RunState, out, wall_start: float) -> None:
+    if out is None or state.scene.time < state.next_checkpoint:
+        return
+    state.next_checkpoint = (state.scene.time
+                             + state.params.checkpoint_interval * free_fall_time(state.params.r0))
+    if state.writer is not None:
+        state.writer.flush()
+    wall = state.wall_s
+    state.wall_s = wall + time.perf_counter() - wall_start
+    save_checkpoint(os.path.join(work_dir(out), CHECKPOINT_NAME), state)
+    state.wall_s = wall
+
+
+def _append_frame(state: RunState, arrays) -> None:
+    if state.writer is None:
+        return
+    x, y, vx, vy, _ = arrays
+    state.writer.append(x, y, vx, vy)
+    state.frame_times.append(state.collapse.times[-1])
+
+
+def _prepare(state: RunState, out, wall_start, progress) -> None:
+    p = state.params
+    bar = tqdm(desc=f"rain+settle a={p.aspect:g} seed={p.seed}", unit="t", disable=not progress,
+               total=round(state.prep.fall_time), leave=False)
+    while not state.prep.settled:
+        advance_preparation(state.scene, state.prep, p)
+        bar.update(state.scene.time - bar.n)
+        _checkpoint(state, out, wall_start)
+    bar.close()
+    scene = state.scene
+    x, y, _, _, _ = scene.state_arrays()
+    state.column = measure_column(x, y, scene.radius, p.width, scene.time,
+                                  ROUGH_FLOOR_LEVEL if p.rough_floor else 0.0)
+    state.collapse = begin_collapse(scene, p)
+    arrays = monitor(scene, state.collapse, p)
+    _append_frame(state, arrays)
+    state.phase = "collapse"
+    state.next_checkpoint = p.checkpoint_interval * state.collapse.t0
+
+
+def _collapse(state: RunState, out, wall_start, progress) -> None:
+    p = state.params
+    scene, col = state.scene, state.collapse
+    n = steps_per_monitor(p)
+    bar = tqdm(desc=f"collapse a={p.aspect:g} seed={p.seed}", unit="t0", total=p.max_time,
+               disable=not progress, leave=False,
+               bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} t0 [{elapsed}<{remaining}]")
+    bar.update(col.times[-1])
+    arrays = None
+    while not col.done:
+        scene.step(p.dt, n, p.rolling_resistance)
+        arrays = monitor(scene, col, p)
+        if p.snapshots and (len(col.times) - 1) % p.monitors_per_snapshot == 0:
+            _append_frame(state, arrays)
+        bar.update(col.times[-1] - bar.n)
+        _checkpoint(state, out, wall_start)
+    bar.close()
+    if not state.frame_times or state.frame_times[-1] != col.times[-1]:
+        # the final state is always stored
+        _append_frame(state, arrays if arrays is not None else scene.state_arrays())
+    state.phase = "done"
+
+
+def _meta(state: RunState, wall_s: float) -> dict:
+    p, c, col = state.params, state.column, state.collapse
+    meta = {
+        "params": p.to_dict(), "seed": p.seed, "aspect": p.aspect,
+        "width": p.width, "grains": c.grains, "r0_d": c.r0, "h0_d": c.h0,
+        "t0": col.t0, "g": GRAVITY, "aspect_measured": c.aspect,
+        "packing_fraction": c.packing_fraction, "settle_time_t0": c.settle_time / col.t0,
+        "wall_s": wall_s, "resumed": state.resumed,
+        "monitor_interval_t0": steps_per_monitor(p) * p.dt / col.t0,
+        "snapshot_interval_t0": (p.monitors_per_snapshot * steps_per_monitor(p) * p.dt / col.t0
+                                 if p.snapshots else None),
+        "velocity_dtype": p.velocity_dtype,
+        "units": {"length": "d (mean grain diameter) in arrays; r0 in results",
+                  "time": "t0 = sqrt(2 r0/g) in times and results",
+                  "velocity": "sqrt(g d) in arrays",
+                  "x": "from the column centre line", "y": "up from the floor"},
+    }
+    meta.update(summarise(col, p))
+    meta.update(provenance())
+    return meta
+
+
+def run(params: RunParams, out=None, resume: bool = False, progress: bool = False) -> dict:
+    """Run one collapse and return its metadata and results (a JSON-ready dict).
+
+    Parameters
+    ----------
+    params : RunParams
+    out : path-like, optional
+        Write ``out`` (.npz) and its ``.json`` sidecar; checkpoints go to
+        ``out + ".partial/"`` (kept if the process is killed, removed otherwise).
+    resume : bool
+        Continue from the checkpoint of ``out`` if there is one.
+    progress : bool
+        Show progress bars on stderr.
+
+    Raises
+    ------
+    ValueError
+        Unwritable output or a corrupted/mismatched checkpoint (``CheckpointError``).
+    InstabilityError
+        The run went unstable; nothing is written.
+    """
+    if not isinstance(params, RunParams):
+        raise ValueError("params must be a RunParams")
+    if out is not None:
+        out = os.fspath(out)
+        if not out.endswith(".npz"):
+            raise ValueError(f"output path {out} must end in .npz")
+        check_writable(out)
+        check_writable(sidecar_path(out))
+    elif resume:
+        raise ValueError("resume needs an output path")
+    wall_start = time.perf_counter()
+    state = None
+    if resume and os.path.exists(os.path.join(work_dir(out), CHECKPOINT_NAME)):
+        state = _load_state(params, out)
+    if state is None:
+        state = _new_state(params, out)
+    try:
+        if state.phase == "prepare":
+            _prepare(state, out, wall_start, progress)
+        if state.phase == "collapse":
+            _collapse(state, out, wall_start, progress)
+    except InstabilityError:
+        _discard(state, out)
+        raise
+    wall_s = state.wall_s + time.perf_counter() - wall_start
+    meta = _meta(state, wall_s)
+    if out is not None:
+        w = state.writer
+        w.flush()
+        col = state.collapse
+        frames = {name: w.read(name) for name in ("x", "y", "vx", "vy")}
+        series = {"times": state.frame_times, "front_t": col.times,
+                  "front": [(f - col.r0) / col.r0 for f in col.front],
+                  "front_thick": [(f - col.r0) / col.r0 for f in col.front_thick]}
+        write_run(out, frames, state.scene.radius, series, meta)
+        del frames
+        _discard(state, out)
+    return meta
+
+
+def _discard(state: RunState, out) -> None:
+    if state.writer is not None:
+        state.writer.close()
+    if out is not None and os.path.exists(work_dir(out)):
+        shutil.rmtree(work_dir(out))
+
+
+def result_line(meta: dict) -> dict:
+    """Return the headline results of a run (the CLI's --json)."""
+    keys = ("aspect", "aspect_measured", "seed", "grains", "width", "packing_fraction",
+            "runout", "runout_thick", "final_height", "duration", "duration_99",
+            "stray_grains", "stopped_by", "wall_s")
+    return {k: meta.get(k) for k in keys}
+
+
+def isfinite_or_none(value):
+    """Return value if it is a finite float, else None (for JSON)."""
+    return value if value is not None and math.isfinite(value) else None

@@ -1,0 +1,225 @@
+"""Command line: ``python -m shallow run|sweep ...``.
+
+Lengths in r0, times in t0 = sqrt(2 r0/g) (g = 2). Bad input prints one
+line on stderr and exits with status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+
+from .errors import ParameterError, UnstableRunError
+from .numerics import Numerics
+from .riemann import SOLVERS
+
+EXIT_BAD_INPUT = 2
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a usage error as a single line."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.exit(EXIT_BAD_INPUT)
+
+
+def _float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    return value
+
+
+def _int(text):
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+
+
+def _floats(text):
+    try:
+        values = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r}") from None
+    if not values:
+        raise argparse.ArgumentTypeError("empty list")
+    return values
+
+
+COLUMN_ONLY = ("aspect", "mu", "h_i", "no_rain")
+DAMBREAK_ONLY = ("h_left", "h_right", "dam_at")
+
+
+def _add_numerics(p):
+    p.add_argument("--solver", choices=sorted(SOLVERS), default="roe", help="Riemann solver")
+    p.add_argument("--cfl", type=_float, default=0.9, help="Courant number (0, 1]")
+    p.add_argument("--dt", type=_float, default=None,
+                   help="fixed time step in t0 (reduced, and reported, when it would break CFL)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(prog="python -m shallow",
+                           description="Granular shallow water with rain (Larrieu, Staron & Hinch 2006).")
+    sub = parser.add_subparsers(dest="command", parser_class=OneLineParser)
+    sub.required = True
+
+    r = sub.add_parser("run", help="run one scene and print its summary")
+    r.add_argument("--scene", choices=["column", "dambreak"], default="column")
+    r.add_argument("--geometry", choices=["planar", "axisymmetric"], default="planar")
+    r.add_argument("--aspect", type=_float, help="column aspect ratio a = h0/r0 (column; default 7.7)")
+    r.add_argument("--mu", type=_float, help="basal friction (column default 0.45; dambreak default 0)")
+    r.add_argument("--K", type=_float, default=1.0, help="earth-pressure coefficient")
+    r.add_argument("--h-i", dest="h_i", type=_float, help="initial squat layer in r0 (column; default 0.1)")
+    r.add_argument("--no-rain", action="store_true", help="classical collapse of the whole column")
+    r.add_argument("--cells", type=_int, help="number of cells (column 1000, dambreak 2000)")
+    r.add_argument("--length", type=_float, help="domain length in r0 (column default: automatic)")
+    r.add_argument("--eps", type=_float, default=1e-7, help="prelayer depth in r0")
+    r.add_argument("--t-end", dest="t_end", type=_float, help="final time in t0")
+    r.add_argument("--h-left", dest="h_left", type=_float, help="dam break: upstream depth (default 1)")
+    r.add_argument("--h-right", dest="h_right", type=_float, help="dam break: downstream depth (default 0)")
+    r.add_argument("--dam-at", dest="dam_at", type=_float, help="dam break: dam position (default 20)")
+    r.add_argument("--times", type=_floats, default=[], help="comma-separated profile times in t0")
+    r.add_argument("--save", metavar="FILE.npz", help="save r, h, hu, t_front, front, profiles")
+    r.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_numerics(r)
+
+    s = sub.add_parser("sweep", help="runs over aspect ratios (and mu, cells), one CSV row each")
+    s.add_argument("--geometry", default="planar",
+                   help="planar, axisymmetric, or both comma-separated")
+    s.add_argument("--aspects", type=_floats, required=True)
+    s.add_argument("--mu", type=_floats, default=[0.45])
+    s.add_argument("--cells", type=lambda t: [int(x) for x in _floats(t)], default=[1000])
+    s.add_argument("--h-i", dest="h_i", type=_floats, default=[0.1])
+    s.add_argument("--K", type=_float, default=1.0)
+    s.add_argument("--eps", type=_float, default=1e-7)
+    s.add_argument("--no-rain", action="store_true")
+    s.add_argument("--workers", type=_int, default=1)
+    s.add_argument("--out", required=True, metavar="FILE.csv")
+    s.add_argument("--json", action="store_true", help="print the rows as JSON")
+    _add_numerics(s)
+    return parser
+
+
+def _check_output_path(path):
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory) or not os.access(directory, os.W_OK):
+        raise ParameterError("save", f"cannot write to {path!r}: directory missing or not writable")
+
+
+def _run(args):
+    from .problems import column_scene, dambreak_scene
+    from .problems.column import solve_column
+    from .solver import run
+
+    numerics = Numerics(solver=args.solver, cfl=args.cfl, dt=args.dt)
+    if args.save:
+        _check_output_path(args.save)
+    if args.scene == "column":
+        for name in DAMBREAK_ONLY:
+            if getattr(args, name) is not None:
+                raise ParameterError(name.replace("_", "-"), "applies to --scene dambreak only")
+        params = dict(aspect=7.7 if args.aspect is None else args.aspect,
+                      geometry=args.geometry, mu=0.45 if args.mu is None else args.mu,
+                      K=args.K, h_i=0.1 if args.h_i is None else args.h_i, eps=args.eps,
+                      cells=1000 if args.cells is None else args.cells, length=args.length,
+                      rain=not args.no_rain, t_end=args.t_end)
+        result = solve_column(params, numerics, times=args.times, progress=_progress_bar())
+    else:
+        for name in COLUMN_ONLY:
+            value = getattr(args, name)
+            if value not in (None, False) and name != "mu":
+                raise ParameterError(name.replace("_", "-"), "applies to --scene column only")
+        scene = dambreak_scene(h_left=1.0 if args.h_left is None else args.h_left,
+                               h_right=0.0 if args.h_right is None else args.h_right,
+                               dam_at=20.0 if args.dam_at is None else args.dam_at,
+                               length=40.0 if args.length is None else args.length,
+                               cells=2000 if args.cells is None else args.cells,
+                               geometry=args.geometry, t_end=1.0 if args.t_end is None else args.t_end,
+                               mu=0.0 if args.mu is None else args.mu, K=args.K, eps=args.eps)
+        result = run(scene, numerics, times=args.times, progress=_progress_bar())
+    if args.save:
+        result.save(args.save)
+    summary = result.summary()
+    if args.json:
+        print(json.dumps(summary, default=float))
+    else:
+        _print_summary(summary)
+    return 0
+
+
+def _progress_bar():
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    state = {}
+
+    def update(t, t_end):
+        bar = state.get("bar")
+        if bar is None:
+            bar = state["bar"] = tqdm(total=round(t_end, 6), unit="t0", file=sys.stderr,
+                                      disable=None, leave=False)
+        bar.n = round(min(t, t_end), 6)
+        bar.refresh()
+    return update
+
+
+def _print_summary(s):
+    e = s["energy"]
+    lines = [f"scene {s['scene']} ({s['geometry']}), {s['cells']} cells, solver {s['solver']}"]
+    if s["aspect"] is not None:
+        lines.append(f"  aspect a = {s['aspect']:.4g}")
+    lines += [f"  runout (r_inf - r0)/r0 = {s['runout']:.4f}",
+              f"  final central height h_inf/r0 = {s['final_height']:.4f}",
+              f"  duration t_inf/t0 = {s['duration']:.4f}" if s["stopped"] else
+              f"  did not stop by t = {s['t']:.4g} t0",
+              f"  steps {s['steps']}, wall {s['wall_s']:.3f} s, mass error {s['mass_error']:.2e}",
+              f"  energy/E0: Eq {e['Eq']/e['E0']:.4f}  Dmu {e['Dmu']/e['E0']:.4f}  "
+              f"Dq {e['Dq']/e['E0']:.4f}  Einf {e['Einf']/e['E0']:.4f}  residual {e['residual']/e['E0']:.2e}"]
+    print("\n".join(lines))
+
+
+def _sweep(args):
+    from .sweep import column_points, run_sweep
+    _check_output_path(args.out)
+    geometries = [g.strip() for g in args.geometry.split(",")]
+    for g in geometries:
+        if g not in ("planar", "axisymmetric"):
+            raise ParameterError("geometry", f"unknown geometry {g!r}")
+    if args.workers < 1:
+        raise ParameterError("workers", "must be >= 1")
+    numerics = Numerics(solver=args.solver, cfl=args.cfl, dt=args.dt)
+    points = column_points(geometries=geometries, aspects=args.aspects, mus=args.mu,
+                           cells=args.cells, h_is=args.h_i, K=args.K, eps=args.eps,
+                           rain=not args.no_rain)
+    table = run_sweep(points, numerics, workers=args.workers, out=args.out)
+    if args.json:
+        print(table.to_json(orient="records"))
+    else:
+        cols = [c for c in ("geometry", "aspect", "mu", "cells", "runout", "final_height",
+                            "duration", "mass_error") if c in table]
+        print(table[cols].to_string(index=False))
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "run":
+            return _run(args)
+        return _sweep(args)
+    except ParameterError as e:
+        sys.stderr.write(f"python -m shallow {args.command}: error: {e}\n")
+        return EXIT_BAD_INPUT
+    except UnstableRunError as e:
+        sys.stderr.write(f"python -m shallow {args.command}: unstable run: {e}\n")
+        return 1
+    except (ValueError, OSError) as e:
+        sys.stderr.write(f"python -m shallow {args.command}: error: {e}\n")
+        return EXIT_BAD_INPUT

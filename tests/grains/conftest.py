@@ -1,0 +1,27 @@
+"""Shared helpers of the grains tests: tiny columns that run in about a second."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DATA = os.path.join(REPO, "data", "grains")
+
+#: A tiny column: 10 d wide, aspect 2 (about 100 grains, under a second).
+TINY = {"aspect": 2.0, "width": 10.0}
+
+
+def run_cli(*args, timeout=300):
+    """Run ``python -m grains ARGS`` in the repository; return the CompletedProcess."""
+    env = dict(os.environ, PYTHONPATH=REPO)
+    return subprocess.run([sys.executable, "-m", "grains", *args], cwd=REPO, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture
+def tiny_params():
+    from grains.params import RunParams
+
+    return RunParams(**TINY)

@@ -43,6 +43,9 @@ class Scene:
         wall), ``wall`` or ``open`` (zero-gradient outflow).
     front_threshold : float
         The front is the outermost point where h exceeds eps + this.
+    contain_front : bool or None
+        Raise DomainTooShortError if material reaches the outer boundary.
+        None (default): when the far field is the prelayer.
     name : str
         A label carried into results.
     """
@@ -56,6 +59,7 @@ class Scene:
     left: str = "symmetry"
     right: str = "wall"
     front_threshold: float = 1e-3
+    contain_front: bool | None = None
     name: str = "custom"
 
     def __post_init__(self):
@@ -85,6 +89,8 @@ class Scene:
                            require_finite("front_threshold", self.front_threshold, positive=True))
         if self.left not in LEFT_BOUNDARIES:
             raise ParameterError("left", f"unknown boundary {self.left!r}; choose {LEFT_BOUNDARIES}")
+        if self.contain_front not in (None, True, False):
+            raise ParameterError("contain_front", "must be None, True or False")
         if self.right not in RIGHT_BOUNDARIES:
             raise ParameterError("right", f"unknown boundary {self.right!r}; choose {RIGHT_BOUNDARIES}")
         if self.grid.k == 1 and self.grid.origin == 0 and self.left != "symmetry":
@@ -126,7 +132,9 @@ class Scene:
         return h, hu
 
     def far_field_is_dry(self) -> bool:
-        """True when the outer far field is the prelayer: a front must stay inside."""
+        """True when the front must stay inside (see ``contain_front``)."""
+        if self.contain_front is not None:
+            return bool(self.contain_front)
         far = self.initial.far_field_depth()
         return bool(far == far and far <= self.eps + self.front_threshold)
 

@@ -1,0 +1,57 @@
+"""Scenes are validated; unknown or inconsistent options raise, naming them."""
+import math
+
+import pytest
+
+from shallow import (Column, CoulombFriction, EarthPressure, Grid, Numerics, ParameterError,
+                     Rain, Scene, Step, Uniform)
+from shallow.problems import column_scene
+
+
+def test_effects_are_required_and_unique():
+    grid = Grid("planar", 4.0, 40)
+    with pytest.raises(ParameterError, match="EarthPressure"):
+        Scene(grid=grid, initial=Uniform(1.0), effects=(CoulombFriction(0.4),))
+    with pytest.raises(ParameterError, match="once"):
+        Scene(grid=grid, initial=Uniform(1.0), effects=(EarthPressure(), EarthPressure()))
+    with pytest.raises(ParameterError, match="effects"):
+        Scene(grid=grid, initial=Uniform(1.0), effects=(EarthPressure(), "rain"))
+
+
+@pytest.mark.parametrize("kwargs,name", [
+    (dict(aspect=-1), "aspect"), (dict(aspect=math.nan), "aspect"), (dict(mu=-0.1), "mu"),
+    (dict(cells=9), "cells"), (dict(K=0), "K"), (dict(h_i=8.0, aspect=7.7), "h_i"),
+    (dict(length=0.5), "length"), (dict(geometry="spherical"), "geometry"),
+    (dict(eps=-1e-7), "eps"), (dict(aspect="tall"), "aspect"), (dict(aspect=math.inf), "aspect"),
+])
+def test_column_bad_parameters_name_themselves(kwargs, name):
+    with pytest.raises(ValueError, match=f"^{name}"):
+        column_scene(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs,name", [
+    (dict(solver="x"), "solver"), (dict(cfl=1.01), "cfl"), (dict(cfl=0), "cfl"),
+    (dict(dt=-1.0), "dt"), (dict(dt=math.nan), "dt"),
+])
+def test_numerics_bad_parameters(kwargs, name):
+    with pytest.raises(ValueError, match=f"^{name}"):
+        Numerics(**kwargs)
+
+
+def test_axis_needs_symmetry_boundary():
+    with pytest.raises(ParameterError, match="^left"):
+        Scene(grid=Grid("axisymmetric", 4.0, 40), initial=Uniform(1.0), left="open")
+
+
+def test_scene_is_frozen_and_hashable_key():
+    s = column_scene(3.0)
+    with pytest.raises(Exception):
+        s.eps = 1.0
+    assert s.key() == column_scene(3.0).key() != column_scene(3.1).key()
+
+
+def test_exact_initial_volume_of_a_column_off_grid():
+    for geometry, exact in (("planar", 2.0 * 1.37), ("axisymmetric", 2.0 * 1.37 ** 2 / 2)):
+        grid = Grid(geometry, 5.0, 37)
+        h, _ = Column(1.37, 2.0).cell_averages(grid)
+        assert abs(grid.integrate(h) - exact) < 1e-13

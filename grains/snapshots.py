@@ -83,7 +83,9 @@ class FrameWriter:
         self._files = {}
 
     def read(self, name):
-        """Return a read-only memory map (frames, N) of a field."""
+        """Return a read-only memory map (frames, N) of a field (flushes first)."""
+        if self._files:
+            self._files[name].flush()
         shape = (self.frames, self.n_grains)
         if self.frames == 0:
             return np.zeros(shape, self.dtypes[name])

@@ -1,7 +1,10 @@
 """Sweeps over column parameters, one pandas row per run, parallel over processes."""
 from __future__ import annotations
 
+import hashlib
 import itertools
+import json
+import os
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -9,7 +12,10 @@ import pandas as pd
 
 from .numerics import Numerics
 from .problems.column import solve_column
-from .storage import atomic_write_bytes
+from .storage import atomic_write_bytes, load_npz, save_npz
+
+CACHE_KIND = "shallow-sweep-point"
+CACHE_VERSION = 1   # bump when a change to the solver changes results
 
 PARAMETER_COLUMNS = ("geometry", "aspect", "mu", "K", "h_i", "eps", "cells", "rain")
 
@@ -22,9 +28,36 @@ def column_points(geometries=("planar",), aspects=(7.7,), mus=(0.45,), cells=(10
             for g, a, m, c, hi in itertools.product(geometries, aspects, mus, cells, h_is)]
 
 
+def point_key(params: dict, numerics: Numerics) -> str:
+    """Hash of a point's parameters and numerics (the cache file name)."""
+    blob = json.dumps({"params": params, "numerics": numerics.__dict__, "v": CACHE_VERSION},
+                      sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
 def run_point(args):
-    """Run one point; returns (row dict, r, final h). Top-level for pickling."""
-    params, numerics = args
+    """Run one point (or read it from the cache); returns (row, r, final h).
+
+    ``args`` is (params, numerics) or (params, numerics, cache_dir).
+    Top-level so that it pickles to worker processes.
+    """
+    params, numerics, cache_dir = (tuple(args) + (None,))[:3]
+    path = None
+    if cache_dir:
+        path = os.path.join(cache_dir, point_key(params, numerics) + ".npz")
+        if os.path.exists(path):
+            try:
+                arrays, meta = load_npz(path, CACHE_KIND)
+                return meta["row"], arrays["r"], arrays["h"]
+            except ValueError:
+                os.unlink(path)          # corrupted: recompute
+    row, r, h = _compute_point(params, numerics)
+    if path:
+        save_npz(path, {"r": r, "h": h}, {"row": row}, CACHE_KIND)
+    return row, r, h
+
+
+def _compute_point(params, numerics):
     result = solve_column(params, numerics)
     s = result.summary()
     row = {k: params[k] for k in PARAMETER_COLUMNS}
@@ -35,18 +68,23 @@ def run_point(args):
         s.pop(key, None)
     row.update({k: (np.nan if v is None else v) for k, v in s.items()})
     row.update({f"energy_{k}": v for k, v in energy.items()})
+    row = {k: (v.item() if hasattr(v, "item") else v) for k, v in row.items()}
     return row, result.r.copy(), result.h.copy()
 
 
 def run_sweep(points, numerics: Numerics | None = None, workers: int = 1, out: str | None = None,
-              progress: bool = True) -> pd.DataFrame:
+              progress: bool = True, cache_dir: str | None = None) -> pd.DataFrame:
     """Run every point (in ``workers`` processes) and return one row per run.
 
     With ``out``, the table is written atomically as CSV and the final
-    deposits (r, h per run) beside it as ``<out>.deposits.npz``.
+    deposits (r, h per run) beside it as ``<out>.deposits.npz``. With
+    ``cache_dir``, finished points are stored there under a hash of their
+    parameters and reused, so an interrupted sweep resumes.
     """
     numerics = numerics or Numerics()
-    tasks = [(p, numerics) for p in points]
+    if cache_dir:
+        os.makedirs(cache_dir, exist_ok=True)
+    tasks = [(p, numerics, cache_dir) for p in points]
     try:
         from tqdm import tqdm
     except ImportError:
@@ -61,7 +99,6 @@ def run_sweep(points, numerics: Numerics | None = None, workers: int = 1, out: s
     table = pd.DataFrame([r[0] for r in results])
     if out:
         atomic_write_bytes(out, table.to_csv(index=False).encode())
-        from .storage import save_npz
         arrays = {}
         for i, (_, r, h) in enumerate(results):
             arrays[f"r_{i}"] = r

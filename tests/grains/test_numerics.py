@@ -1,0 +1,49 @@
+"""Numerics evidence: dt and iterations change the runout less than the seed scatter."""
+
+import os
+
+import pandas as pd
+import pytest
+
+from grains.numerics import compare_variants, run_study, study_tasks
+
+from .conftest import DATA
+
+NUMERICS_CSV = os.path.join(DATA, "numerics_a4_w30.csv")
+
+
+def test_compare_variants_on_a_synthetic_table():
+    table = pd.DataFrame({"variant": ["baseline"] * 3 + ["half_dt"] * 3 + ["rough_floor"] * 3,
+                          "runout": [8.0, 8.4, 8.2, 8.1, 8.3, 8.2, 7.0, 7.1, 6.9]})
+    out = compare_variants(table)
+    assert out["baseline"]["shift"] == 0.0
+    assert out["half_dt"]["within_scatter"] and out["half_dt"]["scatter"] == pytest.approx(0.2)
+    assert not out["rough_floor"]["within_scatter"]
+    assert out["rough_floor"]["shift"] == pytest.approx(-1.2)
+
+
+def test_study_tasks_change_one_thing():
+    tasks = study_tasks(4.0, 30.0, [0, 1], ["half_dt", "triple_iterations"], "/tmp")
+    by = {(t.label[0], t.params.seed): t.params for t in tasks}
+    assert set(v for v, _ in by) == {"baseline", "half_dt", "triple_iterations"}
+    assert by["half_dt", 0].dt == by["baseline", 0].dt / 2
+    assert by["triple_iterations", 1].iterations == 3 * by["baseline", 1].iterations
+    with pytest.raises(ValueError, match="variants"):
+        study_tasks(4.0, 30.0, [0], ["bogus"], "/tmp")
+
+
+def test_stored_evidence_dt_and_iterations_within_seed_scatter():
+    table = pd.read_csv(NUMERICS_CSV)
+    out = compare_variants(table)
+    for variant in ("half_dt", "triple_iterations"):
+        assert out[variant]["n"] >= 3
+        assert out[variant]["within_scatter"], (variant, out[variant])
+
+
+@pytest.mark.slow
+def test_numerics_study_from_scratch(tmp_path):
+    # Regenerates the evidence at a = 4 on a 30 d box (about 3 minutes on one core).
+    csv_path = tmp_path / "numerics.csv"
+    run_study(4.0, 30.0, range(3), ["half_dt", "triple_iterations"], csv_path, progress=False)
+    out = compare_variants(pd.read_csv(csv_path))
+    assert out["half_dt"]["within_scatter"] and out["triple_iterations"]["within_scatter"]

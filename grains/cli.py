@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -112,6 +112,10 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--max-aspect", type=float, default=math.inf)
     f.add_argument("--json", action="store_true")
 
+    s = sub.add_parser("summary", help="summary tables of the stored reference data")
+    s.add_argument("directory", help="data directory (e.g. data/grains)")
+    s.add_argument("--json", action="store_true")
+
     m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
     m.add_argument("directory")
     m.add_argument("--verify", action="store_true", help="verify instead of writing")
@@ -171,6 +175,14 @@ def _cmd_fit(args) -> int:
     return 0
 
 
+def _cmd_summary(args) -> int:
+    from .summary import summarise_data, to_markdown
+
+    data = summarise_data(args.directory)
+    print(json.dumps(data, indent=1) if args.json else to_markdown(data))
+    return 0
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -184,7 +196,7 @@ def _cmd_manifest(args) -> int:
 
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
-            "fit": _cmd_fit, "manifest": _cmd_manifest}
+            "fit": _cmd_fit, "summary": _cmd_summary, "manifest": _cmd_manifest}
 
 
 def main(argv=None) -> int:

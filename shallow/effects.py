@@ -56,7 +56,7 @@ class CoulombFriction:
 class Rain:
     r"""The falling column as a rain of zero horizontal momentum.
 
-    Volume flux per unit area :math:`q = g t` on ``r <= radius`` while
+    Volume flux per unit area :math:`q = g t` on ``|r| <= radius`` while
     :math:`t \le t_f = \sqrt{2\,\mathrm{fall\_height}/g}`, so the total rained
     depth is ``fall_height`` (= h0 - h_i for the paper's column).
 

@@ -30,14 +30,19 @@ difference across it, :math:`K g \bar h |\Delta h|`, is at most the friction
 balances the pressure difference there. A pile whose slopes are all below
 mu/K is therefore exactly static, while one steeper anywhere flows.
 
-The loop runs entirely in compiled code; Python only sets it up.
+Layout of a step: :func:`fluxes` computes every face flux from the cell
+states (u, sqrt(h) and c carried per cell, so each is computed once per step,
+not at both faces), then :func:`update` applies them with the sources and
+refreshes the cell states for the next step. The loop runs entirely in
+compiled code; Python only sets it up.
 """
 import numpy as np
 from numba import njit
 
 from . import ledger as L
-from .riemann.hlle import hlle_flux
-from .riemann.roe import roe_flux
+from .riemann.hlle import hlle_flux_cells
+from .riemann.roe import roe_flux_cells
+from .riemann.states import cell_state
 
 # status codes returned by advance
 REACHED_T_STOP = 0
@@ -47,29 +52,23 @@ NON_FINITE = 3
 MAX_STEPS = 4
 SAMPLES_FULL = 5
 
-CFL_MAX = 1.0   # a step whose face Courant number exceeds this is retaken
+CFL_MAX = 1.0   # a step whose face Courant number would exceed this is shortened
+
+JIT = dict(cache=True, error_model="numpy")
 
 
-@njit(cache=True, inline="always")
-def face_flux(solver_id, hL, huL, hR, huR, gK, h_dry):
+@njit(inline="always", **JIT)
+def face_flux(solver_id, hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
     """Dispatch to the registered Riemann solver (see shallow.riemann)."""
     if solver_id == 0:
-        return roe_flux(hL, huL, hR, huR, gK, h_dry, True)
+        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, True)
     if solver_id == 1:
-        return roe_flux(hL, huL, hR, huR, gK, h_dry, False)
-    Fh, Fhu, smax = hlle_flux(hL, huL, hR, huR, gK, h_dry)
+        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, False)
+    Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
     return Fh, Fhu, smax, 0
 
 
-@njit(cache=True, inline="always")
-def ghost(h, hu, is_open):
-    """Ghost state beyond a boundary: copied (open) or mirrored (wall/symmetry)."""
-    if is_open:
-        return h, hu
-    return h, -hu
-
-
-@njit(cache=True)
+@njit(**JIT)
 def stable_width_over_speed(h, hu, cfl_width, gK, h_dry):
     """min_i w_i / (|u_i| + c_i): dt = cfl times this (inf if all is still and dry)."""
     best = np.inf
@@ -86,7 +85,7 @@ def stable_width_over_speed(h, hu, cfl_width, gK, h_dry):
     return best
 
 
-@njit(cache=True)
+@njit(**JIT)
 def front_position(h, centres, dx, i_front, threshold):
     """Outermost point where h exceeds ``threshold``, linearly interpolated.
 
@@ -103,11 +102,227 @@ def front_position(h, centres, dx, i_front, threshold):
     return centres[i_front] + dx * (hi - threshold) / (hi - hn)
 
 
-@njit(cache=True)
+@njit(**JIT)
+def face_inverse_widths(cfl_width):
+    """1 / (narrower adjacent cell width) at each of the N+1 faces."""
+    n = cfl_width.size
+    out = np.empty(n + 1)
+    out[0] = 1.0 / cfl_width[0]
+    out[n] = 1.0 / cfl_width[n - 1]
+    for j in range(1, n):
+        out[j] = 1.0 / min(cfl_width[j - 1], cfl_width[j])
+    return out
+
+
+@njit(**JIT)
+def cell_states(h, hu, h_dry, sqrt_gK, u, sq):
+    """Fill u and sqrt(h) of every cell (see shallow.riemann.states.cell_state)."""
+    for i in range(h.size):
+        ui, sqi, _ = cell_state(h[i], hu[i], h_dry, sqrt_gK)
+        u[i] = ui
+        sq[i] = sqi
+
+
+@njit(**JIT)
+def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_open,
+           right_open, hold_slope, Fh, Fhu, held):
+    """Numerical fluxes at all N+1 faces, from the cell states.
+
+    Each cell's u, sqrt(h), c enter both of its faces (computed once, by
+    :func:`cell_states` or the previous update). A face between two cells at
+    rest whose depth difference is at most ``hold_slope`` (< 0: friction off)
+    is held: ``held[j] = 1``, no mass crosses it and it pushes neither cell.
+
+    Returns
+    -------
+    ratio : float
+        max over faces of s_max / w: the step's Courant number is ratio * dt.
+    fallbacks : int
+        Faces where Roe fell back to HLLE.
+    """
+    n = h.size
+    ratio = 0.0
+    fallbacks = 0
+    # the left boundary: ghost state copied (open) or mirrored (wall/symmetry)
+    hR = h[0]
+    huR = hu[0]
+    uR = u[0]
+    sqR = sq[0]
+    cR = sqrt_gK * sqR
+    if left_open:
+        hL, huL, uL = hR, huR, uR
+    else:
+        hL, huL, uL = hR, -huR, -uR
+    sqL = sqR
+    cL = cR
+    for j in range(n + 1):
+        if j > 0:
+            hL, huL, uL, sqL, cL = hR, huR, uR, sqR, cR
+            if j < n:
+                hR = h[j]
+                huR = hu[j]
+                uR = u[j]
+                sqR = sq[j]
+                cR = sqrt_gK * sqR
+            else:
+                hR = hL
+                huR = huL if right_open else -huL
+                uR = uL if right_open else -uL
+        f_h, f_hu, smax, fb = face_flux(solver_id, hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR,
+                                        gK, h_dry)
+        fallbacks += fb
+        c = smax * inv_face_width[j]
+        if c > ratio:
+            ratio = c
+        hold = huL == 0.0 and huR == 0.0 and abs(hR - hL) <= hold_slope
+        if hold:
+            f_h = 0.0
+        held[j] = hold
+        Fh[j] = f_h
+        Fhu[j] = f_hu
+    return ratio, fallbacks
+
+
+@njit(**JIT)
+def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
+           Fh, Fhu, held, friction, mu, rain_depth, rain_weight, external, src_h, src_hu,
+           front_threshold, out):
+    """Apply the fluxes and the sources over dt; refresh u and sqrt(h).
+
+    Returns
+    -------
+    moving : bool           anything changed (h) or moves (hu != 0)
+    i_front : int           last cell with h > front_threshold
+    ratio : float           max (|u| + c) / w of the new state (next dt = cfl / ratio)
+    finite : bool
+    """
+    n = h.size
+    moving = False
+    finite = True
+    i_front = -1
+    ratio = 0.0
+    clipped = 0.0
+    source_volume = 0.0
+    e_rain = 0.0
+    d_rain = 0.0
+    rain_volume = 0.0
+    d_friction = 0.0
+    raining = rain_depth > 0.0
+    a_l = area[0]
+    Fh_l = Fh[0]
+    Fhu_l = Fhu[0]
+    held_l = held[0]
+    for i in range(n):
+        hi = h[i]
+        hui = hu[i]
+        a_r = area[i + 1]
+        Fh_r = Fh[i + 1]
+        Fhu_r = Fhu[i + 1]
+        held_r = held[i + 1]
+        lam = dt * inv_volume[i]
+        p = 0.5 * gK * hi * hi
+        hn = hi - lam * (a_r * Fh_r - a_l * Fh_l)
+        push_r = 0.0 if held_r else a_r * (Fhu_r - p)
+        push_l = 0.0 if held_l else a_l * (Fhu_l - p)
+        hun = hui - lam * (push_r - push_l)
+
+        if external:
+            hn += dt * src_h[i]
+            hun += dt * src_hu[i]
+            source_volume += volume[i] * dt * src_h[i]
+        if hn < 0.0:
+            clipped -= volume[i] * hn
+            hn = 0.0
+        if raining:
+            dh = rain_weight[i] * rain_depth
+            if dh > 0.0:
+                vol = volume[i]
+                e_rain += vol * gK * (hn * dh + 0.5 * dh * dh)
+                if hn > h_dry and hun != 0.0:
+                    d_rain += vol * 0.5 * hun * hun * (1.0 / hn - 1.0 / (hn + dh))
+                rain_volume += vol * dh
+                hn += dh
+        if hn <= h_dry:
+            hun = 0.0
+        elif friction:
+            cap = mu * g * hn * dt
+            if abs(hun) <= cap:
+                if hun != 0.0:
+                    d_friction += volume[i] * 0.5 * hun * hun / hn
+                hun = 0.0
+            else:
+                slowed = hun - cap if hun > 0.0 else hun + cap
+                d_friction += volume[i] * 0.5 * (hun * hun - slowed * slowed) / hn
+                hun = slowed
+
+        if hun != 0.0 or hn != hi:
+            moving = True
+        if not (hn < np.inf and abs(hun) < np.inf):
+            finite = False
+        if hn > front_threshold:
+            i_front = i
+        ui, sqi, ci = cell_state(hn, hun, h_dry, sqrt_gK)
+        s = (abs(ui) + ci) * inv_width[i]
+        if s > ratio:
+            ratio = s
+        h[i] = hn
+        hu[i] = hun
+        u[i] = ui
+        sq[i] = sqi
+        a_l = a_r
+        Fh_l = Fh_r
+        Fhu_l = Fhu_r
+        held_l = held_r
+    out[L.SOURCE_VOLUME] += source_volume
+    out[L.CLIPPED] += clipped
+    out[L.E_RAIN] += e_rain
+    out[L.D_RAIN] += d_rain
+    out[L.RAIN_VOLUME] += rain_volume
+    out[L.D_FRICTION] += d_friction
+    return moving, i_front, ratio, finite
+
+
+@njit(**JIT)
+def outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, out):
+    """Ledger the mass and energy crossing open boundaries (out counted positive).
+
+    The energy flux is estimated upwind-style as F_h (u^2/2 + K g h) from the
+    boundary cell's new state, at either open end and in either direction.
+    """
+    n = h.size
+    if left_open:
+        out[L.MASS_OUT] -= dt * area[0] * Fh[0]
+        hb = h[0]
+        if hb > h_dry:
+            ub = hu[0] / hb
+            out[L.ENERGY_OUT] -= dt * area[0] * Fh[0] * (0.5 * ub * ub + gK * hb)
+    if right_open:
+        out[L.MASS_OUT] += dt * area[n] * Fh[n]
+        hb = h[n - 1]
+        if hb > h_dry:
+            ub = hu[n - 1] / hb
+            out[L.ENERGY_OUT] += dt * area[n] * Fh[n] * (0.5 * ub * ub + gK * hb)
+
+
+@njit(**JIT)
+def largest_speed_ratio(u, sq, inv_width, sqrt_gK):
+    """max_i (|u_i| + c_i) / w_i (0 if everything is still and dry)."""
+    ratio = 0.0
+    for i in range(u.size):
+        s = (abs(u[i]) + sqrt_gK * sq[i]) * inv_width[i]
+        if s > ratio:
+            ratio = s
+    return ratio
+
+
+@njit(**JIT)
 def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
          left_open, right_open, friction, mu, rain_depth, rain_weight,
          external, src_h, src_hu, front_threshold, out):
-    """Advance (h, hu) in place by one step of length dt.
+    """Advance (h, hu) in place by one step of length dt (a stand-alone step).
+
+    :func:`advance` runs the same passes (:func:`fluxes`, :func:`update`,
+    :func:`outflow`) without the set-up done here on every call.
 
     Parameters
     ----------
@@ -138,109 +353,26 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
     n = h.size
     for k in range(out.size):
         out[k] = 0.0
-    hold_slope = mu * dx / (gK / g) if friction else -1.0   # |dh| a face may hold
-    moving = False
-    finite = True
-    courant = 0.0
-    i_front = -1
-    best = np.inf
-
-    # face 0 (left boundary)
-    hg, hug = ghost(h[0], hu[0], left_open)
-    Fh_l, Fhu_l, smax, fb = face_flux(solver_id, hg, hug, h[0], hu[0], gK, h_dry)
-    frozen_l = friction and hug == 0.0 and hu[0] == 0.0 and abs(h[0] - hg) <= hold_slope
-    if frozen_l:
-        Fh_l = 0.0
-    c = smax * dt / cfl_width[0]
-    if c > courant:
-        courant = c
+    sqrt_gK = np.sqrt(gK)
+    u = np.empty(n)
+    sq = np.empty(n)
+    cell_states(h, hu, h_dry, sqrt_gK, u, sq)
+    Fh = np.empty(n + 1)
+    Fhu = np.empty(n + 1)
+    held = np.empty(n + 1, dtype=np.bool_)
+    hold_slope = mu * dx / (gK / g) if friction else -1.0
+    ratio, fb = fluxes(h, hu, u, sq, face_inverse_widths(cfl_width), solver_id, gK, sqrt_gK,
+                       h_dry, left_open, right_open, hold_slope, Fh, Fhu, held)
     out[L.FALLBACKS] += fb
-    if left_open:
-        out[L.MASS_OUT] -= dt * area[0] * Fh_l
-
-    for i in range(n):
-        hi = h[i]
-        hui = hu[i]
-        if i + 1 < n:
-            hr = h[i + 1]
-            hur = hu[i + 1]
-            wr = cfl_width[i + 1]
-        else:
-            hr, hur = ghost(hi, hui, right_open)
-            wr = cfl_width[i]
-        Fh_r, Fhu_r, smax, fb = face_flux(solver_id, hi, hui, hr, hur, gK, h_dry)
-        frozen_r = friction and hui == 0.0 and hur == 0.0 and abs(hr - hi) <= hold_slope
-        if frozen_r:
-            Fh_r = 0.0
-        c = smax * dt / min(cfl_width[i], wr)
-        if c > courant:
-            courant = c
-        out[L.FALLBACKS] += fb
-
-        vol = volume[i]
-        lam = dt / vol
-        p = 0.5 * gK * hi * hi
-        hn = hi - lam * (area[i + 1] * Fh_r - area[i] * Fh_l)
-        push_r = 0.0 if frozen_r else area[i + 1] * (Fhu_r - p)
-        push_l = 0.0 if frozen_l else area[i] * (Fhu_l - p)
-        hun = hui - lam * (push_r - push_l)
-
-        if external:
-            hn += dt * src_h[i]
-            hun += dt * src_hu[i]
-            out[L.SOURCE_VOLUME] += vol * dt * src_h[i]
-        if hn < 0.0:
-            out[L.CLIPPED] -= vol * hn
-            hn = 0.0
-        if rain_depth > 0.0:
-            dh = rain_weight[i] * rain_depth
-            if dh > 0.0:
-                out[L.E_RAIN] += vol * gK * (hn * dh + 0.5 * dh * dh)
-                if hn > h_dry and hun != 0.0:
-                    out[L.D_RAIN] += vol * 0.5 * hun * hun * (1.0 / hn - 1.0 / (hn + dh))
-                out[L.RAIN_VOLUME] += vol * dh
-                hn += dh
-        if hn <= h_dry:
-            hun = 0.0
-        elif friction:
-            cap = mu * g * hn * dt
-            if abs(hun) <= cap:
-                out[L.D_FRICTION] += vol * 0.5 * hun * hun / hn
-                hun = 0.0
-            else:
-                slowed = hun - cap if hun > 0.0 else hun + cap
-                out[L.D_FRICTION] += vol * 0.5 * (hun * hun - slowed * slowed) / hn
-                hun = slowed
-
-        if hun != 0.0 or hn != hi:
-            moving = True
-        if not (hn < np.inf and abs(hun) < np.inf):
-            finite = False
-        if hn > front_threshold:
-            i_front = i
-        if hn > 0.0:
-            u = hun / hn if hn > h_dry else 0.0
-            s = abs(u) + np.sqrt(gK * hn)
-            w = cfl_width[i] / s
-            if w < best:
-                best = w
-        h[i] = hn
-        hu[i] = hun
-        Fh_l = Fh_r
-        Fhu_l = Fhu_r
-        frozen_l = frozen_r
-
-    if right_open:
-        out[L.MASS_OUT] += dt * area[n] * Fh_l
-        # energy leaving by the last face, upwind estimate from the last cell
-        hb = h[n - 1]
-        if hb > h_dry and Fh_l > 0.0:
-            ub = hu[n - 1] / hb
-            out[L.ENERGY_OUT] += dt * area[n] * Fh_l * (0.5 * ub * ub + gK * hb)
-    return moving, courant, i_front, best, finite
+    moving, i_front, cratio, finite = update(
+        h, hu, u, sq, area, volume, 1.0 / volume, 1.0 / cfl_width, dt, gK, g, sqrt_gK, h_dry,
+        Fh, Fhu, held, friction, mu, rain_depth, rain_weight, external, src_h, src_hu,
+        front_threshold, out)
+    outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, out)
+    return moving, ratio * dt, i_front, 1.0 / cratio, finite
 
 
-@njit(cache=True)
+@njit(**JIT)
 def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixed,
             gK, g, solver_id, h_dry, left_open, right_open, friction, mu,
             rain_on, rain_radius_weight, rain_t_end, external, src_h, src_hu,
@@ -248,6 +380,11 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
             sample_every, next_sample, sample_t, sample_front, n_samples,
             ledger, counters, front_state):
     """Run steps until t_stop, rest, a problem, or max_steps.
+
+    Each step computes all face fluxes first (they depend on the state only),
+    so the face Courant number is known before anything is updated: a step
+    that would exceed CFL_MAX is shortened up front, and no copy of the state
+    is ever needed to retake it.
 
     Parameters (beyond those of :func:`step`)
     ----------
@@ -259,7 +396,7 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
     sample_every, next_sample : float ; sample_t, sample_front : ndarray ; n_samples : int
         front recorded at every crossing of next_sample
     ledger : ndarray (ledger.SIZE,)    accumulated
-    counters : int64 ndarray (4,)      steps, dt reductions, retakes, last i_front
+    counters : int64 ndarray (4,)      steps, dt reductions, shortened steps, last i_front
     front_state : float ndarray (3,)   last front, time it last changed, rest time
 
     Returns
@@ -267,10 +404,18 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
     status : int, t : float, n_samples : int, next_sample : float
     """
     n = h.size
-    out = np.zeros(ledger.size)
-    h_old = np.empty(n)
-    hu_old = np.empty(n)
-    width_speed = stable_width_over_speed(h, hu, cfl_width, gK, h_dry)
+    sqrt_gK = np.sqrt(gK)
+    u = np.empty(n)
+    sq = np.empty(n)
+    cell_states(h, hu, h_dry, sqrt_gK, u, sq)
+    Fh = np.empty(n + 1)
+    Fhu = np.empty(n + 1)
+    held = np.empty(n + 1, dtype=np.bool_)
+    inv_face_width = face_inverse_widths(cfl_width)
+    inv_width = 1.0 / cfl_width
+    inv_volume = 1.0 / volume
+    hold_slope = mu * dx / (gK / g) if friction else -1.0
+    cratio = largest_speed_ratio(u, sq, inv_width, sqrt_gK)
     taken = 0
     status = REACHED_T_STOP
     while True:
@@ -283,7 +428,9 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         if n_samples >= sample_t.size:
             status = SAMPLES_FULL
             break
-        dt = cfl * width_speed
+        ratio, fb = fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry,
+                           left_open, right_open, hold_slope, Fh, Fhu, held)
+        dt = cfl / cratio
         if dt_fixed > 0.0:
             if dt_fixed <= dt:
                 dt = dt_fixed
@@ -291,28 +438,21 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
                 counters[1] += 1
         if dt > t_stop - t:
             dt = t_stop - t
-        for i in range(n):
-            h_old[i] = h[i]
-            hu_old[i] = hu[i]
-        while True:
-            rain_depth = 0.0
-            if rain_on and t < rain_t_end:
-                a = t
-                b = min(t + dt, rain_t_end)
-                rain_depth = 0.5 * g * (b * b - a * a)
-            moving, courant, i_front, width_speed, finite = step(
-                h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
-                left_open, right_open, friction, mu, rain_depth, rain_radius_weight,
-                external, src_h, src_hu, front_threshold, out)
-            if courant <= CFL_MAX * (1.0 + 1e-12) or not finite:
-                break
-            for i in range(n):
-                h[i] = h_old[i]
-                hu[i] = hu_old[i]
+        courant = ratio * dt
+        if courant > CFL_MAX * (1.0 + 1e-12):
             dt = dt * cfl / courant
             counters[2] += 1
-        for k in range(ledger.size):
-            ledger[k] += out[k]
+        rain_depth = 0.0
+        if rain_on and t < rain_t_end:
+            a = t
+            b = min(t + dt, rain_t_end)
+            rain_depth = 0.5 * g * (b * b - a * a)
+        ledger[L.FALLBACKS] += fb
+        moving, i_front, cratio, finite = update(
+            h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
+            Fh, Fhu, held, friction, mu, rain_depth, rain_radius_weight, external, src_h,
+            src_hu, front_threshold, ledger)
+        outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, ledger)
         t_start = t
         t = t + dt
         taken += 1

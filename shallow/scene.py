@@ -96,9 +96,6 @@ class Scene:
         if self.grid.k == 1 and self.grid.origin == 0 and self.left != "symmetry":
             raise ParameterError("left", "an axisymmetric grid starting at r = 0 needs the axis "
                                  "(left='symmetry')")
-        rain = self.rain
-        if rain is not None and rain.radius >= self.grid.edges[-1]:
-            raise ParameterError("length", "the domain must extend beyond the rain radius")
 
     # -- effects -----------------------------------------------------------
     def effect(self, kind):

@@ -69,7 +69,7 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
     cfl_width = np.ascontiguousarray(grid.cfl_width, dtype=np.float64)
     centres = np.ascontiguousarray(grid.centres, dtype=np.float64)
     if rain is not None:
-        rain_weight = grid.overlap_fraction(max(grid.edges[0], 0.0), rain.radius)
+        rain_weight = grid.overlap_fraction(-rain.radius, rain.radius)
         rain_end = rain.fall_time(g)
     else:
         rain_weight = np.zeros(grid.cells)

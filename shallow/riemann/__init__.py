@@ -7,8 +7,8 @@ can be cached on disk.
 """
 from dataclasses import dataclass
 
-from .hlle import hlle_flux
-from .roe import roe_flux
+from .hlle import hlle_flux, hlle_flux_cells
+from .roe import roe_flux, roe_flux_cells
 
 
 @dataclass(frozen=True)
@@ -24,4 +24,4 @@ SOLVERS = {
     "hlle": SolverInfo("hlle", 2, "HLLE with Einfeldt speeds (positive, more diffusive)"),
 }
 
-__all__ = ["SOLVERS", "SolverInfo", "roe_flux", "hlle_flux"]
+__all__ = ["SOLVERS", "SolverInfo", "roe_flux", "hlle_flux", "roe_flux_cells", "hlle_flux_cells"]

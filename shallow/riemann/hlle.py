@@ -4,22 +4,28 @@ Physical flux :math:`f(h, hu) = (hu,\; hu^2/h + K g h^2/2)`. Einfeldt's
 speeds :math:`s_L = \min(u_L - c_L, \bar u - \bar c)`,
 :math:`s_R = \max(u_R + c_R, \bar u + \bar c)` with the Roe averages make
 the scheme positivity preserving for CFL <= 1 (also at dry states).
+
+:func:`hlle_flux_cells` takes each side's derived quantities
+(:func:`shallow.riemann.states.cell_state`); :func:`hlle_flux` computes them
+from (h, hu) and calls it. Both are pure functions of the two states.
 """
 from math import sqrt
 
 from numba import njit
 
-from .states import momentum_carried
+from .states import JIT, cell_state, momentum_carried
 
 
-@njit(cache=True)
-def hlle_flux(hL, huL, hR, huR, gK, h_dry):
-    """Numerical flux at a face from the left and right cell states.
+@njit(inline="always", **JIT)
+def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
+    """HLLE flux from two cell states with their derived quantities.
 
     Parameters
     ----------
     hL, huL, hR, huR : float
         Depth and momentum either side.
+    uL, sqL, cL, uR, sqR, cR : float
+        Velocity (0 if dry), sqrt(h) and sqrt(K g h) either side.
     gK : float
         K g (earth-pressure coefficient times gravity).
     h_dry : float
@@ -36,12 +42,6 @@ def hlle_flux(hL, huL, hR, huR, gK, h_dry):
         return 0.0, 0.0, 0.0
     huL = momentum_carried(hL, huL, h_dry)
     huR = momentum_carried(hR, huR, h_dry)
-    uL = huL / hL if huL != 0.0 else 0.0
-    uR = huR / hR if huR != 0.0 else 0.0
-    sqL = sqrt(hL)
-    sqR = sqrt(hR)
-    cL = sqrt(gK * hL)
-    cR = sqrt(gK * hR)
     ubar = (sqL * uL + sqR * uR) / (sqL + sqR)
     cbar = sqrt(0.5 * gK * (hL + hR))
     sL = min(uL - cL, ubar - cbar)
@@ -57,3 +57,16 @@ def hlle_flux(hL, huL, hR, huR, gK, h_dry):
     Fh = (sR * huL - sL * huR + sL * sR * (hR - hL)) * inv
     Fhu = (sR * fhuL - sL * fhuR + sL * sR * (huR - huL)) * inv
     return Fh, Fhu, smax
+
+
+@njit(**JIT)
+def hlle_flux(hL, huL, hR, huR, gK, h_dry):
+    """Numerical flux at a face from the left and right cell states.
+
+    Parameters and returns as :func:`hlle_flux_cells`, without the derived
+    quantities (computed here).
+    """
+    s = sqrt(gK)
+    uL, sqL, cL = cell_state(hL, huL, h_dry, s)
+    uR, sqR, cR = cell_state(hR, huR, h_dry, s)
+    return hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)

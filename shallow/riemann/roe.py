@@ -12,52 +12,69 @@ when wave p is a transonic rarefaction -- its characteristic speed is
 negative on its left and positive on its right -- only the fraction
 :math:`s_l (s_r - \lambda_p)/(s_r - s_l)` of it is counted as left-going.
 Without the fix a dam break keeps a stationary expansion shock at the dam.
+The middle state's speed :math:`u_m - c_m` (or :math:`u_m + c_m`) is only
+computed when its sign can matter: :math:`u_m - c_m > 0` needs
+:math:`(hu)_m > 0` and :math:`(hu)_m^2 > K g h_m^3`, a test without
+division or square root (taken with a margin, then confirmed exactly).
 
 Dry states: where a side is at or below the dry tolerance, or Roe's middle
 depth is not positive (no linearised solver is positive there, Einfeldt et
 al. 1991), the face falls back to HLLE.
+
+:func:`roe_flux_cells` takes each side's derived quantities
+(:func:`shallow.riemann.states.cell_state`), computed once per cell by the
+kernel; :func:`roe_flux` computes them from (h, hu). Both are pure functions
+of the two states.
 """
 from math import sqrt
 
 from numba import njit
 
-from .hlle import hlle_flux
-from .states import momentum_carried
+from .hlle import hlle_flux_cells
+from .states import JIT, cell_state
+
+MARGIN = 1.0 - 1e-9   # the division-free transonic pre-test is looser than the exact one
 
 
-@njit(cache=True)
-def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
-    """Roe flux at a face; ``efix`` switches the Harten-Hyman fix on.
+@njit(inline="always", **JIT)
+def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+    """Roe flux from two cell states with their derived quantities.
 
-    Parameters and returns as :func:`shallow.riemann.hlle.hlle_flux`, plus
-    a fourth return value, 1 when Roe's middle depth was not positive and
-    the face fell back to HLLE, else 0 (dry sides use HLLE uncounted).
+    Parameters as :func:`shallow.riemann.hlle.hlle_flux_cells`; ``efix``
+    switches the Harten-Hyman fix on.
+
+    Returns
+    -------
+    Fh, Fhu, smax : float
+        As HLLE.
+    fallback : int
+        1 when Roe's middle depth was not positive and the face fell back to
+        HLLE, else 0 (dry sides use HLLE uncounted).
     """
     if hL <= h_dry or hR <= h_dry:
         # a dry side: HLLE is the routine choice there, not counted as a fallback
-        Fh, Fhu, smax = hlle_flux(hL, huL, hR, huR, gK, h_dry)
+        Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
         return Fh, Fhu, smax, 0
-    uL = huL / hL
-    uR = huR / hR
-    sqL = sqrt(hL)
-    sqR = sqrt(hR)
-    ubar = (sqL * uL + sqR * uR) / (sqL + sqR)
+    sqs = sqL + sqR
     cbar = sqrt(0.5 * gK * (hL + hR))
+    inv = 1.0 / (sqs * cbar)                 # one division for 1/(sqL + sqR) and 1/cbar
+    ubar = (sqL * uL + sqR * uR) * (cbar * inv)
+    half_over_c = 0.5 * (sqs * inv)
     dh = hR - hL
     dhu = huR - huL
-    a1 = 0.5 * ((ubar + cbar) * dh - dhu) / cbar
-    a2 = 0.5 * (dhu - (ubar - cbar) * dh) / cbar
+    a1 = ((ubar + cbar) * dh - dhu) * half_over_c
+    a2 = (dhu - (ubar - cbar) * dh) * half_over_c
     s1 = ubar - cbar
     s2 = ubar + cbar
     hm = hL + a1
     if not hm > 0.0:
-        Fh, Fhu, smax = hlle_flux(hL, huL, hR, huR, gK, h_dry)
+        Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
         return Fh, Fhu, smax, 1
-    smax = max(abs(s1), abs(s2))
+    smax = abs(ubar) + cbar                  # = max(|s1|, |s2|), bit for bit
     fhuL = huL * uL + 0.5 * gK * hL * hL
-    amdq_h = 0.0
-    amdq_hu = 0.0
     if not efix:
+        amdq_h = 0.0
+        amdq_hu = 0.0
         if s1 < 0.0:
             amdq_h += s1 * a1
             amdq_hu += s1 * a1 * s1
@@ -66,12 +83,16 @@ def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
             amdq_hu += s2 * a2 * s2
         return huL + amdq_h, fhuL + amdq_hu, smax, 0
     # 1-wave: characteristic speed u - c on its left (cell L) and right (middle state)
-    sl = uL - sqrt(gK * hL)
+    sl = uL - cL
     if sl >= 0.0 and s1 > 0.0:
-        return huL, fhuL, smax, 0          # everything moves right
+        return huL, fhuL, smax, 0            # everything moves right
     hum = huL + a1 * s1
-    sr = hum / hm - sqrt(gK * hm)
-    if sl < 0.0 and sr > 0.0:
+    transonic = False
+    sr = 0.0
+    if sl < 0.0 and hum > 0.0 and hum * hum > MARGIN * gK * hm * hm * hm:
+        sr = hum / hm - sqrt(gK * hm)
+        transonic = sr > 0.0
+    if transonic:
         frac = sl * (sr - s1) / (sr - sl)
     elif s1 < 0.0:
         frac = s1
@@ -80,13 +101,18 @@ def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
     amdq_h = frac * a1
     amdq_hu = frac * a1 * s1
     # 2-wave: u + c on its left (middle state, seen from the right) and right (cell R)
-    sr = uR + sqrt(gK * hR)
+    sr = uR + cR
     hm2 = hR - a2
     if not hm2 > 0.0:
-        Fh, Fhu, smax = hlle_flux(hL, huL, hR, huR, gK, h_dry)
+        Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
         return Fh, Fhu, smax, 1
-    sl = (huR - a2 * s2) / hm2 + sqrt(gK * hm2)
-    if sl < 0.0 and sr > 0.0:
+    hum2 = huR - a2 * s2
+    transonic = False
+    sl = 0.0
+    if sr > 0.0 and hum2 < 0.0 and hum2 * hum2 > MARGIN * gK * hm2 * hm2 * hm2:
+        sl = hum2 / hm2 + sqrt(gK * hm2)
+        transonic = sl < 0.0
+    if transonic:
         frac = sl * (sr - s2) / (sr - sl)
     elif s2 < 0.0:
         frac = s2
@@ -95,3 +121,16 @@ def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
     amdq_h += frac * a2
     amdq_hu += frac * a2 * s2
     return huL + amdq_h, fhuL + amdq_hu, smax, 0
+
+
+@njit(**JIT)
+def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
+    """Roe flux at a face from the left and right cell states.
+
+    Parameters and returns as :func:`roe_flux_cells`, without the derived
+    quantities (computed here).
+    """
+    s = sqrt(gK)
+    uL, sqL, cL = cell_state(hL, huL, h_dry, s)
+    uR, sqR, cR = cell_state(hR, huR, h_dry, s)
+    return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix)

@@ -73,7 +73,7 @@ def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path):
     assert run_cli(*KILL_ARGS, "--out", str(full)).returncode == 0
     killed = tmp_path / "killed.npz"
     code, killed_at = _kill_during_collapse(killed)
-    assert code == -signal.SIGKILL and killed_at is not None
+    assert code == -signal.SIGKILL and killed_at is not None, (code, killed_at)
     assert not killed.exists()
     resumed = run_cli(*KILL_ARGS, "--out", str(killed), "--resume")
     assert resumed.returncode == 0, resumed.stderr
@@ -89,7 +89,8 @@ def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path):
         run(dataclasses.replace(params, seed=seed, snapshots=False), out=out)
         spreads.append(_deposit_spread(out))
     scatter = max(spreads) - min(spreads)
-    assert abs(_deposit_spread(killed) - _deposit_spread(full)) <= scatter
+    difference = abs(_deposit_spread(killed) - _deposit_spread(full))
+    assert difference <= scatter, (difference, spreads, _deposit_spread(full))
     full_meta = json.loads(full.with_suffix(".json").read_text())
     assert meta["grains"] == full_meta["grains"]
     assert meta["aspect_measured"] == full_meta["aspect_measured"]  # killed after settling

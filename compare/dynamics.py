@@ -1,0 +1,191 @@
+"""Shallow water against grains at one aspect ratio: fronts, profiles, misfits.
+
+Everything is computed here and saved (npz); figures 3, 5 and 6 read the file.
+
+Comparison bins
+    Profiles are compared on bins of ``factor`` shallow-water cells (about
+    ``bin_r0`` wide, default 0.1 r0 = 2 d for r0 = 20 d): the shallow-water
+    cells are averaged onto them (mean h, u = sum hu / sum h) and the grains
+    coarse-grained onto the same edges (:mod:`compare.coarse`), since single
+    cells (0.03 r0 = 0.6 d) are narrower than a grain.
+Times
+    Each model at its own t/t_inf (grains: the snapshot nearest f t_inf).
+Grain ensemble
+    Profiles are averaged over seeds; misfits are given for that mean profile
+    and, per seed, as their mean and spread.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .grainruns import front_curve, profiles_at
+from .misfit import l1_distance, l1_relative, relative_difference
+from .swdynamics import FRACTIONS, rebin, run_dynamics
+
+#: Normalised time grid for ensemble fronts, t/t_inf.
+TAU = np.linspace(0.0, 1.2, 241)
+
+
+def comparison_edges(sw: dict, bin_r0=0.1):
+    """(factor, edges) of the comparison bins for a shallow-water dynamics dict."""
+    if not bin_r0 > 0:
+        raise ValueError(f"bin_r0: must be > 0, got {bin_r0!r}")
+    dx = float(sw["edges"][1] - sw["edges"][0])
+    factor = max(1, int(round(bin_r0 / dx)))
+    n = (sw["r"].size // factor) * factor
+    return factor, np.asarray(sw["edges"])[: n + 1: factor]
+
+
+def normalised_front(t, runout, t_inf, r_inf):
+    """Front (r - r0)/(r_inf - r0) on :data:`TAU` from (t [t0], (r - r0)/r0)."""
+    t = np.asarray(t, float)
+    runout = np.asarray(runout, float)
+    return np.interp(TAU, t / t_inf, runout / r_inf, right=np.nan)
+
+
+def sw_part(aspect, mu, cells, bin_r0, fractions, numerics=None, prefix="sw_"):
+    """Shallow-water arrays (prefixed) and the comparison edges for one column."""
+    sw = run_dynamics(aspect, mu=mu, cells=cells, fractions=fractions, numerics=numerics)
+    factor, edges = comparison_edges(sw, bin_r0)
+    _, h, u = rebin(sw["edges"], sw["h"], sw["hu"], factor)
+    out = {f"{prefix}{k}": np.asarray(v) for k, v in sw.items()}
+    out[f"{prefix}h_bin"] = h
+    out[f"{prefix}u_bin"] = u / np.sqrt(2.0)
+    out[f"{prefix}front_norm"] = normalised_front(sw["t_front"], sw["front"], sw["duration"],
+                                                  sw["runout"])
+    return out, edges
+
+
+def grain_part(runs, edges, fractions, load_run) -> dict:
+    """Grain arrays (prefixed ``g_``) for the runs of one aspect.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        Rows of :func:`compare.grainruns.find_runs` (one aspect).
+    edges : ndarray
+        Comparison bin edges [r0].
+    fractions : sequence of float
+    load_run : callable
+        ``grains.load_run``.
+    """
+    seeds, runout, duration, duration_99, fronts = [], [], [], [], []
+    h, h_top, u, t_snap, outside = [], [], [], [], []
+    for _, row in runs.iterrows():
+        run = load_run(row["path"])
+        t_inf = float(row["duration"])
+        r_inf = float(row["runout"])
+        t, r = front_curve(run)
+        fronts.append(normalised_front(t, r, t_inf, r_inf))
+        ph, pt, pu, ts, po = [], [], [], [], []
+        for f in fractions:
+            p = profiles_at(run, f * t_inf, edges)
+            ph.append(p["h"])
+            pt.append(p["h_top"])
+            pu.append(p["u"])
+            ts.append(p["t"])
+            po.append(p["outside"])
+        h.append(ph)
+        h_top.append(pt)
+        u.append(pu)
+        t_snap.append(ts)
+        outside.append(po)
+        seeds.append(int(row["seed"]))
+        runout.append(r_inf)
+        duration.append(t_inf)
+        duration_99.append(float(row["duration_99"]))
+    return {"g_seed": np.array(seeds, int), "g_runout": np.array(runout),
+            "g_duration": np.array(duration), "g_duration_99": np.array(duration_99),
+            "g_front_norm": np.array(fronts).reshape(len(seeds), TAU.size),
+            "g_h": np.array(h).reshape(len(seeds), len(fractions), edges.size - 1),
+            "g_h_top": np.array(h_top).reshape(len(seeds), len(fractions), edges.size - 1),
+            "g_u": np.array(u).reshape(len(seeds), len(fractions), edges.size - 1),
+            "g_t_snap": np.array(t_snap).reshape(len(seeds), len(fractions)),
+            "g_outside": np.array(outside).reshape(len(seeds), len(fractions))}
+
+
+def dynamics(aspect, runs=None, mu=0.45, mu_fit=None, cells=1000, bin_r0=0.1,
+             fractions=FRACTIONS, numerics=None, load_run=None) -> dict:
+    """All arrays for figures 3, 5, 6 at one aspect ratio (see module docstring).
+
+    Parameters
+    ----------
+    aspect : float
+    runs : pandas.DataFrame or None
+        The grain runs at this aspect (None or empty: shallow water only).
+    mu : float
+        The paper's friction (0.45).
+    mu_fit : float, optional
+        A calibrated friction: its shallow-water run is stored with prefix ``swfit_``.
+    cells, bin_r0, fractions, numerics
+        See :func:`compare.swdynamics.run_dynamics` and :func:`comparison_edges`.
+    load_run : callable, optional
+        Loader of grain runs (default ``grains.load_run``).
+    """
+    out, edges = sw_part(aspect, mu, cells, bin_r0, fractions, numerics)
+    out["edges_bin"] = edges
+    out["tau"] = TAU
+    if mu_fit is not None and np.isfinite(mu_fit):
+        fit, _ = sw_part(aspect, mu_fit, cells, bin_r0, fractions, numerics, prefix="swfit_")
+        out.update(fit)
+    if runs is not None and len(runs):
+        if load_run is None:
+            from grains import load_run
+        out.update(grain_part(runs, edges, fractions, load_run))
+    return out
+
+
+COMPARISON_COLUMNS = ("aspect", "quantity", "t_over_tinf", "shallow_water", "grains_mean",
+                      "grains_std", "seeds", "relative_difference", "l1", "l1_relative",
+                      "l1_seed_mean", "l1_seed_std", "paper_shallow_water", "paper_grains")
+
+
+def comparison_rows(d: dict, paper=None) -> list:
+    """Rows of ``comparison.csv`` for one aspect from a :func:`dynamics` dict.
+
+    Scalar rows (quantity ``runout`` [r0], ``duration`` and ``duration_99``
+    [t0]): shallow-water value, grain ensemble mean and standard deviation,
+    seeds, relative difference (SW - grains)/grains, and the paper's values
+    where it quotes them (``paper`` = {quantity: (sw, grains)}).
+    Profile rows (quantity ``h`` [r0] or ``u`` [sqrt(g r0)], one per
+    t/t_inf): ``l1`` = L1 distance between the shallow-water profile and the
+    seed-mean grain profile [r0 x unit], ``l1_relative`` = that over the L1
+    norm of the grain profile, ``l1_seed_mean``/``l1_seed_std`` = the L1
+    distances to each seed's profile. Missing values are NaN.
+    """
+    nan = float("nan")
+    aspect = float(d["sw_aspect"])
+    have = "g_runout" in d and len(d["g_runout"]) > 0
+    paper = paper or {}
+    rows = []
+
+    def blank(quantity, frac):
+        return dict({c: nan for c in COMPARISON_COLUMNS}, aspect=aspect, quantity=quantity,
+                    t_over_tinf=frac, seeds=int(len(d["g_runout"])) if have else 0)
+
+    for quantity, sw_key, g_key in (("runout", "sw_runout", "g_runout"),
+                                    ("duration", "sw_duration", "g_duration"),
+                                    ("duration_99", "sw_duration", "g_duration_99")):
+        r = blank(quantity, nan)
+        r["shallow_water"] = float(d[sw_key])
+        if have:
+            g = np.asarray(d[g_key], float)
+            r["grains_mean"] = float(np.mean(g))
+            r["grains_std"] = float(np.std(g, ddof=1)) if g.size > 1 else nan
+            r["relative_difference"] = relative_difference(r["shallow_water"], r["grains_mean"])
+        p_sw, p_g = paper.get(quantity, (nan, nan))
+        r["paper_shallow_water"], r["paper_grains"] = p_sw, p_g
+        rows.append(r)
+    edges = d["edges_bin"]
+    for j, f in enumerate(d["sw_fractions"]):
+        for quantity, sw_key, g_key in (("h", "sw_h_bin", "g_h"), ("u", "sw_u_bin", "g_u")):
+            r = blank(quantity, float(f))
+            if have:
+                mean_profile = d[g_key][:, j].mean(axis=0)
+                r["l1"] = l1_distance(edges, d[sw_key][j], mean_profile)
+                r["l1_relative"] = l1_relative(edges, d[sw_key][j], mean_profile)
+                per_seed = [l1_distance(edges, d[sw_key][j], p) for p in d[g_key][:, j]]
+                r["l1_seed_mean"] = float(np.mean(per_seed))
+                r["l1_seed_std"] = float(np.std(per_seed, ddof=1)) if len(per_seed) > 1 else nan
+            rows.append(r)
+    return rows

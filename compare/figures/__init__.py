@@ -1,0 +1,20 @@
+"""Figures drawn from saved results (never from a computation).
+
+``FIGURES`` maps a PNG name to ``plot(results_dir, out_path) -> path``.
+"""
+from . import extra, fig1_runout, fig2_deposits, fig3_front, fig4_duration, fig7_energy
+from . import fig56_profiles
+
+FIGURES = {
+    "figure1_runout_height.png": fig1_runout.plot,
+    "figure2_deposits.png": fig2_deposits.plot,
+    "figure3_front.png": fig3_front.plot,
+    "figure4_duration.png": fig4_duration.plot,
+    "figure5_height_profiles.png": fig56_profiles.plot_h,
+    "figure6_velocity_profiles.png": fig56_profiles.plot_u,
+    "figure7_energy.png": fig7_energy.plot,
+    "extra_prefactor_vs_mu.png": extra.plot_mu,
+    "extra_runout_vs_h_i.png": extra.plot_h_i,
+}
+
+__all__ = ["FIGURES"]

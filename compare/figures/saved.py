@@ -1,0 +1,52 @@
+"""Reading the saved results the figures are drawn from."""
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pandas as pd
+
+from shallow.storage import load_npz
+
+DYNAMICS_KIND = "compare-dynamics"
+
+
+def read_csv(results_dir, name) -> pd.DataFrame:
+    """``results_dir/name`` as a DataFrame (ValueError naming it if missing)."""
+    path = os.path.join(results_dir, name)
+    if not os.path.exists(path):
+        raise ValueError(f"results: {path} is missing (run the compute stage first)")
+    return pd.read_csv(path)
+
+
+def read_deposits(results_dir, sweep="main"):
+    """(table, [(r, h) per row]) of a saved sweep and its deposits."""
+    table = read_csv(results_dir, f"sweep_{sweep}.csv")
+    arrays, _ = load_npz(os.path.join(results_dir, f"sweep_{sweep}.csv.deposits.npz"),
+                         "shallow-deposits")
+    return table, [(arrays[f"r_{i}"], arrays[f"h_{i}"]) for i in range(len(table))]
+
+
+def dynamics_path(results_dir, aspect) -> str:
+    return os.path.join(results_dir, f"dynamics_a{float(aspect):g}.npz")
+
+
+def read_dynamics(results_dir, aspect):
+    """(arrays, meta) of the saved dynamics at ``aspect``."""
+    return load_npz(dynamics_path(results_dir, aspect), DYNAMICS_KIND)
+
+
+def read_json(results_dir, name):
+    path = os.path.join(results_dir, name)
+    if not os.path.exists(path):
+        return None
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def law_row(laws: pd.DataFrame, quantity, geometry, a_min):
+    """The laws.csv row of a law, or None."""
+    sub = laws[(laws["quantity"] == quantity) & (laws["geometry"] == geometry)
+               & np.isclose(laws["a_min"], a_min)]
+    return None if sub.empty else sub.iloc[0]

@@ -1,0 +1,132 @@
+"""The grain reference runs in ``data/grains``: discovery, units and coarse profiles.
+
+Grain runs are read only through :func:`grains.load_run` and their JSON
+sidecars. Their arrays are in grain units (mean diameter d = 1, g = 1);
+this module converts to the paper's: lengths over r0 (``r0_d`` diameters),
+times over t0 (already so in the files), velocities over sqrt(g r0)
+(``vx / sqrt(r0_d)``).
+
+t_inf of a grain run is its ``duration`` (start of the final rest of every
+grain of the contiguous mass); ``duration_99`` (99 % at rest) is kept beside it.
+"""
+from __future__ import annotations
+
+import glob
+import json
+import os
+
+import numpy as np
+import pandas as pd
+
+from .coarse import coarse_grain
+
+SIDECAR_FORMAT = "grains-run"
+#: Columns of the ensemble table built from the sidecars.
+COLUMNS = ("aspect", "aspect_measured", "seed", "width", "grains", "r0_d", "t0",
+           "packing_fraction", "runout", "runout_thick", "final_height", "duration",
+           "duration_99", "stray_grains", "path")
+
+
+def default_data_dir() -> str:
+    """``data/grains`` of the repository this package lives in."""
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        "data", "grains")
+
+
+def find_runs(data_dir) -> pd.DataFrame:
+    """Every finished grain run under ``data_dir`` (recursively), one row each.
+
+    A run is an ``OUT.json`` sidecar of format ``grains-run`` beside its
+    ``OUT.npz``; unfinished runs (``*.partial``) and other JSON files are
+    skipped. Returns an empty table with :data:`COLUMNS` if there are none.
+    """
+    rows = []
+    if data_dir and os.path.isdir(data_dir):
+        for side in sorted(glob.glob(os.path.join(data_dir, "**", "*.json"), recursive=True)):
+            try:
+                with open(side, encoding="utf-8") as fh:
+                    meta = json.load(fh)
+            except (OSError, json.JSONDecodeError):
+                continue
+            if not isinstance(meta, dict) or meta.get("format") != SIDECAR_FORMAT:
+                continue
+            npz = side[:-5] + ".npz"
+            if not os.path.exists(npz):
+                continue
+            row = {k: meta.get(k) for k in COLUMNS if k != "path"}
+            row["width"] = meta.get("width", meta.get("params", {}).get("width"))
+            row["path"] = npz
+            rows.append(row)
+    table = pd.DataFrame(rows, columns=list(COLUMNS))
+    for c in COLUMNS:
+        if c != "path":
+            table[c] = pd.to_numeric(table[c], errors="coerce")
+    return table
+
+
+def front_curve(run):
+    """(t [t0], (r - r0)/r0) of a loaded run's monitored folded front."""
+    return np.asarray(run.front.t, float), np.asarray(run.front.r, float)
+
+
+def valid_frames(run) -> np.ndarray:
+    """Boolean mask of snapshots holding a real state.
+
+    A frame whose positions are all zero (or not finite) is a gap in the file
+    (seen in runs resumed from a checkpoint) and is never used.
+    """
+    x = np.asarray(run.x, float)
+    y = np.asarray(run.y, float)
+    finite = np.all(np.isfinite(x), axis=1) & np.all(np.isfinite(y), axis=1)
+    nonzero = np.any(x != 0.0, axis=1) | np.any(y != 0.0, axis=1)
+    return finite & nonzero
+
+
+def snapshot_index(run, t) -> int:
+    """Index of the valid snapshot nearest to time ``t`` [t0]."""
+    times = np.asarray(run.times, float)
+    ok = valid_frames(run)
+    if not np.any(ok):
+        raise ValueError("run: has no valid snapshots")
+    candidates = np.nonzero(ok)[0]
+    return int(candidates[np.argmin(np.abs(times[candidates] - t))])
+
+
+def profiles_at(run, t, edges_r0, contiguous=True):
+    """Coarse-grained h/r0, h_top/r0 and u/sqrt(g r0) of the snapshot nearest ``t``.
+
+    Parameters
+    ----------
+    run : grains.Run
+    t : float
+        Time [t0].
+    edges_r0 : array_like
+        Folded bin edges [r0].
+    contiguous : bool
+        Coarse-grain only the contiguous mass (the grains' gap rule, as for the
+        front), leaving out stray grains, which slide on for ever on the
+        smooth floor and would dominate u far ahead of the flow.
+
+    Returns
+    -------
+    dict
+        ``t`` (snapshot time [t0]), ``h``, ``h_top`` [r0], ``u`` [sqrt(g r0)],
+        ``outside`` (area fraction not binned: strays and grains beyond the
+        last edge).
+    """
+    r0_d = float(run.meta["r0_d"])
+    k = snapshot_index(run, t)
+    x = np.asarray(run.x[k], float)
+    y = np.asarray(run.y[k], float)
+    vx = np.asarray(run.vx[k], float)
+    radius = np.asarray(run.radius, float)
+    total = float(np.sum(np.pi * radius ** 2))
+    if contiguous:
+        from grains.deposit import DEFAULT_GAP, contiguous_mask
+        gap = float(run.meta.get("params", {}).get("front_gap", DEFAULT_GAP))
+        m = contiguous_mask(x, y, radius, gap)
+        x, y, vx, radius = x[m], y[m], vx[m], radius[m]
+    p = coarse_grain(x, y, radius, np.asarray(edges_r0, float) * r0_d,
+                     float(run.meta["packing_fraction"]), vx=vx)
+    return {"t": float(run.times[k]), "h": p.h / r0_d, "h_top": p.h_top / r0_d,
+            "u": p.u / np.sqrt(r0_d), "outside": 1.0 - float(p.area.sum()) / total}

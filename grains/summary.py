@@ -1,0 +1,135 @@
+"""Summary of the stored reference data: the numbers quoted in docs/grains.md.
+
+``python -m grains summary DATA_DIR`` prints them as Markdown (``--json`` as JSON).
+"""
+
+import os
+
+import numpy as np
+import pandas as pd
+
+from .analysis import fit_power_law
+from .numerics import compare_variants
+
+#: Staron & Hinch's discrete law (r_inf - r0)/r0 = 3.25 a^0.7 and the a = 7.7 values.
+LAW_PREFACTOR, LAW_EXPONENT = 3.25, 0.7
+PAPER_RUNOUT_77, PAPER_TINF_77 = 16.03, 8.36
+
+
+def _read(directory, name="ensemble.csv"):
+    path = os.path.join(directory, name)
+    try:
+        return pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"cannot read {path}: {exc}") from None
+
+
+def _stats(values):
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    return {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if len(v) > 1 else float("nan"),
+            "min": float(v.min()), "max": float(v.max()), "n": int(len(v))}
+
+
+def summarise_data(data_dir) -> dict:
+    """Return the summary numbers of the data in ``data_dir`` (see module docstring)."""
+    out = {}
+    sweep = _read(os.path.join(data_dir, "sweep_w30"))
+    for column in ("runout", "runout_thick", "final_height", "duration_99", "duration"):
+        fit = fit_power_law(sweep["aspect_measured"], sweep[column])
+        out[f"sweep_fit_{column}"] = fit.to_dict()
+    small = sweep[sweep["aspect"] <= 10]
+    out["sweep_fit_runout_a_le_10"] = fit_power_law(small["aspect_measured"],
+                                                    small["runout"]).to_dict()
+    out["sweep_per_aspect"] = {
+        float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
+                                             "runout_thick", "final_height", "duration",
+                                             "duration_99", "stray_grains", "wall_s",
+                                             "packing_fraction")}
+        for a, g in sweep.groupby("aspect")}
+    out["law_at_sweep"] = {float(a): LAW_PREFACTOR * s["aspect_measured"]["mean"] ** LAW_EXPONENT
+                           for a, s in out["sweep_per_aspect"].items()}
+    ens = _read(os.path.join(data_dir, "ensemble_a7.7_a9.1_w40"))
+    out["ensemble_w40"] = {
+        float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
+                                             "runout_thick", "final_height", "duration",
+                                             "duration_99", "stray_grains", "wall_s",
+                                             "packing_fraction")}
+        for a, g in ens.groupby("aspect")}
+    width = _read(os.path.join(data_dir, "width_a4"))
+    out["width_a4"] = {float(w): {c: _stats(g[c]) for c in ("grains", "runout", "runout_thick",
+                                                            "final_height", "duration_99",
+                                                            "stray_grains", "wall_s")}
+                       for w, g in width.groupby("width")}
+    numerics_path = os.path.join(data_dir, "numerics_a4_w30.csv")
+    if os.path.exists(numerics_path):
+        table = pd.read_csv(numerics_path)
+        out["numerics"] = {c: compare_variants(table, c)
+                           for c in ("runout", "runout_thick", "duration_99")}
+        out["numerics_wall_s"] = {v: float(g["wall_s"].mean())
+                                  for v, g in table.groupby("variant")}
+    return out
+
+
+def _fmt_fit(f):
+    return (f"{f['prefactor']:.2f} [{f['prefactor_ci'][0]:.2f}, {f['prefactor_ci'][1]:.2f}] "
+            f"a^{f['exponent']:.3f} [{f['exponent_ci'][0]:.3f}, {f['exponent_ci'][1]:.3f}] "
+            f"({f['points']} runs)")
+
+
+def _ms(s, digits=2):
+    return f"{s['mean']:.{digits}f} ± {s['std']:.{digits}f}"
+
+
+def to_markdown(s: dict) -> str:
+    """Format :func:`summarise_data` as Markdown tables."""
+    lines = ["### Fits over the aspect sweep (30 d box, log-log least squares, 95 % intervals)",
+             "", "| quantity | fit |", "|---|---|"]
+    for key, name in (("sweep_fit_runout", "runout (gap rule)"),
+                      ("sweep_fit_runout_a_le_10", "runout (gap rule), a ≤ 10"),
+                      ("sweep_fit_runout_thick", "runout (thick front 1.5 d)"),
+                      ("sweep_fit_final_height", "h∞/r0"),
+                      ("sweep_fit_duration_99", "t∞/t0 (99 % at rest)"),
+                      ("sweep_fit_duration", "t∞/t0 (all at rest)")):
+        lines.append(f"| {name} | {_fmt_fit(s[key])} |")
+    lines += ["", "### Aspect sweep per aspect (mean ± std over seeds)", "",
+              "| a (target) | a measured | N | runout | 3.25 a^0.7 | runout thick | h∞/r0 "
+              "| t∞ (all) | t∞ (99 %) | strays | wall s |", "|---" * 11 + "|"]
+    for a, p in s["sweep_per_aspect"].items():
+        lines.append(
+            f"| {a:g} | {_ms(p['aspect_measured'])} | {p['grains']['mean']:.0f} | "
+            f"{_ms(p['runout'])} | {s['law_at_sweep'][a]:.2f} | {_ms(p['runout_thick'])} | "
+            f"{_ms(p['final_height'], 3)} | {_ms(p['duration'])} | {_ms(p['duration_99'])} | "
+            f"{p['stray_grains']['mean']:.0f} ({p['stray_grains']['min']:.0f}–"
+            f"{p['stray_grains']['max']:.0f}) | {p['wall_s']['mean']:.0f} |")
+    lines += ["", "### Ensembles with snapshots (40 d box)", "",
+              "| a | seeds | a measured | N | runout | runout thick | h∞/r0 | t∞ (all) "
+              "| t∞ (99 %) | strays | wall s |", "|---" * 11 + "|"]
+    for a, p in s["ensemble_w40"].items():
+        lines.append(
+            f"| {a:g} | {p['runout']['n']} | {_ms(p['aspect_measured'])} | "
+            f"{p['grains']['mean']:.0f} | {_ms(p['runout'])} | {_ms(p['runout_thick'])} | "
+            f"{_ms(p['final_height'], 3)} | {_ms(p['duration'])} | {_ms(p['duration_99'])} | "
+            f"{p['stray_grains']['mean']:.0f} ({p['stray_grains']['min']:.0f}–"
+            f"{p['stray_grains']['max']:.0f}) | {p['wall_s']['mean']:.0f} |")
+    lines += ["", "### Width study at a = 4", "",
+              "| width [d] | N | runout | runout thick | h∞/r0 | t∞ (99 %) | strays | wall s |",
+              "|---" * 8 + "|"]
+    for w, p in s["width_a4"].items():
+        lines.append(f"| {w:g} | {p['grains']['mean']:.0f} | {_ms(p['runout'])} | "
+                     f"{_ms(p['runout_thick'])} | {_ms(p['final_height'], 3)} | "
+                     f"{_ms(p['duration_99'])} | {p['stray_grains']['mean']:.0f} | "
+                     f"{p['wall_s']['mean']:.0f} |")
+    if "numerics" in s:
+        lines += ["", "### Numerics and optional effects at a = 4, 30 d box (3 seeds)", "",
+                  "| variant | runout | shift | seed scatter (std) | within | runout thick shift "
+                  "| t∞ (99 %) shift | wall s |", "|---" * 8 + "|"]
+        for v, r in s["numerics"]["runout"].items():
+            th = s["numerics"]["runout_thick"][v]
+            du = s["numerics"]["duration_99"][v]
+            lines.append(f"| {v} | {r['mean']:.2f} ± {r['std']:.2f} | {r['shift']:+.2f} | "
+                         f"{r['scatter']:.2f} | {'yes' if r['within_scatter'] else 'NO'} | "
+                         f"{th['shift']:+.2f} (scatter {th['scatter']:.2f}) | "
+                         f"{du['shift']:+.2f} (scatter {du['scatter']:.2f}) | "
+                         f"{s['numerics_wall_s'][v]:.0f} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,139 @@
+"""The stored reference data in data/grains: checksums and invariants."""
+
+import glob
+import json
+import math
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from grains.deposit import DepositMeasure
+from grains.ensemble import COLUMNS
+from grains.manifest import verify_manifest
+from grains.snapshots import load_run
+
+from .conftest import DATA
+
+ENSEMBLE = os.path.join(DATA, "ensemble_a7.7_a9.1_w40")
+SWEEP = os.path.join(DATA, "sweep_w30")
+WIDTH = os.path.join(DATA, "width_a4")
+SWEEP_ASPECTS = {2, 3, 4, 6, 7.7, 9.1, 12, 15}
+#: Stored positions are float32: recomputed lengths agree to this [r0].
+FLOAT32_TOLERANCE = 1e-4
+
+
+def _csv(directory):
+    return pd.read_csv(os.path.join(directory, "ensemble.csv"))
+
+
+def test_manifest_checksums():
+    entries = verify_manifest(DATA)
+    assert any(name.endswith(".npz") for name in entries)
+
+
+def test_data_fits_the_size_budget():
+    total = sum(os.path.getsize(p) for p in glob.glob(os.path.join(DATA, "**", "*"),
+                                                      recursive=True) if os.path.isfile(p))
+    assert total < 100e6
+
+
+def test_ensembles_cover_the_issue():
+    ens = _csv(ENSEMBLE)
+    for aspect in (7.7, 9.1):
+        assert (ens["aspect"] == aspect).sum() >= 5
+    sweep = _csv(SWEEP)
+    assert set(sweep["aspect"]) == SWEEP_ASPECTS
+    assert sweep.groupby("aspect").size().min() >= 3
+    width = _csv(WIDTH)
+    assert set(width["width"]) == {30.0, 40.0, 60.0}
+    for df in (ens, sweep, width):
+        assert tuple(df.columns) == COLUMNS
+        assert df["runout"].notna().all() and (df["runout"] > 0).all()
+
+
+@pytest.mark.parametrize("directory", [ENSEMBLE, SWEEP, WIDTH])
+def test_sidecars_agree_with_arrays_and_csv(directory):
+    for _, row in _csv(directory).iterrows():
+        run = load_run(os.path.join(directory, row["file"]))  # verifies the sha256
+        m = run.meta
+        n = len(run.radius)
+        assert m["grains"] == n == row["grains"]
+        assert m["r0_d"] == m["width"] / 2 == row["width"] / 2
+        assert m["t0"] == pytest.approx(math.sqrt(2 * m["r0_d"] / m["g"]))
+        assert m["aspect_measured"] == pytest.approx(m["h0_d"] / m["r0_d"])
+        assert m["packing_fraction"] == pytest.approx(
+            np.sum(np.pi * run.radius.astype(float) ** 2) / (m["width"] * m["h0_d"]), rel=1e-5)
+        for key in ("runout", "runout_thick", "final_height", "stray_grains", "aspect_measured"):
+            assert m[key] == pytest.approx(row[key], rel=1e-12)
+        assert run.times[0] == 0.0 and np.all(np.diff(run.times) > 0)
+        assert run.times[-1] == pytest.approx(m["end_time"])
+        assert run.front.r[-1] == pytest.approx(m["runout"])
+        assert m["stopped_by"] == row["stopped_by"]
+
+
+@pytest.mark.parametrize("directory", [ENSEMBLE, SWEEP, WIDTH])
+def test_results_recomputed_from_the_final_snapshot(directory):
+    for _, row in _csv(directory).iterrows():
+        run = load_run(os.path.join(directory, row["file"]))
+        m = run.meta
+        snap = run.snapshot(-1)
+        d = DepositMeasure(snap.x, snap.y, snap.radius, m["params"]["front_gap"],
+                           m["params"]["thick_threshold"])
+        r0 = m["r0_d"]
+        assert (d.front - r0) / r0 == pytest.approx(m["runout"], abs=FLOAT32_TOLERANCE)
+        assert (d.thick_front - r0) / r0 == pytest.approx(m["runout_thick"],
+                                                          abs=FLOAT32_TOLERANCE)
+        assert d.central_height / r0 == pytest.approx(m["final_height"], abs=FLOAT32_TOLERANCE)
+        assert d.strays == m["stray_grains"]
+        # the settled column at t = 0 stood inside the box
+        first = run.snapshot(0)
+        assert np.all(np.abs(first.x) + first.radius <= r0 + 0.05)
+        assert np.all(first.y - first.radius > -0.05)
+
+
+def test_snapshot_ensemble_has_profiles_for_figures_5_and_6():
+    for _, row in _csv(ENSEMBLE).iterrows():
+        run = load_run(os.path.join(ENSEMBLE, row["file"]))
+        assert run.meta["snapshot_interval_t0"] is not None
+        assert run.meta["snapshot_interval_t0"] <= 0.21
+        t_inf = run.meta["duration_99"]
+        assert t_inf is not None and run.times[-1] >= t_inf
+        assert len(run.front.t) > len(run.times)  # fronts at every monitor time
+
+
+def test_runs_stopped_at_rest_and_strays_are_counted():
+    for directory in (ENSEMBLE, SWEEP, WIDTH):
+        df = _csv(directory)
+        assert (df["stopped_by"] == "rest").all()
+        assert (df["stray_grains"] >= 0).all()
+        assert (df["duration_99"] <= df["duration"]).all()
+
+
+def test_numerics_baseline_equals_the_sweep():
+    # Same (parameters, seed) -> same result, across separate processes and days.
+    numerics = pd.read_csv(os.path.join(DATA, "numerics_a4_w30.csv"))
+    base = numerics[numerics["variant"] == "baseline"].set_index("seed")
+    sweep = _csv(SWEEP)
+    sweep = sweep[sweep["aspect"] == 4].set_index("seed")
+    for seed in base.index:
+        assert base.loc[seed, "runout"] == sweep.loc[seed, "runout"]
+        assert base.loc[seed, "grains"] == sweep.loc[seed, "grains"]
+
+
+def test_width_study_shares_runs_with_the_sweep():
+    width = _csv(WIDTH)
+    w30 = width[width["width"] == 30].set_index("seed")
+    sweep = _csv(SWEEP)
+    sweep = sweep[sweep["aspect"] == 4].set_index("seed")
+    for seed in w30.index:
+        assert w30.loc[seed, "runout"] == sweep.loc[seed, "runout"]
+
+
+def test_sidecars_record_provenance():
+    for path in glob.glob(os.path.join(ENSEMBLE, "*.json")):
+        with open(path) as fh:
+            meta = json.load(fh)
+        assert meta["versions"]["pymunk"] and meta["git_commit"] and meta["code_sha256"]
+        assert meta["params"]["dt"] == 0.02 and meta["params"]["iterations"] == 10

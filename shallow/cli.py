@@ -173,9 +173,12 @@ def _print_summary(s):
     e = s["energy"]
     lines = [f"scene {s['scene']} ({s['geometry']}), {s['cells']} cells, solver {s['solver']}"]
     if s["aspect"] is not None:
-        lines.append(f"  aspect a = {s['aspect']:.4g}")
-    lines += [f"  runout (r_inf - r0)/r0 = {s['runout']:.4f}",
-              f"  final central height h_inf/r0 = {s['final_height']:.4f}",
+        lines += [f"  aspect a = {s['aspect']:.4g}",
+                  f"  runout (r_inf - r0)/r0 = {s['runout']:.4f}",
+                  f"  final central height h_inf/r0 = {s['final_height']:.4f}"]
+    else:
+        lines.append(f"  front at x = {s['front']:.4f}, depth at x = 0: {s['final_height']:.4f}")
+    lines += [
               f"  duration t_inf/t0 = {s['duration']:.4f}" if s["stopped"] else
               f"  did not stop by t = {s['t']:.4g} t0",
               f"  steps {s['steps']}, wall {s['wall_s']:.3f} s, mass error {s['mass_error']:.2e}",

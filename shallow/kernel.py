@@ -40,8 +40,7 @@ import numpy as np
 from numba import njit
 
 from . import ledger as L
-from .riemann.hlle import hlle_flux_cells
-from .riemann.roe import roe_flux_cells
+from .riemann.faces import fluxes, largest
 from .riemann.states import cell_state
 
 # status codes returned by advance
@@ -55,17 +54,6 @@ SAMPLES_FULL = 5
 CFL_MAX = 1.0   # a step whose face Courant number would exceed this is shortened
 
 JIT = dict(cache=True, error_model="numpy")
-
-
-@njit(inline="always", **JIT)
-def face_flux(solver_id, hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
-    """Dispatch to the registered Riemann solver (see shallow.riemann)."""
-    if solver_id == 0:
-        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, True)
-    if solver_id == 1:
-        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, False)
-    Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
-    return Fh, Fhu, smax, 0
 
 
 @njit(**JIT)
@@ -124,70 +112,134 @@ def cell_states(h, hu, h_dry, sqrt_gK, u, sq):
 
 
 @njit(**JIT)
-def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_open,
-           right_open, hold_slope, Fh, Fhu, held):
-    """Numerical fluxes at all N+1 faces, from the cell states.
+def _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held, external, src_h, src_hu):
+    """h, hu += the flux divergence (metric form) and any external source, in
+    place; returns (changed, negative): some h changed, some h < 0."""
+    n = h.size
+    changed = False
+    negative = False
+    for i in range(n):
+        hi = h[i]
+        lam = dt * inv_volume[i]
+        p = 0.5 * gK * hi * hi
+        a_l = area[i]
+        a_r = area[i + 1]
+        hn = hi - lam * (a_r * Fh[i + 1] - a_l * Fh[i])
+        push_r = 0.0 if held[i + 1] else a_r * (Fhu[i + 1] - p)
+        push_l = 0.0 if held[i] else a_l * (Fhu[i] - p)
+        hun = hu[i] - lam * (push_r - push_l)
+        if external:
+            hn += dt * src_h[i]
+            hun += dt * src_hu[i]
+        changed |= hn != hi
+        negative |= hn < 0.0
+        h[i] = hn
+        hu[i] = hun
+    return changed, negative
 
-    Each cell's u, sqrt(h), c enter both of its faces (computed once, by
-    :func:`cell_states` or the previous update). A face between two cells at
-    rest whose depth difference is at most ``hold_slope`` (< 0: friction off)
-    is held: ``held[j] = 1``, no mass crosses it and it pushes neither cell.
 
-    Returns
-    -------
-    ratio : float
-        max over faces of s_max / w: the step's Courant number is ratio * dt.
-    fallbacks : int
-        Faces where Roe fell back to HLLE.
+@njit(**JIT)
+def _clip(h, volume):
+    """Raise negative depths to 0; returns the volume added (ledgered)."""
+    added = 0.0
+    for i in range(h.size):
+        if h[i] < 0.0:
+            added -= volume[i] * h[i]
+            h[i] = 0.0
+    return added
+
+
+@njit(**JIT)
+def _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, lo, hi, out):
+    """Add the rained depth with zero momentum on cells lo..hi-1; book E_q, D_q."""
+    e_rain = 0.0
+    d_rain = 0.0
+    rain_volume = 0.0
+    for i in range(lo, hi):
+        dh = rain_weight[i] * rain_depth
+        if dh > 0.0:
+            hn = h[i]
+            hun = hu[i]
+            vol = volume[i]
+            e_rain += vol * gK * (hn * dh + 0.5 * dh * dh)
+            if hn > h_dry and hun != 0.0:
+                d_rain += vol * 0.5 * hun * hun * (1.0 / hn - 1.0 / (hn + dh))
+            rain_volume += vol * dh
+            h[i] = hn + dh
+    out[L.E_RAIN] += e_rain
+    out[L.D_RAIN] += d_rain
+    out[L.RAIN_VOLUME] += rain_volume
+
+
+@njit(**JIT)
+def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
+                         front_threshold, energy, speed):
+    """Dry cells lose their momentum, the Coulomb projection (if ``friction``),
+    then the cell states u, sqrt(h) for the next step.
+
+    ``energy[i]`` receives the kinetic energy the projection removed from cell
+    i, ``speed[i]`` its (|u| + c) / w. Returns (moving, finite, i_front).
     """
     n = h.size
-    ratio = 0.0
-    fallbacks = 0
-    # the left boundary: ghost state copied (open) or mirrored (wall/symmetry)
-    hR = h[0]
-    huR = hu[0]
-    uR = u[0]
-    sqR = sq[0]
-    cR = sqrt_gK * sqR
-    if left_open:
-        hL, huL, uL = hR, huR, uR
-    else:
-        hL, huL, uL = hR, -huR, -uR
-    sqL = sqR
-    cL = cR
-    for j in range(n + 1):
-        if j > 0:
-            hL, huL, uL, sqL, cL = hR, huR, uR, sqR, cR
-            if j < n:
-                hR = h[j]
-                huR = hu[j]
-                uR = u[j]
-                sqR = sq[j]
-                cR = sqrt_gK * sqR
-            else:
-                hR = hL
-                huR = huL if right_open else -huL
-                uR = uL if right_open else -uL
-        f_h, f_hu, smax, fb = face_flux(solver_id, hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR,
-                                        gK, h_dry)
-        fallbacks += fb
-        c = smax * inv_face_width[j]
-        if c > ratio:
-            ratio = c
-        hold = huL == 0.0 and huR == 0.0 and abs(hR - hL) <= hold_slope
-        if hold:
-            f_h = 0.0
-        held[j] = hold
-        Fh[j] = f_h
-        Fhu[j] = f_hu
-    return ratio, fallbacks
+    moving = False
+    finite = True
+    i_front = -1
+    mu_g_dt = mu * g * dt
+    for i in range(n):
+        hn = h[i]
+        hun = hu[i]
+        wet = hn > h_dry
+        inv_h = 1.0 / hn
+        lost = 0.0
+        if friction:
+            cap = mu_g_dt * hn
+            slowed = hun - cap if hun > 0.0 else hun + cap
+            slowed = 0.0 if abs(hun) <= cap else slowed
+            lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
+            hun = slowed
+        hun = hun if wet else 0.0
+        energy[i] = volume[i] * lost if wet else 0.0
+        ui = hun * inv_h if wet else 0.0
+        sqi = np.sqrt(hn)
+        speed[i] = (abs(ui) + sqrt_gK * sqi) * inv_width[i]
+        moving |= hun != 0.0
+        finite &= (hn < np.inf) & (abs(hun) < np.inf)
+        i_front = i if hn > front_threshold else i_front
+        hu[i] = hun
+        u[i] = ui
+        sq[i] = sqi
+    return moving, finite, i_front
+
+
+@njit(**JIT)
+def total(values):
+    """Sum with four interleaved accumulators (so the loop vectorises)."""
+    n = values.size
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    m = n - n % 4
+    for i in range(0, m, 4):
+        s0 += values[i]
+        s1 += values[i + 1]
+        s2 += values[i + 2]
+        s3 += values[i + 3]
+    for i in range(m, n):
+        s0 += values[i]
+    return (s0 + s1) + (s2 + s3)
 
 
 @njit(**JIT)
 def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
-           Fh, Fhu, held, friction, mu, rain_depth, rain_weight, external, src_h, src_hu,
-           front_threshold, out):
+           Fh, Fhu, held, friction, mu, rain_depth, rain_weight, rain_lo, rain_hi,
+           external, src_h, src_hu, front_threshold, out, scratch_a, scratch_b):
     """Apply the fluxes and the sources over dt; refresh u and sqrt(h).
+
+    Per cell, in this order: flux divergence, external source, clipping of a
+    negative depth (ledgered; should never happen), rain on cells
+    rain_lo..rain_hi-1, zero momentum where dry, the Coulomb projection.
+    ``scratch_a``, ``scratch_b`` are work arrays of N values.
 
     Returns
     -------
@@ -196,90 +248,35 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
     ratio : float           max (|u| + c) / w of the new state (next dt = cfl / ratio)
     finite : bool
     """
-    n = h.size
-    moving = False
-    finite = True
-    i_front = -1
-    ratio = 0.0
-    clipped = 0.0
-    source_volume = 0.0
-    e_rain = 0.0
-    d_rain = 0.0
-    rain_volume = 0.0
-    d_friction = 0.0
-    raining = rain_depth > 0.0
-    a_l = area[0]
-    Fh_l = Fh[0]
-    Fhu_l = Fhu[0]
-    held_l = held[0]
-    for i in range(n):
-        hi = h[i]
-        hui = hu[i]
-        a_r = area[i + 1]
-        Fh_r = Fh[i + 1]
-        Fhu_r = Fhu[i + 1]
-        held_r = held[i + 1]
-        lam = dt * inv_volume[i]
-        p = 0.5 * gK * hi * hi
-        hn = hi - lam * (a_r * Fh_r - a_l * Fh_l)
-        push_r = 0.0 if held_r else a_r * (Fhu_r - p)
-        push_l = 0.0 if held_l else a_l * (Fhu_l - p)
-        hun = hui - lam * (push_r - push_l)
+    changed, negative = _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held,
+                                    external, src_h, src_hu)
+    if external:
+        for i in range(h.size):
+            scratch_a[i] = volume[i] * dt * src_h[i]
+        out[L.SOURCE_VOLUME] += total(scratch_a)
+    if negative:
+        out[L.CLIPPED] += _clip(h, volume)
+    if rain_depth > 0.0:
+        _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, rain_lo, rain_hi, out)
+    moving, finite, i_front = _friction_and_states(
+        h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
+        front_threshold, scratch_a, scratch_b)
+    if friction:
+        out[L.D_FRICTION] += total(scratch_a)
+    return moving or changed, i_front, largest(scratch_b), finite
 
-        if external:
-            hn += dt * src_h[i]
-            hun += dt * src_hu[i]
-            source_volume += volume[i] * dt * src_h[i]
-        if hn < 0.0:
-            clipped -= volume[i] * hn
-            hn = 0.0
-        if raining:
-            dh = rain_weight[i] * rain_depth
-            if dh > 0.0:
-                vol = volume[i]
-                e_rain += vol * gK * (hn * dh + 0.5 * dh * dh)
-                if hn > h_dry and hun != 0.0:
-                    d_rain += vol * 0.5 * hun * hun * (1.0 / hn - 1.0 / (hn + dh))
-                rain_volume += vol * dh
-                hn += dh
-        if hn <= h_dry:
-            hun = 0.0
-        elif friction:
-            cap = mu * g * hn * dt
-            if abs(hun) <= cap:
-                if hun != 0.0:
-                    d_friction += volume[i] * 0.5 * hun * hun / hn
-                hun = 0.0
-            else:
-                slowed = hun - cap if hun > 0.0 else hun + cap
-                d_friction += volume[i] * 0.5 * (hun * hun - slowed * slowed) / hn
-                hun = slowed
 
-        if hun != 0.0 or hn != hi:
-            moving = True
-        if not (hn < np.inf and abs(hun) < np.inf):
-            finite = False
-        if hn > front_threshold:
-            i_front = i
-        ui, sqi, ci = cell_state(hn, hun, h_dry, sqrt_gK)
-        s = (abs(ui) + ci) * inv_width[i]
-        if s > ratio:
-            ratio = s
-        h[i] = hn
-        hu[i] = hun
-        u[i] = ui
-        sq[i] = sqi
-        a_l = a_r
-        Fh_l = Fh_r
-        Fhu_l = Fhu_r
-        held_l = held_r
-    out[L.SOURCE_VOLUME] += source_volume
-    out[L.CLIPPED] += clipped
-    out[L.E_RAIN] += e_rain
-    out[L.D_RAIN] += d_rain
-    out[L.RAIN_VOLUME] += rain_volume
-    out[L.D_FRICTION] += d_friction
-    return moving, i_front, ratio, finite
+@njit(**JIT)
+def rain_cells(rain_weight):
+    """(lo, hi): the cells lo..hi-1 span all those with rain_weight > 0."""
+    lo = 0
+    hi = 0
+    for i in range(rain_weight.size):
+        if rain_weight[i] > 0.0:
+            if hi == 0:
+                lo = i
+            hi = i + 1
+    return lo, hi
 
 
 @njit(**JIT)
@@ -360,14 +357,18 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
     Fh = np.empty(n + 1)
     Fhu = np.empty(n + 1)
     held = np.empty(n + 1, dtype=np.bool_)
+    ratio_scratch = np.empty(n + 1)
+    irregular = np.empty(n + 1, dtype=np.bool_)
     hold_slope = mu * dx / (gK / g) if friction else -1.0
     ratio, fb = fluxes(h, hu, u, sq, face_inverse_widths(cfl_width), solver_id, gK, sqrt_gK,
-                       h_dry, left_open, right_open, hold_slope, Fh, Fhu, held)
+                       h_dry, left_open, right_open, hold_slope, Fh, Fhu, held,
+                       ratio_scratch, irregular)
     out[L.FALLBACKS] += fb
+    lo, hi = rain_cells(rain_weight)
     moving, i_front, cratio, finite = update(
         h, hu, u, sq, area, volume, 1.0 / volume, 1.0 / cfl_width, dt, gK, g, sqrt_gK, h_dry,
-        Fh, Fhu, held, friction, mu, rain_depth, rain_weight, external, src_h, src_hu,
-        front_threshold, out)
+        Fh, Fhu, held, friction, mu, rain_depth, rain_weight, lo, hi, external, src_h, src_hu,
+        front_threshold, out, np.empty(n), np.empty(n))
     outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, out)
     return moving, ratio * dt, i_front, 1.0 / cratio, finite
 
@@ -411,9 +412,14 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
     Fh = np.empty(n + 1)
     Fhu = np.empty(n + 1)
     held = np.empty(n + 1, dtype=np.bool_)
+    ratio_scratch = np.empty(n + 1)
+    irregular = np.empty(n + 1, dtype=np.bool_)
     inv_face_width = face_inverse_widths(cfl_width)
     inv_width = 1.0 / cfl_width
     inv_volume = 1.0 / volume
+    scratch_a = np.empty(n)
+    scratch_b = np.empty(n)
+    rain_lo, rain_hi = rain_cells(rain_radius_weight)
     hold_slope = mu * dx / (gK / g) if friction else -1.0
     cratio = largest_speed_ratio(u, sq, inv_width, sqrt_gK)
     taken = 0
@@ -429,7 +435,8 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
             status = SAMPLES_FULL
             break
         ratio, fb = fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry,
-                           left_open, right_open, hold_slope, Fh, Fhu, held)
+                           left_open, right_open, hold_slope, Fh, Fhu, held,
+                           ratio_scratch, irregular)
         dt = cfl / cratio
         if dt_fixed > 0.0:
             if dt_fixed <= dt:
@@ -450,8 +457,8 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         ledger[L.FALLBACKS] += fb
         moving, i_front, cratio, finite = update(
             h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
-            Fh, Fhu, held, friction, mu, rain_depth, rain_radius_weight, external, src_h,
-            src_hu, front_threshold, ledger)
+            Fh, Fhu, held, friction, mu, rain_depth, rain_radius_weight, rain_lo, rain_hi,
+            external, src_h, src_hu, front_threshold, ledger, scratch_a, scratch_b)
         outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, ledger)
         t_start = t
         t = t + dt

@@ -125,6 +125,7 @@ class Result:
             "retakes": self.retakes,
             "hlle_fallback_faces": int(self.ledger[L.FALLBACKS]),
             "clipped_volume": float(self.ledger[L.CLIPPED]),
+            "rain_volume": float(self.ledger[L.RAIN_VOLUME]),
             "wall_s": self.wall_s,
             "mass_error": self.mass_error,
             "energy": self.energy_budget(),

@@ -38,8 +38,6 @@ def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
     smax : float
         Largest wave speed magnitude used (for the CFL check).
     """
-    if hL <= 0.0 and hR <= 0.0:
-        return 0.0, 0.0, 0.0
     huL = momentum_carried(hL, huL, h_dry)
     huR = momentum_carried(hR, huR, h_dry)
     ubar = (sqL * uL + sqR * uR) / (sqL + sqR)
@@ -49,14 +47,16 @@ def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
     fhuL = huL * uL + 0.5 * gK * hL * hL
     fhuR = huR * uR + 0.5 * gK * hR * hR
     smax = max(abs(sL), abs(sR))
-    if sL >= 0.0:
-        return huL, fhuL, smax
-    if sR <= 0.0:
-        return huR, fhuR, smax
     inv = 1.0 / (sR - sL)
     Fh = (sR * huL - sL * huR + sL * sR * (hR - hL)) * inv
     Fhu = (sR * fhuL - sL * fhuR + sL * sR * (huR - huL)) * inv
-    return Fh, Fhu, smax
+    # written as selections, not branches, so that loops over faces vectorise
+    left = sL >= 0.0
+    right = sR <= 0.0
+    Fh = huL if left else (huR if right else Fh)
+    Fhu = fhuL if left else (fhuR if right else Fhu)
+    empty = (hL <= 0.0) & (hR <= 0.0)
+    return (0.0 if empty else Fh), (0.0 if empty else Fhu), (0.0 if empty else smax)
 
 
 @njit(**JIT)

@@ -12,10 +12,13 @@ when wave p is a transonic rarefaction -- its characteristic speed is
 negative on its left and positive on its right -- only the fraction
 :math:`s_l (s_r - \lambda_p)/(s_r - s_l)` of it is counted as left-going.
 Without the fix a dam break keeps a stationary expansion shock at the dam.
-The middle state's speed :math:`u_m - c_m` (or :math:`u_m + c_m`) is only
-computed when its sign can matter: :math:`u_m - c_m > 0` needs
-:math:`(hu)_m > 0` and :math:`(hu)_m^2 > K g h_m^3`, a test without
-division or square root (taken with a margin, then confirmed exactly).
+Most faces are *regular* (both sides wet, positive middle depths, no wave
+that can be transonic) and :func:`roe_regular` computes them without
+branches; a wave can only be a transonic rarefaction if the middle state's
+:math:`u_m - c_m > 0` (resp. :math:`u_m + c_m < 0`), which needs
+:math:`(hu)_m > 0` and :math:`(hu)_m^2 > K g h_m^3`: a test without division
+or square root, taken with a margin. The other faces take
+:func:`roe_special`, which decides exactly.
 
 Dry states: where a side is at or below the dry tolerance, or Roe's middle
 depth is not positive (no linearised solver is positive there, Einfeldt et
@@ -37,6 +40,58 @@ MARGIN = 1.0 - 1e-9   # the division-free transonic pre-test is looser than the 
 
 
 @njit(inline="always", **JIT)
+def roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK):
+    """Roe averages and wave strengths: (ubar, cbar, a1, a2)."""
+    sqs = sqL + sqR
+    cbar = sqrt(0.5 * gK * (hL + hR))
+    inv = 1.0 / (sqs * cbar)                 # one division for 1/(sqL + sqR) and 1/cbar
+    ubar = (sqL * uL + sqR * uR) * (cbar * inv)
+    half_over_c = 0.5 * (sqs * inv)
+    dh = hR - hL
+    dhu = huR - huL
+    a1 = ((ubar + cbar) * dh - dhu) * half_over_c
+    a2 = (dhu - (ubar - cbar) * dh) * half_over_c
+    return ubar, cbar, a1, a2
+
+
+@njit(inline="always", **JIT)
+def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+    """Roe flux in the regular case, without branches (so loops vectorise).
+
+    Regular: both sides wet, positive middle depths, and (with ``efix``) no
+    wave that might be a transonic rarefaction. There the flux is
+    :math:`f(q_L) + \sum_p \min(\lambda_p, 0)\, \mathcal W_p`.
+
+    Returns
+    -------
+    Fh, Fhu, smax : float
+        Valid only where ``regular``.
+    regular : bool
+        False where :func:`roe_flux_cells` must take its special path.
+    """
+    ubar, cbar, a1, a2 = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
+    s1 = ubar - cbar
+    s2 = ubar + cbar
+    hm = hL + a1
+    regular = (hL > h_dry) & (hR > h_dry) & (hm > 0.0)
+    if efix:
+        sl = uL - cL
+        right_all = (sl >= 0.0) & (s1 > 0.0)          # everything moves right
+        hum = huL + a1 * s1
+        maybe1 = (sl < 0.0) & (hum > 0.0) & (hum * hum > MARGIN * gK * hm * hm * hm)
+        sr = uR + cR
+        hm2 = hR - a2
+        hum2 = huR - a2 * s2
+        maybe2 = (sr > 0.0) & (hum2 < 0.0) & (hum2 * hum2 > MARGIN * gK * hm2 * hm2 * hm2)
+        regular = regular & (right_all | ((hm2 > 0.0) & ~maybe1 & ~maybe2))
+    f1 = s1 if s1 < 0.0 else 0.0
+    f2 = s2 if s2 < 0.0 else 0.0
+    fhuL = huL * uL + 0.5 * gK * hL * hL
+    return (huL + (f1 * a1 + f2 * a2), fhuL + (f1 * a1 * s1 + f2 * a2 * s2),
+            abs(ubar) + cbar, regular)
+
+
+@njit(inline="always", **JIT)
 def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     """Roe flux from two cell states with their derived quantities.
 
@@ -51,19 +106,22 @@ def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
         1 when Roe's middle depth was not positive and the face fell back to
         HLLE, else 0 (dry sides use HLLE uncounted).
     """
+    Fh, Fhu, smax, regular = roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR,
+                                         gK, h_dry, efix)
+    if regular:
+        return Fh, Fhu, smax, 0
+    return roe_special(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix)
+
+
+@njit(**JIT)
+def roe_special(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+    """Roe flux where :func:`roe_regular` does not apply: dry sides and
+    non-positive middle depths (HLLE), transonic rarefactions (the fix)."""
     if hL <= h_dry or hR <= h_dry:
         # a dry side: HLLE is the routine choice there, not counted as a fallback
         Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
         return Fh, Fhu, smax, 0
-    sqs = sqL + sqR
-    cbar = sqrt(0.5 * gK * (hL + hR))
-    inv = 1.0 / (sqs * cbar)                 # one division for 1/(sqL + sqR) and 1/cbar
-    ubar = (sqL * uL + sqR * uR) * (cbar * inv)
-    half_over_c = 0.5 * (sqs * inv)
-    dh = hR - hL
-    dhu = huR - huL
-    a1 = ((ubar + cbar) * dh - dhu) * half_over_c
-    a2 = (dhu - (ubar - cbar) * dh) * half_over_c
+    ubar, cbar, a1, a2 = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
     s1 = ubar - cbar
     s2 = ubar + cbar
     hm = hL + a1
@@ -73,26 +131,16 @@ def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     smax = abs(ubar) + cbar                  # = max(|s1|, |s2|), bit for bit
     fhuL = huL * uL + 0.5 * gK * hL * hL
     if not efix:
-        amdq_h = 0.0
-        amdq_hu = 0.0
-        if s1 < 0.0:
-            amdq_h += s1 * a1
-            amdq_hu += s1 * a1 * s1
-        if s2 < 0.0:
-            amdq_h += s2 * a2
-            amdq_hu += s2 * a2 * s2
-        return huL + amdq_h, fhuL + amdq_hu, smax, 0
+        f1 = s1 if s1 < 0.0 else 0.0
+        f2 = s2 if s2 < 0.0 else 0.0
+        return huL + (f1 * a1 + f2 * a2), fhuL + (f1 * a1 * s1 + f2 * a2 * s2), smax, 0
     # 1-wave: characteristic speed u - c on its left (cell L) and right (middle state)
     sl = uL - cL
     if sl >= 0.0 and s1 > 0.0:
         return huL, fhuL, smax, 0            # everything moves right
     hum = huL + a1 * s1
-    transonic = False
-    sr = 0.0
-    if sl < 0.0 and hum > 0.0 and hum * hum > MARGIN * gK * hm * hm * hm:
-        sr = hum / hm - sqrt(gK * hm)
-        transonic = sr > 0.0
-    if transonic:
+    sr = hum / hm - sqrt(gK * hm)
+    if sl < 0.0 and sr > 0.0:
         frac = sl * (sr - s1) / (sr - sl)
     elif s1 < 0.0:
         frac = s1
@@ -106,13 +154,8 @@ def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     if not hm2 > 0.0:
         Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
         return Fh, Fhu, smax, 1
-    hum2 = huR - a2 * s2
-    transonic = False
-    sl = 0.0
-    if sr > 0.0 and hum2 < 0.0 and hum2 * hum2 > MARGIN * gK * hm2 * hm2 * hm2:
-        sl = hum2 / hm2 + sqrt(gK * hm2)
-        transonic = sl < 0.0
-    if transonic:
+    sl = (huR - a2 * s2) / hm2 + sqrt(gK * hm2)
+    if sl < 0.0 and sr > 0.0:
         frac = sl * (sr - s2) / (sr - sl)
     elif s2 < 0.0:
         frac = s2

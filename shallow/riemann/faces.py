@@ -1,0 +1,131 @@
+"""All face fluxes of one step, from the cell states.
+
+The interior faces run through the branch-free regular formulas
+(:func:`~shallow.riemann.roe.roe_regular`, HLLE), a loop the compiler
+vectorises; the few irregular faces (dry sides, non-positive middle depths,
+possibly transonic waves) and the two boundary faces are then redone with the
+full solver, :func:`~shallow.riemann.roe.roe_flux_cells`. Each cell's u,
+sqrt(h) and c = sqrt(K g) sqrt(h) are computed once per step, by the caller.
+"""
+import numpy as np
+from numba import njit
+
+from .hlle import hlle_flux_cells
+from .roe import roe_flux_cells, roe_regular
+from .states import JIT
+
+ABS_BITS = 0x7FFFFFFFFFFFFFFF
+
+
+@njit(inline="always", **JIT)
+def face_flux(solver_id, hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
+    """The registered solver ``solver_id`` (see shallow.riemann.SOLVERS) at one face."""
+    if solver_id == 0:
+        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, True)
+    if solver_id == 1:
+        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, False)
+    Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
+    return Fh, Fhu, smax, 0
+
+
+@njit(inline="always", **JIT)
+def _store(j, f_h, f_hu, smax, huL, huR, hL, hR, hold_slope, inv_face_width,
+           Fh, Fhu, held, ratio):
+    hold = (huL == 0.0) & (huR == 0.0) & (abs(hR - hL) <= hold_slope)
+    Fh[j] = 0.0 if hold else f_h
+    Fhu[j] = f_hu
+    held[j] = hold
+    ratio[j] = smax * inv_face_width[j]
+
+
+@njit(**JIT)
+def _interior(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, hold_slope,
+              Fh, Fhu, held, ratio, irregular):
+    n = h.size
+    if solver_id == 2:
+        for j in range(1, n):
+            f_h, f_hu, smax = hlle_flux_cells(h[j - 1], hu[j - 1], u[j - 1], sq[j - 1],
+                                              sqrt_gK * sq[j - 1], h[j], hu[j], u[j], sq[j],
+                                              sqrt_gK * sq[j], gK, h_dry)
+            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
+                   inv_face_width, Fh, Fhu, held, ratio)
+            irregular[j] = False
+    else:
+        efix = solver_id == 0
+        for j in range(1, n):
+            f_h, f_hu, smax, regular = roe_regular(h[j - 1], hu[j - 1], u[j - 1], sq[j - 1],
+                                                   sqrt_gK * sq[j - 1], h[j], hu[j], u[j],
+                                                   sq[j], sqrt_gK * sq[j], gK, h_dry, efix)
+            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
+                   inv_face_width, Fh, Fhu, held, ratio)
+            irregular[j] = not regular
+
+
+@njit(**JIT)
+def _face(j, hL, huL, uL, sqL, hR, huR, uR, sqR, solver_id, gK, sqrt_gK, h_dry, hold_slope,
+          inv_face_width, Fh, Fhu, held, ratio):
+    f_h, f_hu, smax, fb = face_flux(solver_id, hL, huL, uL, sqL, sqrt_gK * sqL, hR, huR, uR,
+                                    sqR, sqrt_gK * sqR, gK, h_dry)
+    _store(j, f_h, f_hu, smax, huL, huR, hL, hR, hold_slope, inv_face_width, Fh, Fhu, held,
+           ratio)
+    return fb
+
+
+@njit(**JIT)
+def largest(values):
+    """max(|values|), NaN if any is NaN: on the bits, so the loop vectorises."""
+    bits = values.view(np.int64)
+    top = 0
+    for j in range(bits.size):
+        b = bits[j] & ABS_BITS
+        top = b if b > top else top
+    out = np.empty(1, dtype=np.int64)
+    out[0] = top
+    return out.view(np.float64)[0]
+
+
+@njit(**JIT)
+def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_open,
+           right_open, hold_slope, Fh, Fhu, held, ratio, irregular):
+    """Numerical fluxes at all N+1 faces, from the cell states.
+
+    A face between two cells at rest whose depth difference is at most
+    ``hold_slope`` (< 0: friction off) is held: ``held[j] = True``, no mass
+    crosses it and it pushes neither cell.
+
+    Parameters
+    ----------
+    h, hu, u, sq : ndarray (N,)
+        Cell states: depth, momentum, velocity (0 where dry), sqrt(h).
+    inv_face_width : ndarray (N+1,)
+        1 / (narrower adjacent cell width) at each face.
+    Fh, Fhu, held, ratio, irregular : ndarray (N+1,)
+        Outputs and scratch: fluxes, held faces, s_max / w per face.
+
+    Returns
+    -------
+    courant_rate : float
+        max over faces of s_max / w: the step's Courant number is this * dt.
+    fallbacks : int
+        Faces where Roe fell back to HLLE.
+    """
+    n = h.size
+    _interior(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, hold_slope,
+              Fh, Fhu, held, ratio, irregular)
+    fallbacks = 0
+    for j in range(1, n):
+        if irregular[j]:
+            fallbacks += _face(j, h[j - 1], hu[j - 1], u[j - 1], sq[j - 1], h[j], hu[j], u[j],
+                               sq[j], solver_id, gK, sqrt_gK, h_dry, hold_slope,
+                               inv_face_width, Fh, Fhu, held, ratio)
+    # boundaries: ghost states copied (open) or mirrored (wall/symmetry)
+    s = 1.0 if left_open else -1.0
+    fallbacks += _face(0, h[0], s * hu[0], s * u[0], sq[0], h[0], hu[0], u[0], sq[0],
+                       solver_id, gK, sqrt_gK, h_dry, hold_slope, inv_face_width,
+                       Fh, Fhu, held, ratio)
+    s = 1.0 if right_open else -1.0
+    m = n - 1
+    fallbacks += _face(n, h[m], hu[m], u[m], sq[m], h[m], s * hu[m], s * u[m], sq[m],
+                       solver_id, gK, sqrt_gK, h_dry, hold_slope, inv_face_width,
+                       Fh, Fhu, held, ratio)
+    return largest(ratio), fallbacks

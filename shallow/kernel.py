@@ -151,7 +151,9 @@ def _clip(h, volume):
 
 @njit(**JIT)
 def _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, lo, hi, out):
-    """Add the rained depth with zero momentum on cells lo..hi-1; book E_q, D_q."""
+    """Add the rained depth with zero momentum on cells lo..hi-1; book E_q, D_q.
+
+    Returns True if any depth changed."""
     e_rain = 0.0
     d_rain = 0.0
     rain_volume = 0.0
@@ -169,6 +171,7 @@ def _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, lo, hi, out):
     out[L.E_RAIN] += e_rain
     out[L.D_RAIN] += d_rain
     out[L.RAIN_VOLUME] += rain_volume
+    return rain_volume > 0.0
 
 
 @njit(**JIT)
@@ -184,7 +187,7 @@ def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry,
     moving = False
     finite = True
     i_front = -1
-    mu_g_dt = mu * g * dt
+    mu_g = mu * g
     for i in range(n):
         hn = h[i]
         hun = hu[i]
@@ -192,7 +195,7 @@ def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry,
         inv_h = 1.0 / hn
         lost = 0.0
         if friction:
-            cap = mu_g_dt * hn
+            cap = mu_g * hn * dt
             slowed = hun - cap if hun > 0.0 else hun + cap
             slowed = 0.0 if abs(hun) <= cap else slowed
             lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
@@ -257,7 +260,8 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
     if negative:
         out[L.CLIPPED] += _clip(h, volume)
     if rain_depth > 0.0:
-        _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, rain_lo, rain_hi, out)
+        changed |= _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, rain_lo, rain_hi,
+                         out)
     moving, finite, i_front = _friction_and_states(
         h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
         front_threshold, scratch_a, scratch_b)

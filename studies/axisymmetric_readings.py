@@ -10,6 +10,7 @@ small numpy stepper that shares the project's Riemann fluxes
 ``planar-momentum``    r-metric in the mass equation only: the hu^2/r term dropped
 ``planar-mass``        r-metric in the momentum equation only
 ``pressure-in-div``    (1/r) d(r (hu^2 + K g h^2/2))/dr: the hoop term of the wrong sign
+``hoop-doubled``       hoop source K g h^2/r instead of K g h^2/(2r) (a slip in the conservative form)
 ``rain-per-length``    rain volume per unit radius, not per unit area (q r0/r)
 ``planar``             no metric at all (the planar model)
 
@@ -28,7 +29,7 @@ from shallow.fits import fit_power_law
 from shallow.grid import Grid
 from shallow.reference import face_fluxes
 
-READINGS = ("printed", "planar-momentum", "planar-mass", "pressure-in-div",
+READINGS = ("printed", "planar-momentum", "planar-mass", "pressure-in-div", "hoop-doubled",
             "rain-per-length", "planar")
 G, K, MU, H_I, EPS = 2.0, 1.0, 0.45, 0.1, 1e-7
 
@@ -64,7 +65,7 @@ def run_reading(reading: str, aspect: float, cells: int, length: float, cfl: flo
         A, V = mass_grid.face_area, mass_grid.volume
         hn = h - dt / V * (A[1:] * Fh[1:] - A[:-1] * Fh[:-1])
         A, V = mom_grid.face_area, mom_grid.volume
-        sub = 0.0 if reading == "pressure-in-div" else p
+        sub = {"pressure-in-div": 0.0, "hoop-doubled": 2.0 * p}.get(reading, p)
         push_r = np.where(frozen[1:], 0.0, A[1:] * (Fhu[1:] - sub))
         push_l = np.where(frozen[:-1], 0.0, A[:-1] * (Fhu[:-1] - sub))
         hun = hu - dt / V * (push_r - push_l)

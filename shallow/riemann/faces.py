@@ -61,7 +61,7 @@ def _interior(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, hold_
             irregular[j] = not regular
 
 
-@njit(**JIT)
+@njit(inline="always", **JIT)
 def _face(j, hL, huL, uL, sqL, hR, huR, uR, sqR, solver_id, gK, sqrt_gK, h_dry, hold_slope,
           inv_face_width, Fh, Fhu, held, ratio):
     f_h, f_hu, smax, fb = face_flux(solver_id, hL, huL, uL, sqL, sqrt_gK * sqL, hR, huR, uR,

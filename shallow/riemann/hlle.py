@@ -17,6 +17,31 @@ from .states import JIT, cell_state, momentum_carried
 
 
 @njit(inline="always", **JIT)
+def hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry):
+    """HLLE flux given the Roe averages ubar, cbar (shared with the Roe solver).
+
+    Returns (Fh, Fhu, smax) as :func:`hlle_flux_cells`.
+    """
+    huL = momentum_carried(hL, huL, h_dry)
+    huR = momentum_carried(hR, huR, h_dry)
+    sL = min(uL - cL, ubar - cbar)
+    sR = max(uR + cR, ubar + cbar)
+    fhuL = huL * uL + 0.5 * gK * hL * hL
+    fhuR = huR * uR + 0.5 * gK * hR * hR
+    smax = max(abs(sL), abs(sR))
+    inv = 1.0 / (sR - sL)
+    Fh = (sR * huL - sL * huR + sL * sR * (hR - hL)) * inv
+    Fhu = (sR * fhuL - sL * fhuR + sL * sR * (huR - huL)) * inv
+    # written as selections, not branches, so that loops over faces vectorise
+    left = sL >= 0.0
+    right = sR <= 0.0
+    Fh = huL if left else (huR if right else Fh)
+    Fhu = fhuL if left else (fhuR if right else Fhu)
+    empty = (hL <= 0.0) & (hR <= 0.0)
+    return (0.0 if empty else Fh), (0.0 if empty else Fhu), (0.0 if empty else smax)
+
+
+@njit(inline="always", **JIT)
 def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
     """HLLE flux from two cell states with their derived quantities.
 
@@ -38,25 +63,9 @@ def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
     smax : float
         Largest wave speed magnitude used (for the CFL check).
     """
-    huL = momentum_carried(hL, huL, h_dry)
-    huR = momentum_carried(hR, huR, h_dry)
     ubar = (sqL * uL + sqR * uR) / (sqL + sqR)
     cbar = sqrt(0.5 * gK * (hL + hR))
-    sL = min(uL - cL, ubar - cbar)
-    sR = max(uR + cR, ubar + cbar)
-    fhuL = huL * uL + 0.5 * gK * hL * hL
-    fhuR = huR * uR + 0.5 * gK * hR * hR
-    smax = max(abs(sL), abs(sR))
-    inv = 1.0 / (sR - sL)
-    Fh = (sR * huL - sL * huR + sL * sR * (hR - hL)) * inv
-    Fhu = (sR * fhuL - sL * fhuR + sL * sR * (huR - huL)) * inv
-    # written as selections, not branches, so that loops over faces vectorise
-    left = sL >= 0.0
-    right = sR <= 0.0
-    Fh = huL if left else (huR if right else Fh)
-    Fhu = fhuL if left else (fhuR if right else Fhu)
-    empty = (hL <= 0.0) & (hR <= 0.0)
-    return (0.0 if empty else Fh), (0.0 if empty else Fhu), (0.0 if empty else smax)
+    return hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry)
 
 
 @njit(**JIT)

@@ -33,7 +33,7 @@ from math import sqrt
 
 from numba import njit
 
-from .hlle import hlle_flux_cells
+from .hlle import hlle_flux_cells, hlle_from_averages
 from .states import JIT, cell_state
 
 MARGIN = 1.0 - 1e-9   # the division-free transonic pre-test is looser than the exact one
@@ -56,11 +56,12 @@ def roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK):
 
 @njit(inline="always", **JIT)
 def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
-    """Roe flux in the regular case, without branches (so loops vectorise).
+    r"""Roe flux in the regular case, without branches (so loops vectorise).
 
-    Regular: both sides wet, positive middle depths, and (with ``efix``) no
-    wave that might be a transonic rarefaction. There the flux is
-    :math:`f(q_L) + \sum_p \min(\lambda_p, 0)\, \mathcal W_p`.
+    Regular: positive middle depths and (with ``efix``) no wave that might be
+    a transonic rarefaction. There the flux is
+    :math:`f(q_L) + \sum_p \min(\lambda_p, 0)\, \mathcal W_p`; where a side is
+    dry it is the HLLE flux (computed for every face and selected).
 
     Returns
     -------
@@ -73,7 +74,7 @@ def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     s1 = ubar - cbar
     s2 = ubar + cbar
     hm = hL + a1
-    regular = (hL > h_dry) & (hR > h_dry) & (hm > 0.0)
+    regular = hm > 0.0
     if efix:
         sl = uL - cL
         right_all = (sl >= 0.0) & (s1 > 0.0)          # everything moves right
@@ -87,8 +88,14 @@ def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     f1 = s1 if s1 < 0.0 else 0.0
     f2 = s2 if s2 < 0.0 else 0.0
     fhuL = huL * uL + 0.5 * gK * hL * hL
-    return (huL + (f1 * a1 + f2 * a2), fhuL + (f1 * a1 * s1 + f2 * a2 * s2),
-            abs(ubar) + cbar, regular)
+    Fh = huL + (f1 * a1 + f2 * a2)
+    Fhu = fhuL + (f1 * a1 * s1 + f2 * a2 * s2)
+    smax = abs(ubar) + cbar
+    # a dry side: HLLE is the routine choice there (not counted as a fallback)
+    hFh, hFhu, hsmax = hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry)
+    dry = (hL <= h_dry) | (hR <= h_dry)
+    return ((hFh if dry else Fh), (hFhu if dry else Fhu), (hsmax if dry else smax),
+            dry | regular)
 
 
 @njit(inline="always", **JIT)
@@ -115,12 +122,8 @@ def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
 
 @njit(**JIT)
 def roe_special(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
-    """Roe flux where :func:`roe_regular` does not apply: dry sides and
-    non-positive middle depths (HLLE), transonic rarefactions (the fix)."""
-    if hL <= h_dry or hR <= h_dry:
-        # a dry side: HLLE is the routine choice there, not counted as a fallback
-        Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
-        return Fh, Fhu, smax, 0
+    """Roe flux between two wet cells where :func:`roe_regular` does not
+    apply: non-positive middle depths (HLLE), transonic rarefactions (the fix)."""
     ubar, cbar, a1, a2 = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
     s1 = ubar - cbar
     s2 = ubar + cbar

@@ -51,6 +51,16 @@ def _floats(text):
     return values
 
 
+def _ints(text):
+    try:
+        values = [int(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of integers: {text!r}") from None
+    if not values:
+        raise argparse.ArgumentTypeError("empty list")
+    return values
+
+
 COLUMN_ONLY = ("aspect", "mu", "h_i", "no_rain")
 DAMBREAK_ONLY = ("h_left", "h_right", "dam_at")
 
@@ -93,12 +103,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="planar, axisymmetric, or both comma-separated")
     s.add_argument("--aspects", type=_floats, required=True)
     s.add_argument("--mu", type=_floats, default=[0.45])
-    s.add_argument("--cells", type=lambda t: [int(x) for x in _floats(t)], default=[1000])
+    s.add_argument("--cells", type=_ints, default=[1000])
     s.add_argument("--h-i", dest="h_i", type=_floats, default=[0.1])
     s.add_argument("--K", type=_float, default=1.0)
     s.add_argument("--eps", type=_float, default=1e-7)
     s.add_argument("--no-rain", action="store_true")
-    s.add_argument("--workers", type=_int, default=1)
+    s.add_argument("--workers", type=_int, default=None,
+                   help="worker processes (default: 1; with --dask, all cores of the local cluster)")
+    s.add_argument("--dask", action="store_true",
+                   help="run the points on a Dask cluster, local unless --scheduler (needs the dask extra)")
+    s.add_argument("--scheduler", metavar="ADDRESS",
+                   help="address of an existing Dask scheduler (implies --dask)")
+    s.add_argument("--cache-dir", dest="cache_dir", metavar="DIR",
+                   help="store finished points here under a hash of their parameters and reuse them")
     s.add_argument("--out", required=True, metavar="FILE.csv")
     s.add_argument("--json", action="store_true", help="print the rows as JSON")
     _add_numerics(s)
@@ -180,7 +197,7 @@ def _print_summary(s):
         lines.append(f"  front at x = {s['front']:.4f}, depth at x = 0: {s['final_height']:.4f}")
     lines += [
               f"  duration t_inf/t0 = {s['duration']:.4f}" if s["stopped"] else
-              f"  did not stop by t = {s['t']:.4g} t0",
+              f"  did not stop by t = {s['t']:.4g} t0 (ended by {s['ended_by']})",
               f"  steps {s['steps']}, wall {s['wall_s']:.3f} s, mass error {s['mass_error']:.2e}",
               f"  energy/E0: Eq {e['Eq']/e['E0']:.4f}  Dmu {e['Dmu']/e['E0']:.4f}  "
               f"Dq {e['Dq']/e['E0']:.4f}  Einf {e['Einf']/e['E0']:.4f}  residual {e['residual']/e['E0']:.2e}"]
@@ -194,13 +211,19 @@ def _sweep(args):
     for g in geometries:
         if g not in ("planar", "axisymmetric"):
             raise ParameterError("geometry", f"unknown geometry {g!r}")
-    if args.workers < 1:
+    if args.workers is not None and args.workers < 1:
         raise ParameterError("workers", "must be >= 1")
     numerics = Numerics(solver=args.solver, cfl=args.cfl, dt=args.dt)
     points = column_points(geometries=geometries, aspects=args.aspects, mus=args.mu,
                            cells=args.cells, h_is=args.h_i, K=args.K, eps=args.eps,
                            rain=not args.no_rain)
-    table = run_sweep(points, numerics, workers=args.workers, out=args.out)
+    if args.dask or args.scheduler:
+        from .distributed import run_sweep_dask
+        table = run_sweep_dask(points, numerics, scheduler=args.scheduler, workers=args.workers,
+                               cache_dir=args.cache_dir, out=args.out)
+    else:
+        table = run_sweep(points, numerics, workers=args.workers or 1, out=args.out,
+                          cache_dir=args.cache_dir)
     if args.json:
         print(table.to_json(orient="records"))
     else:

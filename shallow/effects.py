@@ -39,7 +39,8 @@ class EarthPressure:
     K: float = 1.0
 
     def __post_init__(self):
-        object.__setattr__(self, "K", require_finite("K", self.K, positive=True))
+        # K is a ratio of stresses, O(1); above 1e3 the energies overflow nothing useful
+        object.__setattr__(self, "K", require_finite("K", self.K, positive=True, upper=1e3))
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,12 @@ class ParameterError(ValueError):
 
     def __init__(self, parameter: str, message: str):
         self.parameter = parameter
+        self.detail = message
         super().__init__(f"{parameter}: {message}")
+
+    def __reduce__(self):
+        # so the error crosses process boundaries (sweeps in worker processes)
+        return (type(self), (self.parameter, self.detail))
 
 
 class DomainTooShortError(ParameterError):
@@ -62,4 +67,18 @@ def require_finite(name: str, value, *, positive: bool = False,
         raise ParameterError(name, f"must be >= {lower}, got {value!r}")
     if upper is not None and value > upper:
         raise ParameterError(name, f"must be <= {upper}, got {value!r}")
+    return value
+
+
+def require_choice(name: str, value, choices):
+    """Validate that ``value`` is one of ``choices`` (strings); return it."""
+    if not isinstance(value, str) or value not in choices:
+        raise ParameterError(name, f"unknown {name} {value!r}; choose one of {sorted(choices)}")
+    return value
+
+
+def require_bool(name: str, value):
+    """Validate a True/False flag."""
+    if not isinstance(value, bool):
+        raise ParameterError(name, f"must be True or False, got {value!r}")
     return value

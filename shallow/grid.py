@@ -17,10 +17,11 @@ from functools import cached_property
 
 import numpy as np
 
-from .errors import ParameterError, require_finite
+from .errors import ParameterError, require_choice, require_finite
 
 GEOMETRIES = {"planar": 0, "axisymmetric": 1}
 MIN_CELLS = 10
+MAX_CELLS = 50_000_000      # 800 MB per field: beyond this a run cannot fit in memory
 
 
 @dataclass(frozen=True)
@@ -45,13 +46,13 @@ class Grid:
     origin: float = 0.0
 
     def __post_init__(self):
-        if self.geometry not in GEOMETRIES:
-            raise ParameterError("geometry", f"unknown geometry {self.geometry!r}; "
-                                 f"choose one of {sorted(GEOMETRIES)}")
+        require_choice("geometry", self.geometry, GEOMETRIES)
         object.__setattr__(self, "length", require_finite("length", self.length, positive=True))
         cells = require_finite("cells", self.cells, integer=True)
         if cells < MIN_CELLS:
             raise ParameterError("cells", f"must be >= {MIN_CELLS}, got {cells}")
+        if cells > MAX_CELLS:
+            raise ParameterError("cells", f"must be <= {MAX_CELLS}, got {cells}")
         object.__setattr__(self, "cells", cells)
         object.__setattr__(self, "origin", require_finite("origin", self.origin))
         if self.k == 1 and self.origin < 0:

@@ -98,12 +98,12 @@ class CellValues:
     hu: tuple | None = None
 
     def __post_init__(self):
-        h = np.asarray(self.h, dtype=float)
+        h = _float_array("h", self.h)
         if h.ndim != 1 or not np.all(np.isfinite(h)) or np.any(h < 0):
             raise ParameterError("h", "cell depths must be a 1-d sequence of finite values >= 0")
         object.__setattr__(self, "h", tuple(h.tolist()))
         if self.hu is not None:
-            hu = np.asarray(self.hu, dtype=float)
+            hu = _float_array("hu", self.hu)
             if hu.shape != h.shape or not np.all(np.isfinite(hu)):
                 raise ParameterError("hu", "momenta must be finite and match h in length")
             object.__setattr__(self, "hu", tuple(hu.tolist()))
@@ -125,6 +125,10 @@ class Profile:
 
     func: Callable[[np.ndarray], tuple]
 
+    def __post_init__(self):
+        if not callable(self.func):
+            raise ParameterError("func", "Profile needs a callable func(x) -> (h, hu)")
+
     def cell_averages(self, grid: Grid):
         h, hu = self.func(grid.centres)
         h = np.broadcast_to(np.asarray(h, dtype=float), (grid.cells,)).copy()
@@ -135,6 +139,15 @@ class Profile:
 
     def far_field_depth(self) -> float:
         return float("nan")
+
+
+def _float_array(name, values):
+    if isinstance(values, (str, bytes)):
+        raise ParameterError(name, f"expected a sequence of numbers, got {values!r}")
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(name, "expected a sequence of numbers") from None
 
 
 INITIAL_TYPES = (Uniform, Step, Column, CellValues, Profile)

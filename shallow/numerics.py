@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import ParameterError, require_finite
+from .muscl import LIMITERS
 from .riemann import SOLVERS
 
 
@@ -15,8 +16,9 @@ class Numerics:
     ----------
     solver : str
         Name of a registered Riemann solver (``shallow.riemann.SOLVERS``).
-    cfl : float
-        Target Courant number, 0 < cfl <= 1.
+    cfl : float or None
+        Target Courant number, 0 < cfl <= 1 (first order) or <= 0.5 (second
+        order, where positivity needs it). Default: 0.9, or 0.45 at order 2.
     dt : float or None
         Fixed time step. Whenever it would break the CFL limit it is reduced
         for that step, and the number of reductions is reported.
@@ -28,22 +30,39 @@ class Numerics:
     sample_every : float
         Interval between recorded front positions (units of t0).
     max_steps : int
+    order : int
+        1: first-order Godunov (:mod:`shallow.kernel`, the default);
+        2: MUSCL-Hancock with limited slopes (:mod:`shallow.muscl`).
+    limiter : str
+        Slope limiter at order 2: 'minmod' or 'mc' (monotonised central).
     """
 
     solver: str = "roe"
-    cfl: float = 0.9
+    cfl: float | None = None
     dt: float | None = None
     dry_tolerance: float | None = None
     stop_at_rest: bool = True
     sample_every: float = 0.01
     max_steps: int = 50_000_000
+    order: int = 1
+    limiter: str = "minmod"
 
     def __post_init__(self):
-        if self.solver not in SOLVERS:
+        if not isinstance(self.solver, str) or self.solver not in SOLVERS:
             raise ParameterError("solver", f"unknown solver {self.solver!r}; choose one of {sorted(SOLVERS)}")
+        if self.order not in (1, 2) or isinstance(self.order, bool):
+            raise ParameterError("order", f"must be 1 or 2, got {self.order!r}")
+        if self.limiter not in LIMITERS:
+            raise ParameterError("limiter", f"unknown limiter {self.limiter!r}; "
+                                 f"choose one of {sorted(LIMITERS)}")
+        if self.cfl is None:
+            object.__setattr__(self, "cfl", 0.9 if self.order == 1 else 0.45)
         cfl = require_finite("cfl", self.cfl, positive=True)
         if cfl > 1:
             raise ParameterError("cfl", f"must be <= 1 for a first-order explicit scheme, got {cfl}")
+        if self.order == 2 and cfl > 0.5:
+            raise ParameterError("cfl", f"must be <= 0.5 at order 2 (positivity of MUSCL-Hancock), "
+                                 f"got {cfl}")
         object.__setattr__(self, "cfl", cfl)
         if self.dt is not None:
             object.__setattr__(self, "dt", require_finite("dt", self.dt, positive=True))

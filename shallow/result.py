@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import kernel as kn
 from . import ledger as L
 from .initial import Column
 from .numerics import Numerics
@@ -14,6 +15,7 @@ from .scene import Scene
 from .storage import load_npz, save_npz
 
 FILE_KIND = "shallow-result"
+ENDINGS = {kn.REACHED_T_STOP: "t_end", kn.AT_REST: "rest", kn.MAX_STEPS: "max_steps"}
 
 
 def column_scales(scene: Scene):
@@ -116,6 +118,7 @@ class Result:
             "front_stop_time": self.front_stop_time / t0,
             "fall_time": self.rain_end / t0 if self.rain_end == self.rain_end else None,
             "stopped": self.stopped,
+            "ended_by": ENDINGS.get(self.status, str(self.status)),
             "t": self.t / t0,
             "steps": self.steps,
             "cells": self.scene.grid.cells,

@@ -7,6 +7,7 @@ import numpy as np
 
 from . import kernel as kn
 from . import ledger as L
+from . import muscl
 from .diagnostics import energy, mass
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
 from .numerics import Numerics
@@ -86,7 +87,8 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
     ledger = np.zeros(L.SIZE)
     counters = np.zeros(4, dtype=np.int64)
     front_state = np.array([front0, 0.0, np.nan])
-    capacity = int(np.ceil(scene.t_end / numerics.sample_every)) + 4
+    # grown on demand (SAMPLES_FULL), so a huge t_end costs no memory up front
+    capacity = int(min(np.ceil(scene.t_end / numerics.sample_every), 100_000)) + 4
     sample_t = np.empty(capacity)
     sample_front = np.empty(capacity)
     sample_t[0], sample_front[0] = 0.0, front0
@@ -106,7 +108,7 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
                 sh, shu = source.func(centres, t)
                 src_h[:] = sh
                 src_hu[:] = shu
-            status, t, n_samples, next_sample = kn.advance(
+            args = (
                 h, hu, area, volume, cfl_width, centres, grid.dx, t, t_stop,
                 numerics.cfl, numerics.dt or 0.0, gK, g, SOLVERS[numerics.solver].id, h_dry,
                 scene.left == "open", scene.right == "open",
@@ -117,6 +119,11 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
                 1 if one_step else numerics.max_steps - int(counters[0]),
                 numerics.sample_every, next_sample, sample_t, sample_front, n_samples,
                 ledger, counters, front_state)
+            if numerics.order == 1:
+                status, t, n_samples, next_sample = kn.advance(*args)
+            else:
+                status, t, n_samples, next_sample = muscl.advance(
+                    *args, muscl.LIMITERS[numerics.limiter])
             if progress is not None:
                 progress(t, scene.t_end)
             if status == kn.SAMPLES_FULL:

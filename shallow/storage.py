@@ -10,7 +10,6 @@ import hashlib
 import json
 import os
 import tempfile
-import zipfile
 
 import numpy as np
 
@@ -61,7 +60,11 @@ def load_npz(path: str, kind: str):
         with np.load(path, allow_pickle=False) as f:
             meta = json.loads(str(f["__meta__"]))
             arrays = {k: f[k] for k in f.files if k != "__meta__"}
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile, EOFError, json.JSONDecodeError) as e:
+        if not isinstance(meta, dict):
+            raise ValueError("metadata is not a mapping")
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such file") from None
+    except Exception as e:     # a damaged zip/npy can raise almost anything (zlib, tokenize, ...)
         raise ValueError(f"{path}: not a readable {kind} file ({type(e).__name__}: {e})") from None
     fmt = meta.get("format", {})
     if fmt.get("kind") != kind or fmt.get("version") != FORMAT_VERSION:
@@ -77,3 +80,34 @@ def _jsonable(obj):
     if isinstance(obj, np.ndarray):
         return obj.tolist()
     return str(obj)
+
+
+def save_table(path: str, table, meta: dict, kind: str) -> None:
+    """Write a pandas table as CSV plus a sidecar ``<path>.meta.json`` holding
+    the format, the metadata and the CSV's sha256 (both written atomically)."""
+    data = table.to_csv(index=False).encode()
+    side = {"format": {"kind": kind, "version": FORMAT_VERSION},
+            "sha256": hashlib.sha256(data).hexdigest(), "rows": int(len(table)), **meta}
+    atomic_write_bytes(path, data)
+    atomic_write_bytes(path + ".meta.json", json.dumps(side, indent=1, default=_jsonable).encode())
+
+
+def load_table(path: str, kind: str):
+    """Read a table written by :func:`save_table`, verifying its checksum: (table, meta)."""
+    import pandas as pd
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+        with open(path + ".meta.json") as f:
+            meta = json.load(f)
+    except FileNotFoundError as e:
+        raise ValueError(f"{path}: missing file {e.filename}") from None
+    except (OSError, ValueError) as e:
+        raise ValueError(f"{path}: unreadable ({type(e).__name__}: {e})") from None
+    fmt = meta.get("format", {}) if isinstance(meta, dict) else {}
+    if fmt.get("kind") != kind or fmt.get("version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: expected format {kind} v{FORMAT_VERSION}, found {fmt}")
+    if hashlib.sha256(data).hexdigest() != meta.get("sha256"):
+        raise ValueError(f"{path}: checksum mismatch, the file is truncated or corrupted")
+    import io
+    return pd.read_csv(io.BytesIO(data)), meta

@@ -12,9 +12,10 @@ import pandas as pd
 
 from .numerics import Numerics
 from .problems.column import solve_column
-from .storage import atomic_write_bytes, load_npz, save_npz
+from .storage import load_npz, load_table, save_npz, save_table
 
 CACHE_KIND = "shallow-sweep-point"
+TABLE_KIND = "shallow-sweep"
 CACHE_VERSION = 1   # bump when a change to the solver changes results
 
 PARAMETER_COLUMNS = ("geometry", "aspect", "mu", "K", "h_i", "eps", "cells", "rain")
@@ -76,8 +77,9 @@ def run_sweep(points, numerics: Numerics | None = None, workers: int = 1, out: s
               progress: bool = True, cache_dir: str | None = None) -> pd.DataFrame:
     """Run every point (in ``workers`` processes) and return one row per run.
 
-    With ``out``, the table is written atomically as CSV and the final
-    deposits (r, h per run) beside it as ``<out>.deposits.npz``. With
+    With ``out``, the table is written atomically as CSV (with a checksummed
+    sidecar ``<out>.meta.json``; read it back with :func:`load_sweep`) and the
+    final deposits (r, h per run) beside it as ``<out>.deposits.npz``. With
     ``cache_dir``, finished points are stored there under a hash of their
     parameters and reused, so an interrupted sweep resumes.
     """
@@ -98,10 +100,17 @@ def run_sweep(points, numerics: Numerics | None = None, workers: int = 1, out: s
         results = list(tqdm(it, total=len(tasks), disable=None, leave=False) if tqdm and progress else it)
     table = pd.DataFrame([r[0] for r in results])
     if out:
-        atomic_write_bytes(out, table.to_csv(index=False).encode())
         arrays = {}
         for i, (_, r, h) in enumerate(results):
             arrays[f"r_{i}"] = r
             arrays[f"h_{i}"] = h
+        # deposits first: a table on disk always has its deposits beside it
         save_npz(out + ".deposits.npz", arrays, {"rows": len(results)}, "shallow-deposits")
+        from .result import versions
+        save_table(out, table, {"numerics": numerics.__dict__, "versions": versions()}, TABLE_KIND)
     return table
+
+
+def load_sweep(path: str):
+    """A sweep table written by :func:`run_sweep` (checksum verified): (table, meta)."""
+    return load_table(path, TABLE_KIND)

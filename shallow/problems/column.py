@@ -9,10 +9,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..effects import CoulombFriction, EarthPressure, Rain
-from ..errors import ParameterError, require_finite
+from ..errors import ParameterError, require_bool, require_finite
 from ..grid import Grid
 from ..initial import Column
 from ..scene import Scene
+
+
+MAX_ASPECT = 1e4      # the model is meant for a <~ 50; beyond 1e4 nothing is meaningful
+MAX_LENGTH = 1e5      # domain length in r0
+MAX_T_END = 1e6       # in t0
 
 
 def auto_length(aspect: float, mu: float, K: float, geometry: str, rain: bool,
@@ -56,20 +61,23 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
     r0, g : float       dimensional scales (defaults: the paper's units)
     front_threshold : float  in r0, above eps
     """
-    aspect = require_finite("aspect", aspect, positive=True)
+    aspect = require_finite("aspect", aspect, positive=True, upper=MAX_ASPECT)
     mu = require_finite("mu", mu, nonnegative=True)
-    K = require_finite("K", K, positive=True)
+    K = EarthPressure(K).K          # validated once, by the effect itself
     r0 = require_finite("r0", r0, positive=True)
     g = require_finite("g", g, positive=True)
     h_i = require_finite("h_i", h_i, positive=True)
+    eps = require_finite("eps", eps, nonnegative=True)
+    front_threshold = require_finite("front_threshold", front_threshold, positive=True)
+    rain = require_bool("rain", rain)
     t0 = np.sqrt(2.0 * r0 / g)
-    t_end = 60.0 if t_end is None else require_finite("t_end", t_end, positive=True)
+    t_end = 60.0 if t_end is None else require_finite("t_end", t_end, positive=True, upper=MAX_T_END)
     if rain and h_i >= aspect:
         raise ParameterError("h_i", f"the initial layer h_i = {h_i} must be below the column "
                              f"height a = {aspect} (or run without rain)")
     if length is None:
         length = auto_length(aspect, mu, K, geometry, rain, t_end, g=2.0)
-    length = require_finite("length", length, positive=True)
+    length = require_finite("length", length, positive=True, upper=MAX_LENGTH)
     if length <= 1.0:
         raise ParameterError("length", f"the domain ({length} r0) must extend beyond the column")
     grid = Grid(geometry, length * r0, cells)

@@ -1,4 +1,4 @@
-"""All face fluxes of one step, from the cell states.
+"""All face fluxes of one step, from the cell states (or reconstructed face states).
 
 The interior faces run through the branch-free regular formulas
 (:func:`~shallow.riemann.roe.roe_regular`, HLLE), a loop the compiler
@@ -39,35 +39,35 @@ def _store(j, f_h, f_hu, smax, huL, huR, hL, hR, hold_slope, inv_face_width,
 
 
 @njit(**JIT)
-def _interior(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, hold_slope,
-              Fh, Fhu, held, ratio, irregular):
+def _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
+              sqrt_gK, h_dry, hold_slope, Fh, Fhu, held, ratio, irregular):
     n = h.size
     if solver_id == 2:
         for j in range(1, n):
-            f_h, f_hu, smax = hlle_flux_cells(h[j - 1], hu[j - 1], u[j - 1], sq[j - 1],
-                                              sqrt_gK * sq[j - 1], h[j], hu[j], u[j], sq[j],
-                                              sqrt_gK * sq[j], gK, h_dry)
+            f_h, f_hu, smax = hlle_flux_cells(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
+                                              sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j], sqm[j],
+                                              sqrt_gK * sqm[j], gK, h_dry)
             _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
                    inv_face_width, Fh, Fhu, held, ratio)
             irregular[j] = False
     else:
         efix = solver_id == 0
         for j in range(1, n):
-            f_h, f_hu, smax, regular = roe_regular(h[j - 1], hu[j - 1], u[j - 1], sq[j - 1],
-                                                   sqrt_gK * sq[j - 1], h[j], hu[j], u[j],
-                                                   sq[j], sqrt_gK * sq[j], gK, h_dry, efix)
+            f_h, f_hu, smax, regular = roe_regular(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
+                                                   sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j],
+                                                   sqm[j], sqrt_gK * sqm[j], gK, h_dry, efix)
             _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
                    inv_face_width, Fh, Fhu, held, ratio)
             irregular[j] = not regular
 
 
 @njit(inline="always", **JIT)
-def _face(j, hL, huL, uL, sqL, hR, huR, uR, sqR, solver_id, gK, sqrt_gK, h_dry, hold_slope,
-          inv_face_width, Fh, Fhu, held, ratio):
+def _face(j, hL, huL, uL, sqL, hR, huR, uR, sqR, hold_hL, hold_huL, hold_hR, hold_huR,
+          solver_id, gK, sqrt_gK, h_dry, hold_slope, inv_face_width, Fh, Fhu, held, ratio):
     f_h, f_hu, smax, fb = face_flux(solver_id, hL, huL, uL, sqL, sqrt_gK * sqL, hR, huR, uR,
                                     sqR, sqrt_gK * sqR, gK, h_dry)
-    _store(j, f_h, f_hu, smax, huL, huR, hL, hR, hold_slope, inv_face_width, Fh, Fhu, held,
-           ratio)
+    _store(j, f_h, f_hu, smax, hold_huL, hold_huR, hold_hL, hold_hR, hold_slope,
+           inv_face_width, Fh, Fhu, held, ratio)
     return fb
 
 
@@ -87,7 +87,7 @@ def largest(values):
 @njit(**JIT)
 def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_open,
            right_open, hold_slope, Fh, Fhu, held, ratio, irregular):
-    """Numerical fluxes at all N+1 faces, from the cell states.
+    """Numerical fluxes at all N+1 faces, from the cell states (first order).
 
     A face between two cells at rest whose depth difference is at most
     ``hold_slope`` (< 0: friction off) is held: ``held[j] = True``, no mass
@@ -109,23 +109,39 @@ def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_ope
     fallbacks : int
         Faces where Roe fell back to HLLE.
     """
+    return face_fluxes(h, hu, h, hu, u, sq, h, hu, u, sq, inv_face_width, solver_id, gK,
+                       sqrt_gK, h_dry, left_open, right_open, hold_slope, Fh, Fhu, held, ratio,
+                       irregular)
+
+
+@njit(**JIT)
+def face_fluxes(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
+                sqrt_gK, h_dry, left_open, right_open, hold_slope, Fh, Fhu, held, ratio,
+                irregular):
+    """Fluxes between reconstructed face states (as :func:`fluxes` otherwise).
+
+    Face j lies between the plus (right) side of cell j-1, (hp, hup, up, sqp),
+    and the minus (left) side of cell j, (hm, hum, um, sqm); first order passes
+    the cell states for both. The holding rule looks at the cell averages
+    (h, hu). Ghost states mirror (walls) or copy (open ends) the boundary
+    cell's outer face state.
+    """
     n = h.size
-    _interior(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, hold_slope,
-              Fh, Fhu, held, ratio, irregular)
+    _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
+              sqrt_gK, h_dry, hold_slope, Fh, Fhu, held, ratio, irregular)
     fallbacks = 0
     for j in range(1, n):
         if irregular[j]:
-            fallbacks += _face(j, h[j - 1], hu[j - 1], u[j - 1], sq[j - 1], h[j], hu[j], u[j],
-                               sq[j], solver_id, gK, sqrt_gK, h_dry, hold_slope,
-                               inv_face_width, Fh, Fhu, held, ratio)
-    # boundaries: ghost states copied (open) or mirrored (wall/symmetry)
+            fallbacks += _face(j, hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1], hm[j], hum[j],
+                               um[j], sqm[j], h[j - 1], hu[j - 1], h[j], hu[j], solver_id, gK,
+                               sqrt_gK, h_dry, hold_slope, inv_face_width, Fh, Fhu, held, ratio)
     s = 1.0 if left_open else -1.0
-    fallbacks += _face(0, h[0], s * hu[0], s * u[0], sq[0], h[0], hu[0], u[0], sq[0],
-                       solver_id, gK, sqrt_gK, h_dry, hold_slope, inv_face_width,
-                       Fh, Fhu, held, ratio)
+    fallbacks += _face(0, hm[0], s * hum[0], s * um[0], sqm[0], hm[0], hum[0], um[0], sqm[0],
+                       h[0], s * hu[0], h[0], hu[0], solver_id, gK, sqrt_gK, h_dry, hold_slope,
+                       inv_face_width, Fh, Fhu, held, ratio)
     s = 1.0 if right_open else -1.0
     m = n - 1
-    fallbacks += _face(n, h[m], hu[m], u[m], sq[m], h[m], s * hu[m], s * u[m], sq[m],
-                       solver_id, gK, sqrt_gK, h_dry, hold_slope, inv_face_width,
-                       Fh, Fhu, held, ratio)
+    fallbacks += _face(n, hp[m], hup[m], up[m], sqp[m], hp[m], s * hup[m], s * up[m], sqp[m],
+                       h[m], hu[m], h[m], s * hu[m], solver_id, gK, sqrt_gK, h_dry, hold_slope,
+                       inv_face_width, Fh, Fhu, held, ratio)
     return largest(ratio), fallbacks

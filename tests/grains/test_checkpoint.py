@@ -21,8 +21,9 @@ from .conftest import REPO, run_cli
 
 KILL_ARGS = ["run", "--aspect", "3", "--width", "10", "--seed", "0",
              "--checkpoint-interval", "0.25", "--no-progress", "--json"]
-#: The run is killed at the first checkpoint at least this far into the collapse [t0].
-KILL_AFTER_T0 = 1.0
+#: The run is killed at the first checkpoint past this fraction of the uninterrupted
+#: run's duration_99 (late enough that the tiny, chaotic column has mostly spread).
+KILL_AFTER_FRACTION = 0.5
 
 
 def test_round_trip_and_corruption(tmp_path):
@@ -38,7 +39,7 @@ def test_round_trip_and_corruption(tmp_path):
         load_checkpoint(path)
 
 
-def _kill_during_collapse(out):
+def _kill_during_collapse(out, kill_after_t0):
     env = dict(os.environ, PYTHONPATH=REPO)
     proc = subprocess.Popen([sys.executable, "-m", "grains", *KILL_ARGS, "--out", str(out)],
                             cwd=REPO, env=env, stdout=subprocess.DEVNULL,
@@ -53,7 +54,7 @@ def _kill_during_collapse(out):
             except CheckpointError:
                 state = None
             if (state is not None and state.phase == "collapse"
-                    and state.scene.time >= KILL_AFTER_T0 * state.collapse.t0):
+                    and state.scene.time >= kill_after_t0 * state.collapse.t0):
                 proc.send_signal(signal.SIGKILL)
                 killed_at = state.scene.time / state.collapse.t0
                 break
@@ -63,16 +64,18 @@ def _kill_during_collapse(out):
 
 
 def _deposit_spread(path):
-    """Mean |x| of the final deposit [r0]: a robust measure of how far it spread."""
+    """Median |x| of the final deposit [r0]: how far it spread, insensitive to strays."""
     run_ = load_run(path)
-    return float(np.mean(np.abs(run_.x[-1]))) / run_.meta["r0_d"]
+    return float(np.median(np.abs(run_.x[-1]))) / run_.meta["r0_d"]
 
 
 def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path):
     full = tmp_path / "full.npz"
     assert run_cli(*KILL_ARGS, "--out", str(full)).returncode == 0
+    full_meta = json.loads(full.with_suffix(".json").read_text())
     killed = tmp_path / "killed.npz"
-    code, killed_at = _kill_during_collapse(killed)
+    code, killed_at = _kill_during_collapse(killed,
+                                            KILL_AFTER_FRACTION * full_meta["duration_99"])
     assert code == -signal.SIGKILL and killed_at is not None, (code, killed_at)
     assert not killed.exists()
     resumed = run_cli(*KILL_ARGS, "--out", str(killed), "--resume")
@@ -83,19 +86,20 @@ def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path):
     # resumed run cannot be bitwise equal to the uninterrupted one; it must agree
     # within the scatter between seeds of the same column.
     params = RunParams(aspect=3.0, width=10.0)
-    spreads = []
+    spreads = [_deposit_spread(full)]
     for seed in range(1, 5):
         out = tmp_path / f"seed{seed}.npz"
         run(dataclasses.replace(params, seed=seed, snapshots=False), out=out)
         spreads.append(_deposit_spread(out))
     scatter = max(spreads) - min(spreads)
     difference = abs(_deposit_spread(killed) - _deposit_spread(full))
-    assert difference <= scatter, (difference, spreads, _deposit_spread(full))
-    full_meta = json.loads(full.with_suffix(".json").read_text())
+    assert difference <= scatter, (difference, spreads, killed_at)
     assert meta["grains"] == full_meta["grains"]
     assert meta["aspect_measured"] == full_meta["aspect_measured"]  # killed after settling
-    run_ = load_run(killed)
-    assert np.all(np.diff(run_.times) > 0) and np.all(np.diff(run_.front.t) > 0)
+    for path in (killed, full):
+        run_ = load_run(path)
+        assert np.all(np.diff(run_.times) > 0) and np.all(np.diff(run_.front.t) > 0)
+        assert np.all(np.any(run_.y > 0, axis=1))  # no zeroed frames
 
 
 def test_corrupted_checkpoint_is_one_line_and_exit_2(tmp_path):

@@ -16,10 +16,14 @@ from grains.snapshots import load_run
 
 from .conftest import DATA
 
-ENSEMBLE = os.path.join(DATA, "ensemble_a7.7_a9.1_w40")
+ENSEMBLE = os.path.join(DATA, "ensemble_a7.7_a9.1_w30")
 SWEEP = os.path.join(DATA, "sweep_w30")
-WIDTH = os.path.join(DATA, "width_a4")
-SWEEP_ASPECTS = {2, 3, 4, 6, 7.7, 9.1, 12, 15}
+WIDTH40 = os.path.join(DATA, "width_a4_w40")
+WIDTH60 = os.path.join(DATA, "width_a4_w60")
+EXTRA = os.path.join(DATA, "extra_a7.7_w40")
+ALL_DIRS = [ENSEMBLE, SWEEP, WIDTH40, WIDTH60, EXTRA]
+#: The sweep directory holds these aspects; 7.7 and 9.1 come from ENSEMBLE (same width).
+SWEEP_ASPECTS = {2, 3, 4, 6, 12, 15}
 #: Stored positions are float32: recomputed lengths agree to this [r0].
 FLOAT32_TOLERANCE = 1e-4
 
@@ -46,14 +50,18 @@ def test_ensembles_cover_the_issue():
     sweep = _csv(SWEEP)
     assert set(sweep["aspect"]) == SWEEP_ASPECTS
     assert sweep.groupby("aspect").size().min() >= 3
-    width = _csv(WIDTH)
-    assert set(width["width"]) == {30.0, 40.0, 60.0}
-    for df in (ens, sweep, width):
+    assert set(sweep["width"]) == set(ens["width"]) == {30.0}
+    # width study at a = 4: 30 d are the sweep's a = 4 runs
+    w40, w60 = _csv(WIDTH40), _csv(WIDTH60)
+    assert set(w40["width"]) == {40.0} and set(w60["width"]) == {60.0}
+    assert set(w40["aspect"]) == set(w60["aspect"]) == {4.0}
+    assert len(w40) >= 3 and len(w60) >= 2
+    for df in (ens, sweep, w40, w60, _csv(EXTRA)):
         assert tuple(df.columns) == COLUMNS
         assert df["runout"].notna().all() and (df["runout"] > 0).all()
 
 
-@pytest.mark.parametrize("directory", [ENSEMBLE, SWEEP, WIDTH])
+@pytest.mark.parametrize("directory", ALL_DIRS)
 def test_sidecars_agree_with_arrays_and_csv(directory):
     for _, row in _csv(directory).iterrows():
         run = load_run(os.path.join(directory, row["file"]))  # verifies the sha256
@@ -73,7 +81,7 @@ def test_sidecars_agree_with_arrays_and_csv(directory):
         assert m["stopped_by"] == row["stopped_by"]
 
 
-@pytest.mark.parametrize("directory", [ENSEMBLE, SWEEP, WIDTH])
+@pytest.mark.parametrize("directory", ALL_DIRS)
 def test_results_recomputed_from_the_final_snapshot(directory):
     for _, row in _csv(directory).iterrows():
         run = load_run(os.path.join(directory, row["file"]))
@@ -97,14 +105,14 @@ def test_snapshot_ensemble_has_profiles_for_figures_5_and_6():
     for _, row in _csv(ENSEMBLE).iterrows():
         run = load_run(os.path.join(ENSEMBLE, row["file"]))
         assert run.meta["snapshot_interval_t0"] is not None
-        assert run.meta["snapshot_interval_t0"] <= 0.21
+        assert run.meta["snapshot_interval_t0"] <= 0.11
         t_inf = run.meta["duration_99"]
         assert t_inf is not None and run.times[-1] >= t_inf
         assert len(run.front.t) > len(run.times)  # fronts at every monitor time
 
 
 def test_runs_stopped_at_rest_and_strays_are_counted():
-    for directory in (ENSEMBLE, SWEEP, WIDTH):
+    for directory in ALL_DIRS:
         df = _csv(directory)
         assert (df["stopped_by"] == "rest").all()
         assert (df["stray_grains"] >= 0).all()
@@ -122,18 +130,26 @@ def test_numerics_baseline_equals_the_sweep():
         assert base.loc[seed, "grains"] == sweep.loc[seed, "grains"]
 
 
-def test_width_study_shares_runs_with_the_sweep():
-    width = _csv(WIDTH)
-    w30 = width[width["width"] == 30].set_index("seed")
-    sweep = _csv(SWEEP)
-    sweep = sweep[sweep["aspect"] == 4].set_index("seed")
-    for seed in w30.index:
-        assert w30.loc[seed, "runout"] == sweep.loc[seed, "runout"]
-
-
 def test_sidecars_record_provenance():
     for path in glob.glob(os.path.join(ENSEMBLE, "*.json")):
         with open(path) as fh:
             meta = json.load(fh)
         assert meta["versions"]["pymunk"] and meta["git_commit"] and meta["code_sha256"]
         assert meta["params"]["dt"] == 0.02 and meta["params"]["iterations"] == 10
+
+
+def test_a_stored_run_is_reproduced_exactly(tmp_path):
+    # Rerun the smallest stored run from its recorded parameters and seed: the
+    # current code must give the identical deposit (runs are a function of
+    # (parameters, seed); this also shows the simulation code has not changed).
+    from grains.params import RunParams
+    from grains.runner import run
+
+    stored = load_run(os.path.join(SWEEP, "a2_w30_s0.npz"))
+    params = RunParams.from_dict(stored.meta["params"])
+    meta = run(params, out=tmp_path / "again.npz")
+    again = load_run(tmp_path / "again.npz")
+    for key in ("grains", "aspect_measured", "packing_fraction", "runout", "runout_thick",
+                "final_height", "duration", "duration_99", "stray_grains"):
+        assert meta[key] == stored.meta[key], key
+    assert np.array_equal(again.x, stored.x) and np.array_equal(again.vy, stored.vy)

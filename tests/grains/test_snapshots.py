@@ -49,6 +49,25 @@ def test_writer_resumes_by_truncating_to_the_checkpointed_frames(tmp_path):
     w.close()
 
 
+def test_unpickling_a_writer_does_not_touch_its_files(tmp_path):
+    # A checkpoint inspected from another process must not truncate the live
+    # run's frame files (that once zeroed frames of a running run).
+    import pickle
+
+    w = FrameWriter(str(tmp_path), 3, "float32")
+    w.append(*(np.ones((4, 3))))
+    w.flush()
+    blob = pickle.dumps(w)
+    w.append(*(np.full((4, 3), 2.0)))
+    w.flush()
+    size = os.path.getsize(tmp_path / "x.raw")
+    pickle.loads(blob)
+    assert os.path.getsize(tmp_path / "x.raw") == size
+    w.append(*(np.full((4, 3), 3.0)))
+    assert w.read("x")[:, 0].tolist() == [1, 2, 3]
+    w.close()
+
+
 def test_truncated_file_raises_naming_it(tmp_path):
     out, _ = _write(tmp_path)
     blob = out.read_bytes()

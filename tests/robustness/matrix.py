@@ -38,6 +38,7 @@ PAPER_CFL = 0.9
 MASS_TOL = 1e-12
 ENERGY_TOL = 1e-12
 GEOMETRIES = ("planar", "axisymmetric")
+PROFILE_TIMES = (0.25, 1.0, 2.0)   # t0: profiles checked too (during the rain of every cell)
 
 
 @dataclass(frozen=True)
@@ -116,7 +117,8 @@ def run_cell(cell: Cell):
     from shallow import Numerics
     from shallow.problems.column import solve_column
     return solve_column(cell.column_params(),
-                        Numerics(solver=cell.solver, cfl=cell.cfl, dt=cell.dt))
+                        Numerics(solver=cell.solver, cfl=cell.cfl, dt=cell.dt),
+                        times=PROFILE_TIMES)
 
 
 def check_cell(cell: Cell) -> dict:
@@ -138,8 +140,10 @@ def check_cell(cell: Cell) -> dict:
     hmin = float(np.min(r.h)) if finite else math.nan
     if not hmin >= 0.0:
         failures.append(f"min h = {hmin:.3g} < 0")
+    if sorted(r.profiles) != list(PROFILE_TIMES):
+        failures.append(f"profiles at {sorted(r.profiles)}, asked {PROFILE_TIMES}")
     for t, (hp, hup) in r.profiles.items():
-        if not (np.all(np.isfinite(hp)) and np.all(hp >= 0)):
+        if not (np.all(np.isfinite(hp)) and np.all(np.isfinite(hup)) and np.all(hp >= 0)):
             failures.append(f"bad profile at t = {t}")
     mass = float(r.mass_error)
     if not abs(mass) <= MASS_TOL:
@@ -199,7 +203,7 @@ def main(argv=None) -> int:
     worst_energy = min(r["energy"] for r in rows if r["energy"] == r["energy"])
     n_fail = sum(not r["ok"] for r in rows)
     print(f"\n{len(rows)} cells, {len(rows) - n_fail} pass, {n_fail} fail; "
-          f"worst |mass error| {worst_mass:.2e}, most negative energy residual/E0 {worst_energy:.3e}")
+          f"worst |mass error| {worst_mass:.2e}, smallest energy residual/E0 (must be >= -1e-12) {worst_energy:.3e}")
     return 0 if n_fail == 0 else 1
 
 

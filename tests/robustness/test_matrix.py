@@ -61,3 +61,37 @@ def test_check_cell_detects_a_failure(monkeypatch):
     monkeypatch.setattr(col, "solve_column", leaky)
     row = check_cell(Cell("paper", "planar", {"cells": 200}))
     assert not row["ok"] and any("mass" in f for f in row["failures"])
+
+
+def test_max_steps_ending_is_not_reported_as_t_end():
+    """A run cut by Numerics.max_steps ends neither at rest nor at t_end."""
+    from shallow import Numerics
+    from shallow.problems import column_scene
+    from shallow.solver import run
+    r = run(column_scene(cells=200), Numerics(max_steps=10))
+    assert not r.stopped and r.t < r.scene.t_end and r.steps == 10
+
+
+def test_max_steps_ending_is_flagged_in_the_summary():
+    from shallow import Numerics
+    from shallow.problems import column_scene
+    from shallow.solver import run
+    s = run(column_scene(cells=200), Numerics(max_steps=10)).summary()
+    assert any(k in s for k in ("status", "ended_by", "stopped_by", "max_steps_reached"))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="t_inf is not robust to round-off at fine grids: axisymmetric "
+                   "a = 50, eps = 0, 16000 cells gives duration 13.53 t0 without profile times and "
+                   "12.47 t0 with times=(0.5,) (runout equal to 3e-6, front stop 12.466 in both). "
+                   "A patch of the deposit at r = 4.7-5.8 with slopes up to 0.53 > mu/K = 0.45 "
+                   "(faces not held by kernel.step's hold test) creeps intermittently, |hu| <= 1e-4, "
+                   "and when it finally stops is decided by round-off")
+def test_fine_grid_duration_is_robust_to_round_off():
+    from shallow import Numerics
+    from shallow.problems.column import solve_column
+    p = dict(aspect=50, geometry="axisymmetric", eps=0.0, cells=16000)
+    a = solve_column(p, Numerics()).summary()
+    b = solve_column(p, Numerics(), times=(0.5,)).summary()
+    assert abs(a["runout"] - b["runout"]) <= 1e-4 * a["runout"]      # the runout is robust
+    assert abs(a["duration"] - b["duration"]) <= 0.01 * a["duration"]

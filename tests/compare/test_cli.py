@@ -1,0 +1,53 @@
+"""``python -m compare``: help, JSON output, one-line errors with exit code 2."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from compare.cli import main
+
+from .synthetic import write_ensemble
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def test_module_entry_point_help():
+    env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    p = subprocess.run([sys.executable, "-m", "compare", "--help"], capture_output=True,
+                       text=True, cwd=ROOT, env=env, timeout=120)
+    assert p.returncode == 0 and "report" in p.stdout and "calibrate" in p.stdout
+
+
+@pytest.mark.parametrize("command", [["report"], ["calibrate"], ["figures"]])
+def test_help(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(command + ["--help"])
+    assert exc.value.code == 0 and "usage" in capsys.readouterr().out
+
+
+def test_calibrate_json(tmp_path, capsys):
+    write_ensemble(tmp_path / "g", aspects=(2.0,), seeds=(0, 1))
+    assert main(["calibrate", "--grains", str(tmp_path / "g"), "--cells", "100",
+                 "--bootstrap", "10", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) >= {"mu", "interval"} and len(out["interval"]) == 2
+
+
+@pytest.mark.parametrize("args,word", [
+    (["calibrate", "--cells", "0"], "--cells"),
+    (["calibrate", "--aspects", "x"], "--aspects"),
+    (["calibrate", "--grains", "/nonexistent/dir"], "grains"),
+    (["report"], "--out"),
+    (["figures", "--out", "/nonexistent/dir"], "out"),
+])
+def test_bad_input_is_one_line_and_exit_2(args, word, capsys):
+    try:
+        code = main(args)
+    except SystemExit as exc:
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and word in lines[0] and "Traceback" not in err

@@ -1,0 +1,80 @@
+"""Reading grain runs written in the grains format (synthetic files)."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import grains
+from compare.grainruns import find_runs, profiles_at, snapshot_index, valid_frames
+
+from .synthetic import stretch, write_ensemble, write_synthetic_run
+
+
+@pytest.fixture
+def run_path(tmp_path):
+    path = tmp_path / "runs" / "a2_w10_s0.npz"
+    write_synthetic_run(path, gap_frame=3)
+    return path
+
+
+def test_find_runs_lists_finished_runs_only(tmp_path):
+    write_ensemble(tmp_path / "ens", aspects=(2.0, 3.0), seeds=(0, 1))
+    (tmp_path / "ens" / "other.json").write_text(json.dumps({"format": "something"}))
+    os.makedirs(tmp_path / "ens" / "a4_w10_s0.npz.partial")
+    t = find_runs(tmp_path)
+    assert len(t) == 4
+    assert sorted(t["aspect"].unique()) == [2.0, 3.0]
+    assert np.all(t["r0_d"] == 5.0)
+
+
+def test_find_runs_of_missing_directory_is_empty(tmp_path):
+    t = find_runs(tmp_path / "nothing")
+    assert len(t) == 0 and "runout" in t.columns
+
+
+def test_damaged_frame_is_skipped(run_path):
+    run = grains.load_run(run_path)
+    ok = valid_frames(run)
+    assert not ok[3] and ok.sum() == len(run.times) - 1
+    assert snapshot_index(run, run.times[3]) in (2, 4)
+
+
+def test_initial_column_profile_in_paper_units(run_path):
+    run = grains.load_run(run_path)
+    edges = np.linspace(0.0, 2.0, 11)              # [r0]
+    p = profiles_at(run, 0.0, edges)
+    inside = edges[1:] <= 1.0
+    # the column is h0 = a r0 = 2 r0 high over r < r0, at rest
+    assert np.allclose(p["h"][inside], 2.0, rtol=1e-3)
+    assert np.all(p["h"][~inside] < 1e-3)     # only the +-0.01 d jitter spills over
+    assert p["outside"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_spreading_velocity_in_sqrt_g_r0(run_path):
+    run = grains.load_run(run_path)
+    k = 6
+    t = float(run.times[k])
+    s = stretch(t, 0.18)
+    r0_d, t0 = 5.0, np.sqrt(10.0)
+    # bins of one stretched lattice period (s d), each holding one column of disks
+    edges = np.arange(0, 6) * s / r0_d                     # [r0]
+    p = profiles_at(run, t, edges)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    x0 = centres * r0_d / s                                # column positions at t = 0 [d]
+    # vx = rate x0 / t0 in sqrt(g d), so u/sqrt(g r0) = rate x0 / t0 / sqrt(r0_d)
+    assert np.allclose(p["u"], 0.18 * x0 / t0 / np.sqrt(r0_d), rtol=0.03)
+    # the stretch spreads a column of ny disks over s d: h = a / s [r0]
+    assert np.allclose(p["h"], 2.0 / s, rtol=0.01)
+
+
+def test_runs_without_snapshots_are_flagged(tmp_path):
+    from grains.snapshots import sidecar_path
+    path = tmp_path / "a2_w10_s0.npz"
+    write_synthetic_run(path)
+    side = sidecar_path(path)
+    meta = json.loads(open(side).read())
+    meta["params"]["snapshots"] = False
+    open(side, "w").write(json.dumps(meta))
+    t = find_runs(tmp_path)
+    assert len(t) == 1 and not bool(t["snapshots"].iloc[0])

@@ -1,0 +1,177 @@
+"""Cell-updates per second of the first-order scheme: ours, numpy, PyClaw.
+
+One session, the same 1000-cell dam break (h = 1 | 0.1 at x = 20 in a
+walled box of length 40, K g = 2), the same fixed dt = 1e-3 and the same
+number of steps for every implementation:
+
+(a) our compiled kernel (``shallow.run``),
+(b) the plain-numpy step (``shallow.reference.step``) in a Python loop,
+(c) PyClaw's compiled Roe solver with entropy fix
+    (``clawpack.riemann.shallow_roe_with_efix_1D``, first order), if
+    clawpack is installed (``bash benchmarks/setup_pyclaw.sh``); else skipped.
+
+Two cases: the bare Roe step (all three) and the Roe step with Coulomb
+friction and rain (ours and numpy: PyClaw has neither). Medians of
+``--repeats`` runs; compile time (a fresh numba cache) is measured
+separately, in a subprocess. Our result is checked against numpy's and
+PyClaw's (same scheme): the largest difference in h and hu is printed with
+the tolerance it must meet.
+
+Run: ``python benchmarks/kernel_speed.py [--steps 5000] [--repeats 5]``
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import machine_load, table, timed  # noqa: E402
+
+from shallow import CoulombFriction, EarthPressure, Numerics, Rain, run  # noqa: E402
+from shallow.problems import dambreak_scene  # noqa: E402
+from shallow.reference import step as numpy_step  # noqa: E402
+
+CELLS, LENGTH, DAM, H_LEFT, H_RIGHT, DT = 1000, 40.0, 20.0, 1.0, 0.1, 1e-3
+MU, RAIN_RADIUS = 0.1, 5.0
+AGREE_TOL = 1e-10     # max |difference| in h and hu (values O(1)): round-off over the run
+
+
+def scene(effects, steps):
+    extra = []
+    if "friction" in effects:
+        extra.append(CoulombFriction(MU))
+    if "rain" in effects:     # rains throughout the run: t_f = steps * dt
+        extra.append(Rain(radius=RAIN_RADIUS, fall_height=(steps * DT) ** 2))
+    base = dambreak_scene(h_left=H_LEFT, h_right=H_RIGHT, dam_at=DAM, length=LENGTH,
+                          cells=CELLS, t_end=1.5 * steps * DT)
+    return base.replace(effects=(EarthPressure(1.0),) + tuple(extra), contain_front=False)
+
+
+def ours(sc, steps):
+    r = run(sc, Numerics(dt=DT, stop_at_rest=False, max_steps=steps))
+    assert r.steps == steps and r.dt_reductions == 0 and r.retakes == 0
+    return r.h.copy(), r.hu.copy()
+
+
+def numpy_loop(sc, steps):
+    grid = sc.grid
+    h, hu = sc.initial_state()
+    g = sc.g
+    gK = sc.K * g
+    mu = sc.friction.mu if sc.friction else None
+    weight = grid.overlap_fraction(-RAIN_RADIUS, RAIN_RADIUS) if sc.rain else None
+    t_f = sc.rain.fall_time(g) if sc.rain else 0.0
+    t = 0.0
+    for _ in range(steps):
+        depth = sc.rain.depth_between(t, t + DT, g) if sc.rain else 0.0
+        h, hu = numpy_step(h, hu, grid, DT, gK, g, "roe", 2e-7, mu=mu, rain_depth=depth,
+                           rain_weight=weight)
+        t += DT
+    assert t_f == 0.0 or t <= t_f * (1 + 1e-9)
+    return h, hu
+
+
+def pyclaw_setup(sc, steps):
+    """A PyClaw solver on the same grid, data and dt; returns a run() closure."""
+    from clawpack import pyclaw, riemann
+
+    h0, hu0 = sc.initial_state()
+
+    def go():
+        solver = pyclaw.ClawSolver1D(riemann.shallow_roe_with_efix_1D)
+        solver.kernel_language = "Fortran"
+        solver.order = 1
+        solver.bc_lower[0] = pyclaw.BC.wall
+        solver.bc_upper[0] = pyclaw.BC.wall
+        solver.dt_variable = False
+        solver.dt_initial = DT
+        solver.dt = DT
+        solver.cfl_max = 1.0
+        solver.cfl_desired = 0.9
+        solver.max_steps = steps + 10
+        solver.verbosity = 0
+        x = pyclaw.Dimension(0.0, LENGTH, CELLS, name="x")
+        domain = pyclaw.Domain(x)
+        state = pyclaw.State(domain, 2)
+        state.problem_data["grav"] = sc.K * sc.g
+        state.q[0, :] = h0
+        state.q[1, :] = hu0
+        solution = pyclaw.Solution(state, domain)
+        solver.setup(solution)
+        solver.evolve_to_time(solution, steps * DT)
+        taken = solver.status["numsteps"]
+        return state.q[0].copy(), state.q[1].copy(), taken
+
+    return go
+
+
+def compile_seconds():
+    """First-call time of a run with an empty numba cache (a fresh process)."""
+    code = ("import time; t=time.perf_counter(); from shallow import run, Numerics; "
+            "from shallow.problems import dambreak_scene; "
+            "run(dambreak_scene(cells=50, t_end=0.01)); print(time.perf_counter()-t)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=env, timeout=900)
+    return float(out.stdout.strip().splitlines()[-1]) if out.returncode == 0 else float("nan")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--steps", type=int, default=5000)
+    p.add_argument("--repeats", type=int, default=5)
+    args = p.parse_args(argv)
+    steps, reps = args.steps, args.repeats
+    updates = CELLS * steps
+    print(f"dam break, {CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs; "
+          f"load average {machine_load():.2f} on {os.cpu_count()} cores")
+    print(f"numba compile time (fresh cache, separate process): {compile_seconds():.1f} s")
+
+    try:
+        here = os.getcwd()
+        with tempfile.TemporaryDirectory() as tmp:    # PyClaw writes pyclaw.log into the cwd
+            os.chdir(tmp)
+            try:
+                from clawpack import pyclaw  # noqa: F401
+            finally:
+                os.chdir(here)
+        have_pyclaw = True
+    except ImportError:
+        have_pyclaw = False
+        print("PyClaw: clawpack is not installed (bash benchmarks/setup_pyclaw.sh); skipped")
+
+    rows, checks = [], []
+    for case in ("roe", "roe+friction+rain"):
+        sc = scene(case, steps)
+        ours(sc, 10)                                   # load the compiled code first
+        (h_a, hu_a), w_a, c_a = timed(lambda: ours(sc, steps), reps)
+        (h_b, hu_b), w_b, c_b = timed(lambda: numpy_loop(sc, steps), reps)
+        rows.append((case, "ours (numba)", updates / w_a / 1e6, updates / c_a / 1e6, 1.0))
+        rows.append((case, "numpy reference", updates / w_b / 1e6, updates / c_b / 1e6, w_b / w_a))
+        checks.append((case, "ours vs numpy", float(np.max(np.abs(h_a - h_b))),
+                       float(np.max(np.abs(hu_a - hu_b))), AGREE_TOL))
+        if case == "roe" and have_pyclaw:
+            go = pyclaw_setup(sc, steps)
+            go()
+            (h_c, hu_c, taken), w_c, c_c = timed(go, reps)
+            assert taken == steps, f"PyClaw took {taken} steps, not {steps}"
+            rows.append((case, "PyClaw Roe+efix (Fortran)", updates / w_c / 1e6,
+                         updates / c_c / 1e6, w_c / w_a))
+            checks.append((case, "ours vs PyClaw", float(np.max(np.abs(h_a - h_c))),
+                           float(np.max(np.abs(hu_a - hu_c))), AGREE_TOL))
+    print()
+    print(table(rows, ["case", "implementation", "M cell-updates/s (wall)",
+                       "M cell-updates/s (CPU)", "ours faster by (wall)"]))
+    print()
+    print(table([c + ("yes" if max(c[2], c[3]) <= c[4] else "NO",) for c in checks],
+                ["case", "check", "max|dh|", "max|dhu|", "tolerance", "agrees"]))
+
+
+if __name__ == "__main__":
+    main()

@@ -120,6 +120,35 @@ def cell_states(h, hu, h_dry, sqrt_gK, u, sq):
 
 
 @njit(**JIT)
+def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_depth,
+            rain_weight, stays, static):
+    """With friction: no mass crosses a face whose two cells are at rest and stay so.
+
+    A cell at rest whose explicit momentum increment over dt is within the
+    friction it can mobilise over ``dt_cap`` (mu g h dt_cap, h including this
+    step's rain) stays at rest (``stays``). Where both cells of a face stay,
+    the upwind mass flux -- a pure numerical diffusion between still cells --
+    is set to zero, so nothing creeps where nothing moves (a face steeper than
+    mu/K whose push is shared by two cells may be such a face). ``static[i]``:
+    cell i stays and exchanges no mass; it does no friction work.
+    """
+    n = h.size
+    for i in range(n):
+        hi = h[i]
+        p = 0.5 * gK * hi * hi
+        push_r = 0.0 if held[i + 1] else area[i + 1] * (Fhu[i + 1] - p)
+        push_l = 0.0 if held[i] else area[i] * (Fhu[i] - p)
+        increment = dt * inv_volume[i] * (push_r - push_l)
+        cap = mu_g * (hi + rain_weight[i] * rain_depth) * dt_cap
+        stays[i] = (hu[i] == 0.0) & (abs(increment) <= cap)
+    for j in range(1, n):
+        if stays[j - 1] and stays[j]:
+            Fh[j] = 0.0
+    for i in range(n):
+        static[i] = stays[i] & (Fh[i] == 0.0) & (Fh[i + 1] == 0.0)
+
+
+@njit(**JIT)
 def _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held, external, src_h, src_hu):
     """h, hu += the flux divergence (metric form) and any external source, in
     place; returns (changed, negative): some h changed, some h < 0."""
@@ -184,12 +213,15 @@ def _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, lo, hi, out):
 
 @njit(**JIT)
 def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
-                         front_threshold, energy, speed):
+                         front_threshold, energy, speed, static):
     """Dry cells lose their momentum, the Coulomb projection (if ``friction``),
     then the cell states u, sqrt(h) for the next step.
 
     ``energy[i]`` receives the kinetic energy the projection removed from cell
-    i, ``speed[i]`` its (|u| + c) / w. Returns (moving, finite, i_front).
+    i, ``speed[i]`` its (|u| + c) / w. A ``static`` cell (at rest, no mass
+    exchanged, see :func:`_settle`) that the projection keeps at rest has
+    not moved: static friction does no work, so nothing is booked for it.
+    Returns (moving, finite, i_front).
     """
     n = h.size
     moving = False
@@ -207,6 +239,7 @@ def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry,
             slowed = hun - cap if hun > 0.0 else hun + cap
             slowed = 0.0 if abs(hun) <= cap else slowed
             lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
+            lost = 0.0 if (static[i] and slowed == 0.0) else lost
             hun = slowed
         hun = hun if wet else 0.0
         energy[i] = volume[i] * lost if wet else 0.0
@@ -244,13 +277,15 @@ def total(values):
 @njit(**JIT)
 def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
            Fh, Fhu, held, friction, mu, rain_depth, rain_weight, rain_lo, rain_hi,
-           external, src_h, src_hu, front_threshold, out, scratch_a, scratch_b):
+           external, src_h, src_hu, front_threshold, out, scratch_a, scratch_b,
+           stays, static):
     """Apply the fluxes and the sources over dt; refresh u and sqrt(h).
 
     Per cell, in this order: flux divergence, external source, clipping of a
     negative depth (ledgered; should never happen), rain on cells
     rain_lo..rain_hi-1, zero momentum where dry, the Coulomb projection.
-    ``scratch_a``, ``scratch_b`` are work arrays of N values.
+    ``scratch_a``, ``scratch_b`` are work arrays of N values, ``stays``,
+    ``static`` boolean work arrays of N (see :func:`_settle`).
 
     Returns
     -------
@@ -259,6 +294,11 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
     ratio : float           max (|u| + c) / w of the new state (next dt = cfl / ratio)
     finite : bool
     """
+    if friction and not external:
+        _settle(h, hu, area, inv_volume, dt, dt, gK, mu * g, Fh, Fhu, held, rain_depth,
+                rain_weight, stays, static)
+    else:
+        static[:] = False
     changed, negative = _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held,
                                     external, src_h, src_hu)
     if external:
@@ -272,7 +312,7 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
                          out)
     moving, finite, i_front = _friction_and_states(
         h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
-        front_threshold, scratch_a, scratch_b)
+        front_threshold, scratch_a, scratch_b, static)
     if friction:
         out[L.D_FRICTION] += total(scratch_a)
     return moving or changed, i_front, largest(scratch_b), finite
@@ -380,7 +420,8 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
     moving, i_front, cratio, finite = update(
         h, hu, u, sq, area, volume, 1.0 / volume, 1.0 / cfl_width, dt, gK, g, sqrt_gK, h_dry,
         Fh, Fhu, held, friction, mu, rain_depth, rain_weight, lo, hi, external, src_h, src_hu,
-        front_threshold, out, np.empty(n), np.empty(n))
+        front_threshold, out, np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_),
+        np.empty(n, dtype=np.bool_))
     outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, out)
     return moving, ratio * dt, i_front, 1.0 / cratio, finite
 
@@ -431,6 +472,8 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
     inv_volume = 1.0 / volume
     scratch_a = np.empty(n)
     scratch_b = np.empty(n)
+    stays = np.empty(n, dtype=np.bool_)
+    static = np.empty(n, dtype=np.bool_)
     rain_lo, rain_hi = rain_cells(rain_radius_weight)
     hold_slope = mu * dx / (gK / g) if friction else -1.0
     cratio = largest_speed_ratio(u, sq, inv_width, sqrt_gK)
@@ -470,7 +513,8 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         moving, i_front, cratio, finite = update(
             h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
             Fh, Fhu, held, friction, mu, rain_depth, rain_radius_weight, rain_lo, rain_hi,
-            external, src_h, src_hu, front_threshold, ledger, scratch_a, scratch_b)
+            external, src_h, src_hu, front_threshold, ledger, scratch_a, scratch_b,
+            stays, static)
         outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, ledger)
         t_start = t
         t = t + dt

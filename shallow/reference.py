@@ -99,9 +99,16 @@ def step(h, hu, grid, dt, gK, g, solver, h_dry, left_open=False, right_open=Fals
     A, V = grid.face_area, grid.volume
     lam = dt / V
     p = 0.5 * gK * h * h
-    hn = h - lam * (A[1:] * Fh[1:] - A[:-1] * Fh[:-1])
     push_r = np.where(frozen[1:], 0.0, A[1:] * (Fhu[1:] - p))
     push_l = np.where(frozen[:-1], 0.0, A[:-1] * (Fhu[:-1] - p))
+    if friction:
+        # cells at rest that stay at rest exchange no mass (kernel._settle)
+        rained = 0.0 if rain_weight is None else rain_weight * rain_depth
+        stays = (hu == 0) & (np.abs(lam * (push_r - push_l)) <= mu * g * (h + rained) * dt)
+        still = np.zeros(Fh.shape, dtype=bool)
+        still[1:-1] = stays[:-1] & stays[1:]
+        Fh = np.where(still, 0.0, Fh)
+    hn = h - lam * (A[1:] * Fh[1:] - A[:-1] * Fh[:-1])
     hun = hu - lam * (push_r - push_l)
     hn = np.maximum(hn, 0.0)
     if rain_depth > 0 and rain_weight is not None:

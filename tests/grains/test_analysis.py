@@ -40,3 +40,14 @@ def test_fit_csv(tmp_path):
     assert fit.exponent == pytest.approx(0.5)
     with pytest.raises(ValueError, match="column"):
         fit_csv([str(path)], column="nope")
+
+
+def test_front_stop_time():
+    from grains.analysis import front_stop_time
+
+    t = np.arange(6.0)
+    assert front_stop_time(t, [0, 5, 9.95, 10.2, 9.92, 10.0]) == 2.0
+    assert front_stop_time(t, [0, 5, 9.95, 10.2, 9.8, 10.0], fraction=1.0) == 5.0
+    assert front_stop_time(t, [0, 5, 9.0, 9.5, 9.0, 10.0]) == 5.0
+    with pytest.raises(ValueError):
+        front_stop_time(t, [1.0])

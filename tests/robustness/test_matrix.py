@@ -81,12 +81,6 @@ def test_max_steps_ending_is_flagged_in_the_summary():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="t_inf is not robust to round-off at fine grids: axisymmetric "
-                   "a = 50, eps = 0, 16000 cells gives duration 13.53 t0 without profile times and "
-                   "12.47 t0 with times=(0.5,) (runout equal to 3e-6, front stop 12.466 in both). "
-                   "A patch of the deposit at r = 4.7-5.8 with slopes up to 0.53 > mu/K = 0.45 "
-                   "(faces not held by kernel.step's hold test) creeps intermittently, |hu| <= 1e-4, "
-                   "and when it finally stops is decided by round-off")
 def test_fine_grid_duration_is_robust_to_round_off():
     from shallow import Numerics
     from shallow.problems.column import solve_column

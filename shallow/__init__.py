@@ -7,6 +7,10 @@ Public API::
     from shallow import Uniform, Step, Column, CellValues, Profile
     from shallow.problems import column_scene, dambreak_scene
 """
+from .jitcache import ensure_fresh_cache
+
+ensure_fresh_cache()     # before any compiled function is loaded (see jitcache)
+
 from .effects import CoulombFriction, EarthPressure, ExternalSource, Rain
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
 from .grid import Grid

@@ -39,10 +39,10 @@ full Riemann solver; sums use interleaved accumulators), and the Courant
 number is known before the update, so no step is ever computed twice. The
 loop runs entirely in compiled code; Python only sets it up.
 
-Caching caveat: numba's on-disk cache (``cache=True``) is keyed by each
-function's own source file, and a cached caller embeds its callees. After an
-edit to ``shallow/riemann/*.py`` alone, delete ``shallow/**/__pycache__/*.nbi``
-and ``*.nbc``, or the kernel keeps running the old fluxes.
+Caching: numba's on-disk cache (``cache=True``) is keyed by each function's
+own source file, while a cached caller embeds its callees; ``shallow.jitcache``
+clears the package's caches whenever any of its sources changes, so an edit
+to ``shallow/riemann/*.py`` alone cannot leave the kernel running old fluxes.
 """
 import numpy as np
 from numba import njit

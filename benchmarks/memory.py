@@ -6,9 +6,9 @@ Each case runs in a fresh Python process, which reports its peak RSS
 the size of what it saved:
 
 * shallow water, 64 000 cells (dry dam break in [0, 40], t = 1), with 0, 20
-  and 80 stored profiles (``run(..., times=...)``) and the result saved with
-  ``Result.save``: if history were streamed, peak RSS would not grow with the
-  number of profiles;
+  and 80 stored profiles (``run(..., times=...)``), kept in memory or streamed
+  to a history folder (``run(..., history=DIR)``), the result saved with
+  ``Result.save``: streamed, peak RSS does not grow with the number of profiles;
 * grains (if the ``grains`` package runs here): a column of about 8000 grains
   (a = 10, width 40 d) for ``--grain-time`` t0 of collapse, snapshots off and
   on (every 0.05 t0 and every 0.01 t0), written to a file.
@@ -56,15 +56,17 @@ SHALLOW = PEAK + """
 import json, os, sys, numpy as np
 from shallow import run
 from shallow.problems import dambreak_scene
-n_profiles, path = int(sys.argv[1]), sys.argv[2]
+n_profiles, path, streamed = int(sys.argv[1]), sys.argv[2], sys.argv[3] == "1"
 base = peak_mb()
 scene = dambreak_scene(cells=64000, t_end=1.0)
 times = list(np.linspace(0.0, 1.0, n_profiles + 1)[1:]) if n_profiles else []
-r = run(scene, times=times)
+history = path + ".history" if streamed else None
+r = run(scene, times=times, history=history)
 r.save(path)
+size = os.path.getsize(path) + (sum(os.path.getsize(os.path.join(history, f))
+                                    for f in os.listdir(history)) if history else 0)
 print(json.dumps({"peak_mb": peak_mb(), "anon_mb": peak_anon_mb(), "import_mb": base,
-                  "steps": r.steps,
-                  "profiles": len(r.profiles), "file_mb": os.path.getsize(path) / 2**20}))
+                  "steps": r.steps, "file_mb": size / 2**20}))
 """
 
 GRAINS = PEAK + """
@@ -103,15 +105,19 @@ def main(argv=None):
     args = ap.parse_args(argv)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for n in (0, 20, 80):
-            d = child(SHALLOW, n, os.path.join(tmp, f"s{n}.npz"))
-            rows.append(("shallow 64000 cells", f"{n} profiles", d["peak_mb"], d["anon_mb"],
-                         d["import_mb"], d["peak_mb"] - d["import_mb"], d["file_mb"]))
+        for streamed in (0, 1):
+            for n in (0, 20, 80):
+                d = child(SHALLOW, n, os.path.join(tmp, f"s{n}_{streamed}.npz"), streamed)
+                how = "streamed (history=DIR)" if streamed else "in memory"
+                rows.append(("shallow 64000 cells", f"{n} profiles, {how}", d["peak_mb"],
+                             d["anon_mb"], d["import_mb"], d["peak_mb"] - d["import_mb"],
+                             d["file_mb"]))
         print(table(rows, HEAD))
-        per = (rows[2][5] - rows[0][5]) / 80
-        print(f"shallow: peak RSS grows by {per:.2f} MB per stored profile (one profile of "
-              f"h and hu is {64000 * 16 / 2**20:.2f} MB): profiles are "
-              f"{'accumulated in memory' if per > 0.5 else 'not accumulated'}")
+        for k, how in ((0, "in memory"), (3, "streamed")):
+            per = (rows[k + 2][5] - rows[k][5]) / 80
+            print(f"shallow, {how}: peak RSS grows by {per:.2f} MB per stored profile (one "
+                  f"profile of h and hu is {64000 * 16 / 2**20:.2f} MB)")
+        shallow_rows = len(rows)
         if args.skip_grains:
             return
         grows = []
@@ -129,10 +135,10 @@ def main(argv=None):
                          d["peak_mb"], d["anon_mb"], d["import_mb"],
                          d["peak_mb"] - d["import_mb"], d["file_mb"]))
         print()
-        print(table(rows[3:], HEAD))
+        print(table(rows[shallow_rows:], HEAD))
         print(f"grains: peak anonymous RSS with the densest snapshots minus without: "
               f"{grows[2] - grows[0]:.1f} MB, while the saved snapshots take "
-              f"{rows[-1][6] - rows[3][6]:.1f} MB (compressed)")
+              f"{rows[-1][6] - rows[shallow_rows][6]:.1f} MB (compressed)")
 
 
 if __name__ == "__main__":

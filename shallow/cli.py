@@ -95,6 +95,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--dam-at", dest="dam_at", type=_float, help="dam break: dam position (default 20)")
     r.add_argument("--times", type=_floats, default=[], help="comma-separated profile times in t0")
     r.add_argument("--save", metavar="FILE.npz", help="save r, h, hu, t_front, front, profiles")
+    r.add_argument("--history", metavar="DIR",
+                   help="stream the --times profiles to this folder instead of memory")
     r.add_argument("--json", action="store_true", help="print one JSON object")
     _add_numerics(r)
 
@@ -136,6 +138,8 @@ def _run(args):
     numerics = Numerics(solver=args.solver, cfl=args.cfl, dt=args.dt)
     if args.save:
         _check_output_path(args.save)
+    if args.history:
+        _check_output_path(args.history)
     if args.scene == "column":
         for name in DAMBREAK_ONLY:
             if getattr(args, name) is not None:
@@ -145,7 +149,8 @@ def _run(args):
                       K=args.K, h_i=0.1 if args.h_i is None else args.h_i, eps=args.eps,
                       cells=1000 if args.cells is None else args.cells, length=args.length,
                       rain=not args.no_rain, t_end=args.t_end)
-        result = solve_column(params, numerics, times=args.times, progress=_progress_bar())
+        result = solve_column(params, numerics, times=args.times, progress=_progress_bar(),
+                              history=args.history)
     else:
         for name in COLUMN_ONLY:
             value = getattr(args, name)
@@ -158,7 +163,8 @@ def _run(args):
                                cells=2000 if args.cells is None else args.cells,
                                geometry=args.geometry, t_end=1.0 if args.t_end is None else args.t_end,
                                mu=0.0 if args.mu is None else args.mu, K=args.K, eps=args.eps)
-        result = run(scene, numerics, times=args.times, progress=_progress_bar())
+        result = run(scene, numerics, times=args.times, progress=_progress_bar(),
+                     history=args.history)
     if args.save:
         result.save(args.save)
     summary = result.summary()

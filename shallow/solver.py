@@ -29,7 +29,8 @@ def _validate_times(times, t_end):
     return sorted(set(out))
 
 
-def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None) -> Result:
+def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
+        history=None) -> Result:
     """Solve ``scene`` and return a :class:`~shallow.result.Result`.
 
     Parameters
@@ -40,6 +41,10 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
         Times (t0) at which to store profiles h, hu.
     progress : callable(t, t_end) or None
         Called between segments (for progress bars).
+    history : str or None
+        A folder to stream the profiles to (:class:`shallow.history.HistoryWriter`)
+        instead of keeping them in ``Result.profiles``: memory stays flat
+        however many profiles are asked for.
 
     Raises
     ------
@@ -94,13 +99,13 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
     sample_t[0], sample_front[0] = 0.0, front0
     n_samples = 1
     next_sample = numerics.sample_every
-    profiles = {}
+    profiles = _ProfileStore(history, grid.centres)
     stops = [t for t in times] + [scene.t_end]
     t = 0.0
     status = kn.REACHED_T_STOP
     wall0 = _time.perf_counter()
     if 0.0 in times:
-        profiles[0.0] = (h.copy(), hu.copy())
+        profiles.add(0.0, h, hu)
     for t_stop in stops:
         while t < t_stop:
             one_step = source is not None
@@ -136,10 +141,12 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
                 break
         if status not in (kn.REACHED_T_STOP,):
             break
-        if t_stop in times:
-            profiles[t_stop] = (h.copy(), hu.copy())
+        if t_stop in times and t_stop not in profiles:
+            profiles.add(t_stop, h, hu)
     wall = _time.perf_counter() - wall0
 
+    if status in (kn.NON_FINITE, kn.FRONT_AT_BOUNDARY):
+        profiles.finish(status)          # a streamed history is removed, never left half-made
     if status == kn.NON_FINITE:
         raise UnstableRunError(f"non-finite values at t = {t:.6g} after {counters[0]} steps "
                                f"(scene {scene.name}); this is a solver defect, please report it")
@@ -151,7 +158,7 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
         # the state stays as it is: fill the profiles asked for after the rest time
         for tp in times:
             if tp not in profiles:
-                profiles[tp] = (h.copy(), hu.copy())
+                profiles.add(tp, h, hu)
         if sample_t[n_samples - 1] < t:
             sample_t[n_samples] = t
             sample_front[n_samples] = front_state[0]
@@ -162,7 +169,7 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
     return Result(
         scene=scene, numerics=numerics, t=t, h=h, hu=hu,
         t_front=sample_t[:n_samples].copy(), front=sample_front[:n_samples].copy(),
-        profiles=profiles, ledger=ledger.copy(), steps=int(counters[0]),
+        profiles=profiles.finish(status), ledger=ledger.copy(), steps=int(counters[0]),
         dt_reductions=int(counters[1]), retakes=int(counters[2]),
         stopped=status == kn.AT_REST,
         rest_time=float(front_state[2]) if status == kn.AT_REST else float("nan"),
@@ -171,3 +178,29 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None)
         energy_initial=E_initial, energy_now=E_now, h_dry=h_dry,
         rain_end=rain_end if rain is not None else float("nan"),
     )
+
+
+class _ProfileStore:
+    """Profiles in memory (a dict t -> (h, hu)) or streamed to a history folder."""
+
+    def __init__(self, history, r):
+        from .history import HistoryWriter
+        self.memory = {}
+        self.writer = HistoryWriter(history, r) if history else None
+
+    def add(self, t, h, hu):
+        if self.writer is not None:
+            self.writer.append(t, h, hu)
+        else:
+            self.memory[t] = (h.copy(), hu.copy())
+
+    def __contains__(self, t):
+        return t in (self.writer if self.writer is not None else self.memory)
+
+    def finish(self, status):
+        if self.writer is not None:
+            if status in (kn.NON_FINITE, kn.FRONT_AT_BOUNDARY):
+                self.writer.abort()
+            else:
+                self.writer.close({"status": int(status)})
+        return self.memory

@@ -95,7 +95,8 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
                  name="column" if rain else "column-norain")
 
 
-def solve_column(params: dict, numerics=None, times=(), progress=None, max_retries: int = 6):
+def solve_column(params: dict, numerics=None, times=(), progress=None, max_retries: int = 6,
+                 history=None):
     """Build and run a column; with an automatic length, grow the domain
     (keeping the cell size) until the front stays inside.
 
@@ -110,7 +111,7 @@ def solve_column(params: dict, numerics=None, times=(), progress=None, max_retri
     scene = column_scene(**params)
     for _ in range(max_retries + 1):
         try:
-            return run(scene, numerics, times=times, progress=progress)
+            return run(scene, numerics, times=times, progress=progress, history=history)
         except DomainTooShortError:
             if not auto:
                 raise

@@ -27,6 +27,9 @@ def main(argv=None):
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--cells", default="1000,2000,4000,8000,16000")
     p.add_argument("--cache", default=os.path.join(RESULTS, "cache"))
+    p.add_argument("--converged", type=int, default=None,
+                   help="cells of the setting verified converged by studies/refine_check.py "
+                        "(its laws are tabulated too)")
     args = p.parse_args(argv)
     os.makedirs(RESULTS, exist_ok=True)
     cells = [int(c) for c in args.cells.split(",")]
@@ -61,6 +64,9 @@ def main(argv=None):
             break
     print("converged setting (every runout changes < 0.5% on the next refinement):",
           f"{converged} cells" if converged else "none of these")
+    if args.converged:
+        converged = args.converged
+        print(f"tabulating {converged} cells as converged (checked by studies/refine_check.py)")
     tables = []
     for label, sweep in sweeps.items():
         n = int(sweep.cells.iloc[0])

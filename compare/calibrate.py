@@ -17,7 +17,9 @@ Interval
     cubic spline of ln R_sw in ln mu per aspect (``grid`` points, checked
     against the solver at the fitted mu: ``spline_error``). With one seed per
     aspect the bootstrap cannot see any scatter and the interval collapses
-    to a point: ``degenerate`` is then True.
+    to a point: ``degenerate`` is then True. The interval reflects the seed
+    scatter only, not the model's misfit across aspects: if one mu cannot fit
+    every aspect, ``rms_log_misfit`` and the per-aspect ``mu_alone`` show it.
 """
 from __future__ import annotations
 
@@ -99,7 +101,10 @@ def calibrate(runs, cells=1000, n_boot=400, grid=25, seed=0, numerics=None, mode
         ``mu``, ``interval`` [low, high], ``objective`` (J at mu),
         ``rms_log_misfit`` (sqrt J), ``n_runs``, ``aspects``,
         ``seeds_per_aspect``, ``degenerate``, ``spline_error`` (relative, at
-        mu), ``paper_mu``, ``evaluations`` (solver runs).
+        mu), ``per_aspect`` (geometric-mean grain runout, shallow water at mu
+        and their relative difference per aspect, and ``mu_alone``: the mu
+        fitting that aspect alone, on the spline), ``at_bound`` (the fit hit the search bounds ``bounds``: not a
+        minimum), ``paper_mu``, ``evaluations`` (solver runs).
     """
     if int(n_boot) < 1:
         raise ValueError(f"n_boot: must be >= 1, got {n_boot!r}")
@@ -125,11 +130,19 @@ def calibrate(runs, cells=1000, n_boot=400, grid=25, seed=0, numerics=None, mode
             return float(np.mean((pred - r_b) ** 2))
         boots.append(_minimise(j))
     low, high = np.percentile(boots, [2.5, 97.5])
+    per_aspect = [{"aspect": float(a), "grains_mean": float(np.exp(np.mean(np.log(runout[g])))),
+                   "shallow_water": model(a, mu),
+                   "relative_difference": float(model(a, mu) / np.exp(np.mean(np.log(runout[g]))) - 1),
+                   "mu_alone": _minimise(lambda m, a=a, g=g: float(
+                       np.mean((splines[a](np.log(m)) - np.log(runout[g])) ** 2)))}
+                  for a, g in zip(unique, groups)]
     counts = [int(g.size) for g in groups]
     J = objective(mu, aspect, runout, model)
     return {"mu": mu, "interval": [float(low), float(high)], "objective": J,
             "rms_log_misfit": float(np.sqrt(J)), "n_runs": int(aspect.size),
             "aspects": [float(a) for a in unique], "seeds_per_aspect": counts,
             "degenerate": bool(max(counts) < 2), "spline_error": float(spline_error),
-            "n_boot": int(n_boot), "cells": int(model.cells) if hasattr(model, "cells") else None,
+            "at_bound": bool(min(mu - MU_BOUNDS[0], MU_BOUNDS[1] - mu) < 1e-3),
+            "bounds": list(MU_BOUNDS),
+            "per_aspect": per_aspect, "n_boot": int(n_boot), "cells": int(model.cells) if hasattr(model, "cells") else None,
             "paper_mu": PAPER_MU, "evaluations": getattr(model, "evaluations", None)}

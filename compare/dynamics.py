@@ -9,7 +9,17 @@ Comparison bins
     coarse-grained onto the same edges (:mod:`compare.coarse`), since single
     cells (0.03 r0 = 0.6 d) are narrower than a grain.
 Times
-    Each model at its own t/t_inf (grains: the snapshot nearest f t_inf).
+    Each model at its own t/t_inf (grains: the valid snapshot nearest f t_inf).
+    The paper's t_inf is when the front stops, "once the front has stopped most
+    of the grains are stationary, and only minor surface flows involving a few
+    particles are observed". For grains we use ``duration_99`` (99 % of the
+    contiguous mass at rest, :data:`GRAIN_T_INF`): ``duration`` (every grain at
+    rest) includes that late surface creep, and the gap-rule front cannot give a
+    stop time, because it retreats at the end of a run when edge grains detach
+    (by 0.4-0.9 r0 in the first runs). All three times are in ``comparison.csv``.
+Widths
+    Seeds of one column width (one r0 in d) form an ensemble: by default the
+    width with the most runs at that aspect (ties: the widest).
 Grain ensemble
     Profiles are averaged over seeds; misfits are given for that mean profile
     and, per seed, as their mean and spread.
@@ -22,6 +32,8 @@ from .grainruns import front_curve, profiles_at
 from .misfit import l1_distance, l1_relative, relative_difference
 from .swdynamics import FRACTIONS, rebin, run_dynamics
 
+#: The grain run's time used as t_inf (see the module docstring).
+GRAIN_T_INF = "duration_99"
 #: Normalised time grid for ensemble fronts, t/t_inf.
 TAU = np.linspace(0.0, 1.2, 241)
 
@@ -73,7 +85,7 @@ def grain_part(runs, edges, fractions, load_run) -> dict:
     h, h_top, u, t_snap, outside = [], [], [], [], []
     for _, row in runs.iterrows():
         run = load_run(row["path"])
-        t_inf = float(row["duration"])
+        t_inf = float(row[GRAIN_T_INF])
         r_inf = float(row["runout"])
         t, r = front_curve(run)
         fronts.append(normalised_front(t, r, t_inf, r_inf))
@@ -92,9 +104,9 @@ def grain_part(runs, edges, fractions, load_run) -> dict:
         outside.append(po)
         seeds.append(int(row["seed"]))
         runout.append(r_inf)
-        duration.append(t_inf)
+        duration.append(float(row["duration"]))
         duration_99.append(float(row["duration_99"]))
-    return {"g_seed": np.array(seeds, int), "g_runout": np.array(runout),
+    return {"g_seed": np.array(seeds, int), "g_width": np.asarray(runs["width"], float), "g_runout": np.array(runout),
             "g_duration": np.array(duration), "g_duration_99": np.array(duration_99),
             "g_front_norm": np.array(fronts).reshape(len(seeds), TAU.size),
             "g_h": np.array(h).reshape(len(seeds), len(fractions), edges.size - 1),
@@ -102,6 +114,15 @@ def grain_part(runs, edges, fractions, load_run) -> dict:
             "g_u": np.array(u).reshape(len(seeds), len(fractions), edges.size - 1),
             "g_t_snap": np.array(t_snap).reshape(len(seeds), len(fractions)),
             "g_outside": np.array(outside).reshape(len(seeds), len(fractions))}
+
+
+def pick_width(runs):
+    """The runs of the width with the most runs (ties: the widest); empty stays empty."""
+    if runs is None or len(runs) == 0:
+        return runs
+    counts = runs.groupby("width").size()
+    best = max(counts.index, key=lambda w: (counts[w], w))
+    return runs[runs["width"] == best]
 
 
 def dynamics(aspect, runs=None, mu=0.45, mu_fit=None, cells=1000, bin_r0=0.1,
@@ -112,7 +133,8 @@ def dynamics(aspect, runs=None, mu=0.45, mu_fit=None, cells=1000, bin_r0=0.1,
     ----------
     aspect : float
     runs : pandas.DataFrame or None
-        The grain runs at this aspect (None or empty: shallow water only).
+        The grain runs at this aspect (None or empty: shallow water only);
+        only those of one width are used (:func:`pick_width`).
     mu : float
         The paper's friction (0.45).
     mu_fit : float, optional
@@ -128,6 +150,7 @@ def dynamics(aspect, runs=None, mu=0.45, mu_fit=None, cells=1000, bin_r0=0.1,
     if mu_fit is not None and np.isfinite(mu_fit):
         fit, _ = sw_part(aspect, mu_fit, cells, bin_r0, fractions, numerics, prefix="swfit_")
         out.update(fit)
+    runs = pick_width(runs)
     if runs is not None and len(runs):
         if load_run is None:
             from grains import load_run
@@ -143,15 +166,17 @@ COMPARISON_COLUMNS = ("aspect", "quantity", "t_over_tinf", "shallow_water", "gra
 def comparison_rows(d: dict, paper=None) -> list:
     """Rows of ``comparison.csv`` for one aspect from a :func:`dynamics` dict.
 
-    Scalar rows (quantity ``runout`` [r0], ``duration`` and ``duration_99``
-    [t0]): shallow-water value, grain ensemble mean and standard deviation,
+    Scalar rows (quantity ``runout`` [r0]; ``duration`` and ``duration_99``
+    [t0]; the shallow-water value of ``duration_99`` is its ``duration``;
+    ``runout_mu_fit`` and ``duration_99_mu_fit`` for shallow water at the
+    calibrated mu, if it was run): shallow-water value, grain ensemble mean and standard deviation,
     seeds, relative difference (SW - grains)/grains, and the paper's values
     where it quotes them (``paper`` = {quantity: (sw, grains)}).
     Profile rows (quantity ``h`` [r0] or ``u`` [sqrt(g r0)], one per
     t/t_inf): ``l1`` = L1 distance between the shallow-water profile and the
     seed-mean grain profile [r0 x unit], ``l1_relative`` = that over the L1
     norm of the grain profile, ``l1_seed_mean``/``l1_seed_std`` = the L1
-    distances to each seed's profile. Missing values are NaN.
+    distances to each seed's profile (see :func:`compare.misfit.l1_relative`). Missing values are NaN.
     """
     nan = float("nan")
     aspect = float(d["sw_aspect"])
@@ -176,6 +201,17 @@ def comparison_rows(d: dict, paper=None) -> list:
         p_sw, p_g = paper.get(quantity, (nan, nan))
         r["paper_shallow_water"], r["paper_grains"] = p_sw, p_g
         rows.append(r)
+    if "swfit_runout" in d:          # shallow water at the calibrated mu
+        for quantity, sw_key, g_key in (("runout_mu_fit", "swfit_runout", "g_runout"),
+                                        ("duration_99_mu_fit", "swfit_duration", "g_duration_99")):
+            r = blank(quantity, nan)
+            r["shallow_water"] = float(d[sw_key])
+            if have:
+                g = np.asarray(d[g_key], float)
+                r["grains_mean"] = float(np.mean(g))
+                r["grains_std"] = float(np.std(g, ddof=1)) if g.size > 1 else nan
+                r["relative_difference"] = relative_difference(r["shallow_water"], r["grains_mean"])
+            rows.append(r)
     edges = d["edges_bin"]
     for j, f in enumerate(d["sw_fractions"]):
         for quantity, sw_key, g_key in (("h", "sw_h_bin", "g_h"), ("u", "sw_u_bin", "g_u")):

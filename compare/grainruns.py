@@ -24,7 +24,7 @@ SIDECAR_FORMAT = "grains-run"
 #: Columns of the ensemble table built from the sidecars.
 COLUMNS = ("aspect", "aspect_measured", "seed", "width", "grains", "r0_d", "t0",
            "packing_fraction", "runout", "runout_thick", "final_height", "duration",
-           "duration_99", "stray_grains", "path")
+           "duration_99", "stray_grains", "snapshots", "path")
 
 
 def default_data_dir() -> str:
@@ -33,16 +33,32 @@ def default_data_dir() -> str:
                         "data", "grains")
 
 
-def find_runs(data_dir) -> pd.DataFrame:
-    """Every finished grain run under ``data_dir`` (recursively), one row each.
+#: Directories (any level) whose name starts with one of these are not reference
+#: data: numerical-convergence studies (time step, iterations, ... variants).
+EXCLUDED_PREFIXES = ("numerics",)
+
+
+def _excluded(path, data_dir, prefixes) -> bool:
+    rel = os.path.relpath(os.path.dirname(path), data_dir)
+    return any(part.startswith(prefixes) for part in rel.split(os.sep) if part != ".")
+
+
+def find_runs(data_dir, exclude=EXCLUDED_PREFIXES) -> pd.DataFrame:
+    """Every finished grain reference run under ``data_dir`` (recursively), one row each.
 
     A run is an ``OUT.json`` sidecar of format ``grains-run`` beside its
-    ``OUT.npz``; unfinished runs (``*.partial``) and other JSON files are
-    skipped. Returns an empty table with :data:`COLUMNS` if there are none.
+    ``OUT.npz``; unfinished runs (``*.partial``), other JSON files and
+    directories starting with a prefix in ``exclude`` are skipped. A run
+    repeated with identical parameters (same aspect, width, seed and every
+    numerical parameter, e.g. a study's baseline) is kept once (the first in
+    path order). Returns an empty table with :data:`COLUMNS` if there are none.
     """
-    rows = []
+    rows, seen = [], set()
+    exclude = tuple(exclude or ())
     if data_dir and os.path.isdir(data_dir):
         for side in sorted(glob.glob(os.path.join(data_dir, "**", "*.json"), recursive=True)):
+            if exclude and _excluded(side, data_dir, exclude):
+                continue
             try:
                 with open(side, encoding="utf-8") as fh:
                     meta = json.load(fh)
@@ -53,13 +69,21 @@ def find_runs(data_dir) -> pd.DataFrame:
             npz = side[:-5] + ".npz"
             if not os.path.exists(npz):
                 continue
+            key = json.dumps(meta.get("params", {}), sort_keys=True) + str(meta.get("aspect"))
+            if key in seen:
+                continue
+            seen.add(key)
             row = {k: meta.get(k) for k in COLUMNS if k != "path"}
             row["width"] = meta.get("width", meta.get("params", {}).get("width"))
+            # runs without snapshots hold only the initial and final states
+            row["snapshots"] = bool(meta.get("params", {}).get("snapshots", True))
             row["path"] = npz
             rows.append(row)
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     for c in COLUMNS:
-        if c != "path":
+        if c == "snapshots":
+            table[c] = table[c].astype(bool)
+        elif c != "path":
             table[c] = pd.to_numeric(table[c], errors="coerce")
     return table
 

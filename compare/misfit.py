@@ -36,6 +36,12 @@ def l1_distance(edges, a, b) -> float:
 
 
 def l1_relative(edges, model, reference) -> float:
-    """L1 distance over the L1 norm of ``reference`` (dimensionless)."""
-    norm = l1_distance(edges, np.zeros_like(np.asarray(reference, float)), reference)
-    return l1_distance(edges, model, reference) / norm if norm > 0 else float("nan")
+    """Normalised L1 distance ``L1(a, b) / (|a|_1 + |b|_1)``, in [0, 1] (dimensionless).
+
+    0 for identical profiles, 1 for profiles with disjoint support (or of
+    opposite sign). Symmetric, and finite when one profile is zero (as a
+    velocity profile at rest is), unlike a ratio to either norm alone.
+    """
+    zero = np.zeros_like(np.asarray(reference, float))
+    norm = l1_distance(edges, zero, model) + l1_distance(edges, zero, reference)
+    return l1_distance(edges, model, reference) / norm if norm > 0 else 0.0

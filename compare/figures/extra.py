@@ -33,6 +33,12 @@ def plot_mu(results_dir, out) -> str:
         note(ax, f"A ~ mu^{t['exponent']:.2f} [{t['exponent_lo']:.2f}, {t['exponent_hi']:.2f}]\n"
                  + "\n".join(f"mu={r.parameter:.2f}: n={r.exponent:.3f}" for r in rows.itertuples()),
              loc="lower left")
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    ax.set_xticks([0.3, 0.45, 0.6, 0.9])
+    ax.set_xticklabels(["0.3", "0.45", "0.6", "0.9"])
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_minor_formatter(ScalarFormatter())
     ax.set_xlabel(r"basal friction $\mu$")
     ax.set_ylabel(r"runout prefactor $A$")
     ax.set_title("Runout prefactor against friction (planar)")

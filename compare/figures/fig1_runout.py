@@ -1,7 +1,7 @@
 """Figure 1: runout (r_inf - r0)/r0 and final height h_inf/r0 against a, log-log.
 
-Reads ``sweep_main.csv``, ``sweep_norain.csv``, ``laws.csv`` and, if present,
-``grains_runs.csv`` (planar grain runouts).
+Reads ``sweep_main.csv``, ``sweep_norain.csv``, ``laws.csv``, ``extra_fits.csv``
+and, if present, ``grains_runs.csv`` (planar grain runouts and their fit).
 """
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import os
 import numpy as np
 
 from .saved import law_row, read_csv
-from .style import figure, save_png
+from .style import aspect_ticks, figure, save_png
 
 RANGES = {"planar": {"runout": (2.0, 10.0), "final_height": (2.0, 10.0)},
           "axisymmetric": {"runout": (2.0, 10.0), "final_height": (2.0,)}}
@@ -32,6 +32,9 @@ def plot(results_dir, out) -> str:
     laws = read_csv(results_dir, "laws.csv")
     grains_path = os.path.join(results_dir, "grains_runs.csv")
     grains = read_csv(results_dir, "grains_runs.csv") if os.path.exists(grains_path) else None
+    if grains is not None and "usable" in grains:
+        grains = grains[grains["usable"].astype(bool)]
+    extra = read_csv(results_dir, "extra_fits.csv")
     fig, axes = figure(2, 1, width=11, height=4.6)
     for ax, geometry, tag in zip(axes, ("planar", "axisymmetric"), "ab"):
         m = main[main["geometry"] == geometry].sort_values("aspect")
@@ -47,9 +50,17 @@ def plot(results_dir, out) -> str:
             _law_line(ax, laws, "final_height", geometry, a_min, "tab:green")
         if geometry == "planar" and grains is not None and len(grains):
             ax.loglog(grains["aspect"], grains["runout"], "^", color="tab:red", ms=5,
-                      label="grains (pymunk), runout")
+                      label="grains (pymunk), runout, every seed")
+            fit = extra[extra["kind"] == "grains"]
+            if len(fit) and np.isfinite(fit["prefactor"].iloc[0]):
+                f = fit.iloc[0]
+                a = np.geomspace(f["a_min"], f["a_max"], 20)
+                ax.plot(a, f["prefactor"] * a ** f["exponent"], ":", color="tab:red", lw=1.2,
+                        label=f"grains fit {f['prefactor']:.2f} $a^{{{f['exponent']:.2f}}}$ "
+                              "(S&H 2005: 3.25 $a^{0.7}$)")
+        aspect_ticks(ax)
         ax.set_xlabel(r"$a = h_0/r_0$")
         ax.set_ylabel(r"$(r_\infty - r_0)/r_0$,  $h_\infty/r_0$")
-        ax.set_title(f"({tag}) {geometry}, $\\mu$ = 0.45; lines: fits over 2-10 and 10-30")
+        ax.set_title(f"({tag}) {geometry}, $\\mu$ = 0.45 (lines: fits over 2-10, 10-30)", fontsize=9)
         ax.legend(loc="upper left")
     return save_png(fig, out)

@@ -4,6 +4,7 @@ Reads ``sweep_main.csv`` and its deposits file.
 """
 from __future__ import annotations
 
+import matplotlib
 import numpy as np
 
 from .saved import read_deposits
@@ -18,7 +19,7 @@ def plot(results_dir, out) -> str:
     for ax, geometry, tag in zip(axes, ("planar", "axisymmetric"), "ab"):
         rows = table[table["geometry"] == geometry]
         chosen = [a for a in ASPECTS if np.any(np.isclose(rows["aspect"], a))]
-        colors = iter(__import__("matplotlib").colormaps["viridis"](np.linspace(0, 0.9, max(len(chosen), 1))))
+        colors = iter(matplotlib.colormaps["viridis"](np.linspace(0, 0.9, max(len(chosen), 1))))
         for a in chosen:
             i = rows.index[np.isclose(rows["aspect"], a)][0]
             r, h = deposits[i]

@@ -14,7 +14,7 @@ from .style import GRAIN_STYLE, SW_STYLE, figure, note, save_png
 ASPECT = 7.7
 
 
-def misfit_text(comparison, aspect, quantities=("runout", "duration")) -> str:
+def misfit_text(comparison, aspect, quantities=("runout", "duration_99", "duration")) -> str:
     """Lines 'quantity SW=.. grains=..±.. rel=..' for the scalar misfits."""
     rows = comparison[np.isclose(comparison["aspect"], aspect)]
     lines = []
@@ -25,11 +25,12 @@ def misfit_text(comparison, aspect, quantities=("runout", "duration")) -> str:
         r = r.iloc[0]
         unit = "r0" if q == "runout" else "t0"
         if np.isfinite(r["grains_mean"]):
-            lines.append(f"{q:8s} SW {r['shallow_water']:.2f} {unit}, grains "
-                         f"{r['grains_mean']:.2f}±{0 if not np.isfinite(r['grains_std']) else r['grains_std']:.2f}"
-                         f" (n={int(r['seeds'])}): {100 * r['relative_difference']:+.1f}%")
+            spread = f"±{r['grains_std']:.2f}" if np.isfinite(r["grains_std"]) else ""
+            lines.append(f"{q:11s} SW {r['shallow_water']:.2f} {unit}, grains "
+                         f"{r['grains_mean']:.2f}{spread} (n={int(r['seeds'])}): "
+                         f"{100 * r['relative_difference']:+.1f}%")
         else:
-            lines.append(f"{q:8s} SW {r['shallow_water']:.2f} {unit}; no grain data")
+            lines.append(f"{q:11s} SW {r['shallow_water']:.2f} {unit}; no grain data")
     return "\n".join(lines)
 
 
@@ -43,8 +44,9 @@ def plot(results_dir, out, aspect=ASPECT) -> str:
         for k, curve in enumerate(g):
             ax.plot(tau, curve, **GRAIN_STYLE, label="grains, one line per seed" if k == 0 else None)
         if len(g) > 1:
-            ax.fill_between(tau, np.nanmin(g, axis=0), np.nanmax(g, axis=0), color="tab:red",
-                            alpha=0.15, lw=0, label="grain seed range")
+            both = np.all(np.isfinite(g), axis=0)    # where every seed has a front
+            ax.fill_between(tau[both], g[:, both].min(axis=0), g[:, both].max(axis=0),
+                            color="tab:red", alpha=0.15, lw=0, label="grain seed range")
     else:
         note(ax, "no grain data", loc="upper left")
     ax.plot(tau, d["sw_front_norm"], **SW_STYLE, label=rf"shallow water, $\mu$ = {float(d['sw_mu']):.2f}")
@@ -56,9 +58,9 @@ def plot(results_dir, out, aspect=ASPECT) -> str:
             mfc="white", label=r"end of free fall $t_f$")
     ax.set_xlim(0, 1.2)
     ax.set_ylim(0, 1.1)
-    ax.set_xlabel(r"$t/t_\infty$")
+    ax.set_xlabel(r"$t/t_\infty$  (grains: $t_\infty$ = 99 % of the mass at rest)")
     ax.set_ylabel(r"$(r - r_0)/(r_\infty - r_0)$")
     ax.set_title(f"Front propagation, planar, a = {aspect:g}")
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9) if "g_front_norm" not in d else None)
-    note(ax, misfit_text(comparison, aspect))
+    note(ax, misfit_text(comparison, aspect), loc="outside")
     return save_png(fig, out)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from .saved import law_row, read_csv
-from .style import figure, save_png
+from .style import aspect_ticks, figure, save_png
 
 
 def plot(results_dir, out) -> str:
@@ -24,6 +24,7 @@ def plot(results_dir, out) -> str:
             ax.plot(a, row["prefactor"] * a ** row["exponent"], "-", color=color, lw=1,
                     label=f"fit {row['prefactor']:.2f} $a^{{{row['exponent']:.2f}}}$ "
                           f"(paper {row['paper_prefactor']:g} $a^{{{row['paper_exponent']:g}}}$)")
+    aspect_ticks(ax)
     ax.set_xlabel(r"$a = h_0/r_0$")
     ax.set_ylabel(r"$t_\infty/\sqrt{2 r_0/g}$")
     ax.set_title(r"Duration of the runout, $\mu$ = 0.45")

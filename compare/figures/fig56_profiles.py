@@ -23,7 +23,7 @@ def _l1_text(comparison, aspect, quantity):
     if rows.empty or not np.any(np.isfinite(rows["l1"])):
         return "L1: no grain data"
     unit = "r0^2" if quantity == "h" else "r0 sqrt(g r0)"
-    lines = [f"L1({quantity}) [{unit}], rel. to grains"]
+    lines = [f"L1({quantity}) [{unit}], (normalised, 0-1)"]
     for _, r in rows.iterrows():
         lines.append(f"t/t_inf={r['t_over_tinf']:.1f}: {r['l1']:.3f} ({r['l1_relative']:.2f})")
     return "\n".join(lines)
@@ -55,7 +55,7 @@ def plot(results_dir, out, field="h", aspect=ASPECT) -> str:
     ax.set_title(f"{title}, planar, a = {aspect:g}")
     ax.legend(loc="upper right", ncol=2)
     text = _l1_text(comparison, aspect, field) + "\n" + misfit_text(comparison, aspect)
-    note(ax, text, loc="upper left" if field == "u" else "lower left")
+    note(ax, text, loc="outside")
     if field == "h":
         ax.set_ylim(bottom=0)
     return save_png(fig, out)

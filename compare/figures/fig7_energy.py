@@ -7,7 +7,7 @@ dissipation, ``energy_residual``, plus any outflow).
 from __future__ import annotations
 
 from .saved import read_csv
-from .style import figure, note, save_png
+from .style import aspect_ticks, figure, note, save_png
 
 
 def plot(results_dir, out) -> str:
@@ -28,9 +28,10 @@ def plot(results_dir, out) -> str:
                 label=r"$D_q/E_0$")
     worst = float((m["energy_residual"] / E0).max())
     note(ax, f"max numerical dissipation\n(residual)/E0 = {worst:.4f}", loc="upper right")
+    aspect_ticks(ax)
     ax.set_xlabel(r"$a = h_0/r_0$")
     ax.set_ylabel(r"$E/E_0$")
     ax.set_ylim(bottom=0)
     ax.set_title(r"Energy budget, planar, $\mu$ = 0.45")
-    ax.legend(loc="center right")
+    ax.legend(loc="center left", bbox_to_anchor=(1.02, 0.5))
     return save_png(fig, out)

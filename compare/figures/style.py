@@ -35,9 +35,21 @@ def save_png(fig, path) -> str:
     return path
 
 
+def aspect_ticks(ax):
+    """Plain tick labels 2, 3, 5, 10, 20, 30 on a log a axis."""
+    from matplotlib.ticker import NullFormatter
+    ticks = [2, 3, 5, 7.7, 10, 20, 30]
+    ax.set_xticks(ticks)
+    ax.set_xticklabels([f"{t:g}" for t in ticks])
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
 def note(ax, text, loc="lower right"):
-    """A small boxed note inside the axes."""
-    x, ha = (0.98, "right") if "right" in loc else (0.02, "left")
-    y, va = (0.02, "bottom") if "lower" in loc else (0.98, "top")
+    """A small boxed note inside the axes, or beside them (``loc="outside"``)."""
+    if loc == "outside":
+        x, ha, y, va = 1.02, "left", 1.0, "top"
+    else:
+        x, ha = (0.98, "right") if "right" in loc else (0.02, "left")
+        y, va = (0.02, "bottom") if "lower" in loc else (0.98, "top")
     ax.text(x, y, text, transform=ax.transAxes, ha=ha, va=va, fontsize=7.5, family="monospace",
             bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))

@@ -78,3 +78,13 @@ def test_runs_without_snapshots_are_flagged(tmp_path):
     open(side, "w").write(json.dumps(meta))
     t = find_runs(tmp_path)
     assert len(t) == 1 and not bool(t["snapshots"].iloc[0])
+
+
+def test_numerics_studies_and_repeats_are_not_reference_data(tmp_path):
+    write_ensemble(tmp_path / "sweep", aspects=(2.0,), seeds=(0, 1))
+    # a study's baseline repeats seed 0 with identical parameters; its variant differs
+    write_synthetic_run(tmp_path / "repeat" / "baseline_s0.npz", aspect=2.0, seed=0)
+    write_synthetic_run(tmp_path / "numerics_a2" / "half_dt_s0.npz", aspect=2.0, seed=0, dt=0.01)
+    t = find_runs(tmp_path)
+    assert len(t) == 2 and sorted(t["seed"]) == [0, 1]
+    assert len(find_runs(tmp_path, exclude=())) == 3

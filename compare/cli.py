@@ -10,15 +10,7 @@ import json
 import math
 import sys
 
-EXIT_BAD_INPUT = 2
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """argparse that reports a usage error as a single line."""
-
-    def error(self, message):
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
-        sys.exit(EXIT_BAD_INPUT)
+from shallow.cli import EXIT_BAD_INPUT, OneLineParser
 
 
 def _positive_int(text):

@@ -58,6 +58,7 @@ FRONT_AT_BOUNDARY = 2
 NON_FINITE = 3
 MAX_STEPS = 4
 SAMPLES_FULL = 5
+CONTINUE = -1   # internal: after_step found nothing to stop for
 
 CFL_MAX = 1.0   # a step whose face Courant number would exceed this is shortened
 
@@ -427,6 +428,42 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
 
 
 @njit(**JIT)
+def after_step(h, centres, dx, t, t_start, i_front, finite, active, front_threshold,
+               check_front, stop_at_rest, sample_every, next_sample, sample_t, sample_front,
+               n_samples, counters, front_state):
+    """Bookkeeping after an accepted step (shared by every scheme's loop).
+
+    Counts the step, follows the front (``front_state``: last front, time it
+    last changed, rest time), records it at each crossing of ``next_sample``,
+    and decides whether to stop: non-finite state, material at the outer
+    boundary (``check_front``), or rest -- a step in which nothing was
+    ``active`` (no depth changed, nothing moves, no rain fell, no source).
+
+    Returns (status or CONTINUE, n_samples, next_sample).
+    """
+    counters[0] += 1
+    counters[3] = i_front
+    if not finite:
+        return NON_FINITE, n_samples, next_sample
+    front = front_position(h, centres, dx, i_front, front_threshold)
+    if front != front_state[0]:
+        front_state[0] = front
+        front_state[1] = t
+    if t >= next_sample:
+        sample_t[n_samples] = t
+        sample_front[n_samples] = front
+        n_samples += 1
+        while next_sample <= t:
+            next_sample += sample_every
+    if check_front and i_front >= h.size - 2:
+        return FRONT_AT_BOUNDARY, n_samples, next_sample
+    if stop_at_rest and not active:
+        front_state[2] = t_start
+        return AT_REST, n_samples, next_sample
+    return CONTINUE, n_samples, next_sample
+
+
+@njit(**JIT)
 def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixed,
             gK, g, solver_id, h_dry, left_open, right_open, friction, mu,
             rain_on, rain_radius_weight, rain_t_end, external, src_h, src_hu,
@@ -519,26 +556,10 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         t_start = t
         t = t + dt
         taken += 1
-        counters[0] += 1
-        counters[3] = i_front
-        if not finite:
-            status = NON_FINITE
-            break
-        front = front_position(h, centres, dx, i_front, front_threshold)
-        if front != front_state[0]:
-            front_state[0] = front
-            front_state[1] = t
-        if t >= next_sample:
-            sample_t[n_samples] = t
-            sample_front[n_samples] = front
-            n_samples += 1
-            while next_sample <= t:
-                next_sample += sample_every
-        if check_front and i_front >= n - 2:
-            status = FRONT_AT_BOUNDARY
-            break
-        if stop_at_rest and not moving and rain_depth == 0.0 and not external:
-            front_state[2] = t_start
-            status = AT_REST
+        status, n_samples, next_sample = after_step(
+            h, centres, dx, t, t_start, i_front, finite, moving or rain_depth > 0.0 or external,
+            front_threshold, check_front, stop_at_rest, sample_every, next_sample,
+            sample_t, sample_front, n_samples, counters, front_state)
+        if status != CONTINUE:
             break
     return status, t, n_samples, next_sample

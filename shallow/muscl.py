@@ -267,26 +267,10 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         t_start = t
         t = t + dt
         taken += 1
-        counters[0] += 1
-        counters[3] = i_front
-        if not finite:
-            status = kn.NON_FINITE
-            break
-        front = kn.front_position(h, centres, dx, i_front, front_threshold)
-        if front != front_state[0]:
-            front_state[0] = front
-            front_state[1] = t
-        if t >= next_sample:
-            sample_t[n_samples] = t
-            sample_front[n_samples] = front
-            n_samples += 1
-            while next_sample <= t:
-                next_sample += sample_every
-        if check_front and i_front >= n - 2:
-            status = kn.FRONT_AT_BOUNDARY
-            break
-        if stop_at_rest and not moving and not raining and not external:
-            front_state[2] = t_start
-            status = kn.AT_REST
+        status, n_samples, next_sample = kn.after_step(
+            h, centres, dx, t, t_start, i_front, finite, moving or raining or external,
+            front_threshold, check_front, stop_at_rest, sample_every, next_sample,
+            sample_t, sample_front, n_samples, counters, front_state)
+        if status != kn.CONTINUE:
             break
     return status, t, n_samples, next_sample

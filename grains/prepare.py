@@ -24,7 +24,7 @@ import numpy as np
 from .deposit import height_profile
 from .errors import InstabilityError
 from .params import RunParams
-from .scene import Scene
+from .scene import ROUGH_FLOOR_HALF_LENGTH_R0, ROUGH_FLOOR_LEVEL, Scene
 from .stability import check_stability
 
 #: Lattice pitch of the initial rain cloud [d] (> largest diameter 1.2 d).
@@ -37,6 +37,11 @@ SETTLE_CHECK_TIME = 1.0
 MAX_SETTLE_FALL_TIMES = 20.0
 #: Bin width for the measurement of h0 [d].
 H0_BIN_WIDTH = 1.0
+#: During the rain a grain farther than this beyond a wall has leaked out [d].
+BOX_ESCAPE_MARGIN = 2.0
+#: Walls reach WALL_HEIGHT_FACTOR x the top of the rain + WALL_HEIGHT_MARGIN [d].
+WALL_HEIGHT_FACTOR = 2.0
+WALL_HEIGHT_MARGIN = 10.0
 
 
 @dataclass(frozen=True)
@@ -116,11 +121,10 @@ def start_preparation(params: RunParams):
     x, y, vx, vy = rain_positions(radius, params.width, rng)
     scene = Scene(params.iterations, params.collision_slop)
     if params.rough_floor:
-        from .scene import ROUGH_FLOOR_HALF_LENGTH_R0
         scene.add_rough_floor(ROUGH_FLOOR_HALF_LENGTH_R0 * params.r0)
-        y = y + 0.5
+        y = y + ROUGH_FLOOR_LEVEL
     top = float(y.max())
-    scene.add_walls(params.r0, 2.0 * top + 10.0)
+    scene.add_walls(params.r0, WALL_HEIGHT_FACTOR * top + WALL_HEIGHT_MARGIN)
     scene.add_grains(x, y, radius, vx, vy)
     kinetic, potential = scene.energies()
     state = PrepareState(fall_time=math.sqrt(2.0 * top), initial_energy=kinetic + potential)
@@ -135,7 +139,7 @@ def advance_preparation(scene: Scene, state: PrepareState, params: RunParams) ->
     kinetic, potential = scene.energies(arrays)
     x, y, vx, vy, _ = arrays
     check_stability(x, y, vx, vy, scene.radius, kinetic + potential, state.initial_energy,
-                    params.r0 + 2.0)
+                    params.r0 + BOX_ESCAPE_MARGIN)
     state.mean_kinetic = kinetic / len(scene.bodies)
     mean_mass = float(scene.mass.mean())
     if scene.time >= state.fall_time and state.mean_kinetic < params.settle_energy * mean_mass:

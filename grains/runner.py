@@ -4,7 +4,6 @@
 dimensionless (lengths in r0, times in t0 = sqrt(2 r0 / g)).
 """
 
-import math
 import os
 import shutil
 import time
@@ -19,11 +18,9 @@ from .errors import CheckpointError, InstabilityError
 from .params import RunParams
 from .prepare import advance_preparation, measure_column, start_preparation
 from .provenance import provenance
+from .scene import ROUGH_FLOOR_LEVEL
 from .snapshots import FrameWriter, sidecar_path, write_run
 from .units import GRAVITY, free_fall_time
-
-#: Floor surface height on the optional rough floor (tops of the fixed disks) [d].
-ROUGH_FLOOR_LEVEL = 0.5
 
 
 @dataclass
@@ -232,8 +229,3 @@ def result_line(meta: dict) -> dict:
             "runout", "runout_thick", "final_height", "duration", "duration_99",
             "stray_grains", "stopped_by", "wall_s")
     return {k: meta.get(k) for k in keys}
-
-
-def isfinite_or_none(value):
-    """Return value if it is a finite float, else None (for JSON)."""
-    return value if value is not None and math.isfinite(value) else None

@@ -19,6 +19,8 @@ SEGMENT_RADIUS = 1.0
 FLOOR_HALF_LENGTH = 20_000.0
 #: Diameter of the fixed disks of the optional rough floor [d].
 ROUGH_DISK_DIAMETER = 1.0
+#: Surface level of the rough floor (tops of its fixed disks) [d].
+ROUGH_FLOOR_LEVEL = 0.5 * ROUGH_DISK_DIAMETER
 #: Half-length of the optional rough floor, in units of r0.
 ROUGH_FLOOR_HALF_LENGTH_R0 = 80.0
 

@@ -54,12 +54,15 @@ class FrameWriter:
                        "vx": np.dtype(velocity_dtype), "vy": np.dtype(velocity_dtype)}
         self.frames = frames
         self._files = {}
+
+    def _open(self) -> None:
+        # Opened lazily, on the first write: unpickling a checkpoint (e.g. to
+        # inspect it from another process) must never touch the frame files.
         for name in FIELDS:
             path = self._path(name)
-            size = frames * n_grains * np.dtype(self.dtypes[name]).itemsize
-            mode = "r+b" if os.path.exists(path) else "w+b"
-            fh = open(path, mode)
-            fh.truncate(size)
+            size = self.frames * self.n_grains * np.dtype(self.dtypes[name]).itemsize
+            fh = open(path, "r+b" if os.path.exists(path) else "w+b")
+            fh.truncate(size)  # drop frames written after the checkpoint
             fh.seek(size)
             self._files[name] = fh
 
@@ -68,6 +71,8 @@ class FrameWriter:
 
     def append(self, x, y, vx, vy) -> None:
         """Append one frame."""
+        if not self._files:
+            self._open()
         for name, arr in zip(FIELDS, (x, y, vx, vy)):
             self._files[name].write(np.asarray(arr, self.dtypes[name]).tobytes())
         self.frames += 1
@@ -84,8 +89,7 @@ class FrameWriter:
 
     def read(self, name):
         """Return a read-only memory map (frames, N) of a field (flushes first)."""
-        if self._files:
-            self._files[name].flush()
+        self.flush()
         shape = (self.frames, self.n_grains)
         if self.frames == 0:
             return np.zeros(shape, self.dtypes[name])

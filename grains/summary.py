@@ -8,7 +8,8 @@ import os
 import numpy as np
 import pandas as pd
 
-from .analysis import fit_power_law
+from .analysis import fit_power_law, front_stop_time
+from .snapshots import load_run
 from .numerics import compare_variants
 
 #: Staron & Hinch's discrete law (r_inf - r0)/r0 = 3.25 a^0.7 and the a = 7.7 values.
@@ -17,11 +18,18 @@ PAPER_RUNOUT_77, PAPER_TINF_77 = 16.03, 8.36
 
 
 def _read(directory, name="ensemble.csv"):
+    """Read an ensemble CSV and add ``t_front99``: the thick front's stop time [t0]."""
     path = os.path.join(directory, name)
     try:
-        return pd.read_csv(path)
+        df = pd.read_csv(path)
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
         raise ValueError(f"cannot read {path}: {exc}") from None
+    stops = []
+    for name_ in df["file"]:
+        front = load_run(os.path.join(directory, name_)).front
+        stops.append(front_stop_time(front.t, front.r_thick))
+    df["t_front99"] = stops
+    return df
 
 
 def _stats(values):
@@ -34,8 +42,11 @@ def _stats(values):
 def summarise_data(data_dir) -> dict:
     """Return the summary numbers of the data in ``data_dir`` (see module docstring)."""
     out = {}
-    sweep = _read(os.path.join(data_dir, "sweep_w30"))
-    for column in ("runout", "runout_thick", "final_height", "duration_99", "duration"):
+    ens = _read(os.path.join(data_dir, "ensemble_a7.7_a9.1_w30"))
+    sweep = pd.concat([_read(os.path.join(data_dir, "sweep_w30")), ens], ignore_index=True)
+    sweep = sweep.sort_values(["aspect", "seed"])
+    for column in ("runout", "runout_thick", "final_height", "duration_99", "duration",
+                   "t_front99"):
         fit = fit_power_law(sweep["aspect_measured"], sweep[column])
         out[f"sweep_fit_{column}"] = fit.to_dict()
     small = sweep[sweep["aspect"] <= 10]
@@ -44,19 +55,25 @@ def summarise_data(data_dir) -> dict:
     out["sweep_per_aspect"] = {
         float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
                                              "runout_thick", "final_height", "duration",
-                                             "duration_99", "stray_grains", "wall_s",
-                                             "packing_fraction")}
+                                             "duration_99", "t_front99", "stray_grains",
+                                             "wall_s", "packing_fraction")}
         for a, g in sweep.groupby("aspect")}
     out["law_at_sweep"] = {float(a): LAW_PREFACTOR * s["aspect_measured"]["mean"] ** LAW_EXPONENT
                            for a, s in out["sweep_per_aspect"].items()}
-    ens = _read(os.path.join(data_dir, "ensemble_a7.7_a9.1_w40"))
-    out["ensemble_w40"] = {
-        float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
-                                             "runout_thick", "final_height", "duration",
-                                             "duration_99", "stray_grains", "wall_s",
-                                             "packing_fraction")}
-        for a, g in ens.groupby("aspect")}
-    width = _read(os.path.join(data_dir, "width_a4"))
+    out["ensembles"] = {}
+    for name in ("ensemble_a7.7_a9.1_w30", "extra_a7.7_w40"):  # snapshots at 30 d; one at 40 d
+        ens = _read(os.path.join(data_dir, name))
+        out["ensembles"][name] = {
+            float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
+                                                 "runout_thick", "final_height", "duration",
+                                                 "duration_99", "t_front99", "stray_grains",
+                                                 "wall_s", "packing_fraction")}
+            for a, g in ens.groupby("aspect")}
+    width_dirs = [os.path.join(data_dir, f"width_a4_w{w}") for w in (40, 60)]
+    width = pd.concat([sweep[sweep["aspect"] == 4]]
+                      + [_read(d) for d in width_dirs
+                         if os.path.exists(os.path.join(d, "ensemble.csv"))],
+                      ignore_index=True)
     out["width_a4"] = {float(w): {c: _stats(g[c]) for c in ("grains", "runout", "runout_thick",
                                                             "final_height", "duration_99",
                                                             "stray_grains", "wall_s")}
@@ -83,35 +100,39 @@ def _ms(s, digits=2):
 
 def to_markdown(s: dict) -> str:
     """Format :func:`summarise_data` as Markdown tables."""
-    lines = ["### Fits over the aspect sweep (30 d box, log-log least squares, 95 % intervals)",
+    lines = ["### Fits over the aspect sweep (30 d box, one point per run, log-log least "
+             "squares, 95 % intervals)",
              "", "| quantity | fit |", "|---|---|"]
     for key, name in (("sweep_fit_runout", "runout (gap rule)"),
                       ("sweep_fit_runout_a_le_10", "runout (gap rule), a ≤ 10"),
                       ("sweep_fit_runout_thick", "runout (thick front 1.5 d)"),
                       ("sweep_fit_final_height", "h∞/r0"),
                       ("sweep_fit_duration_99", "t∞/t0 (99 % at rest)"),
-                      ("sweep_fit_duration", "t∞/t0 (all at rest)")):
+                      ("sweep_fit_duration", "t∞/t0 (all at rest)"),
+                      ("sweep_fit_t_front99", "t∞/t0 (thick front at 99 % of final)")):
         lines.append(f"| {name} | {_fmt_fit(s[key])} |")
     lines += ["", "### Aspect sweep per aspect (mean ± std over seeds)", "",
               "| a (target) | a measured | N | runout | 3.25 a^0.7 | runout thick | h∞/r0 "
-              "| t∞ (all) | t∞ (99 %) | strays | wall s |", "|---" * 11 + "|"]
+              "| t∞ (all) | t∞ (99 %) | t∞ (front) | strays | wall s |", "|---" * 12 + "|"]
     for a, p in s["sweep_per_aspect"].items():
         lines.append(
             f"| {a:g} | {_ms(p['aspect_measured'])} | {p['grains']['mean']:.0f} | "
             f"{_ms(p['runout'])} | {s['law_at_sweep'][a]:.2f} | {_ms(p['runout_thick'])} | "
             f"{_ms(p['final_height'], 3)} | {_ms(p['duration'])} | {_ms(p['duration_99'])} | "
-            f"{p['stray_grains']['mean']:.0f} ({p['stray_grains']['min']:.0f}–"
-            f"{p['stray_grains']['max']:.0f}) | {p['wall_s']['mean']:.0f} |")
-    lines += ["", "### Ensembles with snapshots (40 d box)", "",
-              "| a | seeds | a measured | N | runout | runout thick | h∞/r0 | t∞ (all) "
-              "| t∞ (99 %) | strays | wall s |", "|---" * 11 + "|"]
-    for a, p in s["ensemble_w40"].items():
+            f"{_ms(p['t_front99'])} | {p['stray_grains']['mean']:.0f} "
+            f"({p['stray_grains']['min']:.0f}–{p['stray_grains']['max']:.0f}) | "
+            f"{p['wall_s']['mean']:.0f} |")
+    lines += ["", "### Ensembles with snapshots", "",
+              "| ensemble | a | seeds | a measured | N | runout | runout thick | h∞/r0 | t∞ (all) "
+              "| t∞ (99 %) | t∞ (front) | strays | wall s |", "|---" * 13 + "|"]
+    for name, a, p in [(n, a, p) for n, e in s["ensembles"].items() for a, p in e.items()]:
         lines.append(
-            f"| {a:g} | {p['runout']['n']} | {_ms(p['aspect_measured'])} | "
+            f"| {name} | {a:g} | {p['runout']['n']} | {_ms(p['aspect_measured'])} | "
             f"{p['grains']['mean']:.0f} | {_ms(p['runout'])} | {_ms(p['runout_thick'])} | "
             f"{_ms(p['final_height'], 3)} | {_ms(p['duration'])} | {_ms(p['duration_99'])} | "
-            f"{p['stray_grains']['mean']:.0f} ({p['stray_grains']['min']:.0f}–"
-            f"{p['stray_grains']['max']:.0f}) | {p['wall_s']['mean']:.0f} |")
+            f"{_ms(p['t_front99'])} | {p['stray_grains']['mean']:.0f} "
+            f"({p['stray_grains']['min']:.0f}–{p['stray_grains']['max']:.0f}) | "
+            f"{p['wall_s']['mean']:.0f} |")
     lines += ["", "### Width study at a = 4", "",
               "| width [d] | N | runout | runout thick | h∞/r0 | t∞ (99 %) | strays | wall s |",
               "|---" * 8 + "|"]

@@ -157,6 +157,8 @@ def _cmd_ensemble(args) -> int:
 def _cmd_numerics(args) -> int:
     from .numerics import run_study
 
+    if args.seeds < 1:
+        raise ValueError(f"seeds must be >= 1, got {args.seeds}")
     variants = [v.strip() for v in args.variants.split(",") if v.strip()]
     run_study(args.aspect, args.width, range(args.seeds), variants, args.out, args.workers,
               keep_runs=args.keep_runs, resume=args.resume, progress=not args.no_progress)

@@ -242,9 +242,6 @@ def test_other_grain_commands_bad_input(tmp_path, argv):
     assert [f for f in files_under(tmp_path) if not f.endswith("_runs")] == []
 
 
-@pytest.mark.xfail(strict=True, reason="grains numerics --seeds 0 is accepted: exit 0 and a CSV "
-                   "of zero runs is written (grains/cli.py _cmd_numerics / numerics.run_study do "
-                   "not check seeds >= 1, unlike ensemble)")
 def test_numerics_zero_seeds_is_bad_input(tmp_path):
     count("grains other commands (cli)", False)
     code, stdout, err, exc = call(["numerics", "--seeds", "0", "--no-progress",

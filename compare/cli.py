@@ -72,9 +72,9 @@ def _calibrate(args):
     import numpy as np
 
     from .calibrate import calibrate
-    from .grainruns import default_data_dir, find_runs
+    from .grainruns import default_data_dir, find_runs, reference_width
     data = args.grains or default_data_dir()
-    runs = find_runs(data)
+    runs = reference_width(find_runs(data))
     if args.aspects:
         runs = runs[np.isin(np.round(runs["aspect"], 6), np.round(args.aspects, 6))]
     if len(runs) == 0:

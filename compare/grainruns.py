@@ -43,6 +43,20 @@ def _excluded(path, data_dir, prefixes) -> bool:
     return any(part.startswith(prefixes) for part in rel.split(os.sep) if part != ".")
 
 
+def reference_width(runs: pd.DataFrame) -> pd.DataFrame:
+    """The runs in the box width most runs use (ties: the narrower).
+
+    The reference sweep and ensembles share one width; the width study's
+    other boxes would otherwise weigh their aspect ratio several times over
+    in the calibration and the fits.
+    """
+    if len(runs) == 0 or "width" not in runs:
+        return runs
+    counts = runs["width"].value_counts()
+    width = min(w for w, c in counts.items() if c == counts.max())
+    return runs[runs["width"] == width]
+
+
 def find_runs(data_dir, exclude=EXCLUDED_PREFIXES) -> pd.DataFrame:
     """Every finished grain reference run under ``data_dir`` (recursively), one row each.
 

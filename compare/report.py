@@ -31,7 +31,7 @@ from .dynamics import GRAIN_T_INF, COMPARISON_COLUMNS, comparison_rows, dynamics
 from .extrafits import extra_fits
 from .figures import FIGURES
 from .figures.saved import DYNAMICS_KIND, dynamics_path
-from .grainruns import default_data_dir, find_runs
+from .grainruns import default_data_dir, find_runs, reference_width
 from .laws import fit_laws
 from .sweeps import run_sweeps, sweep_specs
 
@@ -109,7 +109,8 @@ def compute(out_dir, quick=False, cells=1000, workers=1, grains_dir=None, cache_
 
     t = time.perf_counter()
     if len(runs):
-        cal = calibrate(runs, cells=calibrate_cells or cells, n_boot=100 if quick else n_boot)
+        cal = calibrate(reference_width(runs), cells=calibrate_cells or cells,
+                        n_boot=100 if quick else n_boot)
         cal["grains_dir"] = os.path.abspath(grains_dir)
     else:
         cal = {"mu": None, "interval": [None, None], "n_runs": 0,

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from shallow import Numerics
@@ -90,3 +91,18 @@ def test_cli_dask_sweep_with_cache(tmp_path):
     rows = json.loads(p.stdout)
     assert [r["aspect"] for r in rows] == [2.0, 3.0]
     assert len(os.listdir(cache)) == 2
+
+
+def test_grain_ensemble_through_dask_matches_the_serial_runner(tmp_path):
+    """Two tiny grain runs on a local cluster equal the same runs made serially."""
+    pytest.importorskip("distributed")
+    from grains import ensemble as ge
+    from shallow.distributed import run_grain_ensemble_dask
+    table = run_grain_ensemble_dask([1.5], [0, 1], tmp_path / "dask", widths=(10.0,),
+                                    workers=2, progress=False)
+    serial = ge.run_ensemble([1.5], [0, 1], str(tmp_path / "serial"), widths=(10.0,),
+                             workers=1, progress=False)
+    serial = pd.DataFrame(serial) if not isinstance(serial, pd.DataFrame) else serial
+    assert list(table.seed) == [0, 1]
+    for key in ("grains", "runout", "final_height", "duration"):
+        assert np.allclose(table[key].to_numpy(float), serial[key].to_numpy(float)), key

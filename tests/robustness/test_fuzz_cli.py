@@ -11,8 +11,6 @@ stderr that names the option, no traceback, and no output file.
 subprocess checks confirm the real entry point behaves the same.
 Inputs that currently crash are held by strict xfail tests at the end.
 """
-import contextlib
-import io
 import json
 import os
 import subprocess
@@ -26,6 +24,7 @@ from hypothesis import strategies as st
 from shallow.cli import main
 
 from .counts import count
+from .incli import run_main
 
 FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -33,16 +32,7 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
 
 def call(argv):
     """Run the CLI in-process: (exit code, stdout, stderr, exception or None)."""
-    out, err = io.StringIO(), io.StringIO()
-    exc = None
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(list(argv))
-        except SystemExit as e:
-            code = e.code
-        except BaseException as e:        # would be a traceback on the command line
-            code, exc = None, e
-    return code, out.getvalue(), err.getvalue(), exc
+    return run_main(main, argv)
 
 
 def num(x):

@@ -6,8 +6,6 @@ minute even at 50 cells), so the default tier fuzzes invalid input only:
 every broken option must give exit 2 and one line naming it, with no
 traceback and no output. One valid calibration runs in the slow tier.
 """
-import contextlib
-import io
 import json
 import os
 import tempfile
@@ -17,6 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from .counts import count
+from .incli import run_main
 
 compare_cli = pytest.importorskip("compare.cli")
 
@@ -25,16 +24,8 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
 
 
 def call(argv):
-    out, err = io.StringIO(), io.StringIO()
-    exc = None
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = compare_cli.main(list(argv))
-        except SystemExit as e:
-            code = e.code
-        except BaseException as e:
-            code, exc = None, e
-    return code, out.getvalue(), err.getvalue(), exc
+    """Run the CLI in-process: (exit code, stdout, stderr, exception or None)."""
+    return run_main(compare_cli.main, argv)
 
 
 BAD = {

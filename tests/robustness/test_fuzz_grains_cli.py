@@ -9,8 +9,6 @@ line on stderr naming the option, no traceback, no output file.
 checkpoints is tested in tests/grains, not here.) ``python -m compare`` is
 fuzzed in test_fuzz_compare_cli.py.
 """
-import contextlib
-import io
 import json
 import os
 import tempfile
@@ -20,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from .counts import count
+from .incli import run_main
 
 grains_cli = pytest.importorskip("grains.cli")
 
@@ -28,16 +27,8 @@ FUZZ = settings(max_examples=40, deadline=None, derandomize=True,
 
 
 def call(argv):
-    out, err = io.StringIO(), io.StringIO()
-    exc = None
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = grains_cli.main(list(argv))
-        except SystemExit as e:
-            code = e.code
-        except BaseException as e:
-            code, exc = None, e
-    return code, out.getvalue(), err.getvalue(), exc
+    """Run the CLI in-process: (exit code, stdout, stderr, exception or None)."""
+    return run_main(grains_cli.main, argv)
 
 
 def argv_of(command, opts):

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from shallow import Numerics
-from shallow.laws import law_table
+from compare.laws import fit_laws
 from shallow.paper import ASPECTS
 from shallow.sweep import column_points, run_sweep
 
@@ -71,11 +71,11 @@ def main(argv=None):
     for label, sweep in sweeps.items():
         n = int(sweep.cells.iloc[0])
         if label.startswith("paper") or n in (1000, converged):
-            tables.append(law_table(sweep, label))
+            tables.append(fit_laws(sweep).assign(setting=label))
     laws = pd.concat(tables, ignore_index=True)
     laws.to_csv(os.path.join(RESULTS, "laws_by_resolution.csv"), index=False)
     cols = ["setting", "quantity", "geometry", "a_min", "a_max", "paper_prefactor", "paper_exponent",
-            "prefactor", "exponent", "exponent_lo", "exponent_hi", "relative_difference_at_a_mid"]
+            "prefactor", "exponent", "exponent_lo", "exponent_hi", "value_rel_diff_mid"]
     with pd.option_context("display.width", 250):
         print(laws[cols].round(3).to_string(index=False))
     pick = lambda s: s[(s.geometry == "planar") & np.isclose(s.aspect, 7.7)].iloc[0]

@@ -134,6 +134,7 @@ def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_d
     cell i stays and exchanges no mass; it does no friction work.
     """
     n = h.size
+    # three branch-free passes (each vectorises): who stays, who is static, no-flux faces
     for i in range(n):
         hi = h[i]
         p = 0.5 * gK * hi * hi
@@ -142,11 +143,14 @@ def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_d
         increment = dt * inv_volume[i] * (push_r - push_l)
         cap = mu_g * (hi + rain_weight[i] * rain_depth) * dt_cap
         stays[i] = (hu[i] == 0.0) & (abs(increment) <= cap)
+    static[0] = stays[0] & (Fh[0] == 0.0) & ((Fh[1] == 0.0) | (stays[1] if n > 1 else False))
+    for i in range(1, n - 1):
+        static[i] = (stays[i] & ((Fh[i] == 0.0) | stays[i - 1])
+                     & ((Fh[i + 1] == 0.0) | stays[i + 1]))
+    if n > 1:
+        static[n - 1] = stays[n - 1] & ((Fh[n - 1] == 0.0) | stays[n - 2]) & (Fh[n] == 0.0)
     for j in range(1, n):
-        if stays[j - 1] and stays[j]:
-            Fh[j] = 0.0
-    for i in range(n):
-        static[i] = stays[i] & (Fh[i] == 0.0) & (Fh[i + 1] == 0.0)
+        Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
 
 
 @njit(**JIT)
@@ -240,7 +244,7 @@ def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry,
             slowed = hun - cap if hun > 0.0 else hun + cap
             slowed = 0.0 if abs(hun) <= cap else slowed
             lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
-            lost = 0.0 if (static[i] and slowed == 0.0) else lost
+            lost = 0.0 if (static[i] & (slowed == 0.0)) else lost
             hun = slowed
         hun = hun if wet else 0.0
         energy[i] = volume[i] * lost if wet else 0.0

@@ -122,7 +122,7 @@ def cell_states(h, hu, h_dry, sqrt_gK, u, sq):
 
 @njit(**JIT)
 def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_depth,
-            rain_weight, stays, static):
+            rain_weight, stays):
     """With friction: no mass crosses a face whose two cells are at rest and stay so.
 
     A cell at rest whose explicit momentum increment over dt is within the
@@ -130,11 +130,12 @@ def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_d
     step's rain) stays at rest (``stays``). Where both cells of a face stay,
     the upwind mass flux -- a pure numerical diffusion between still cells --
     is set to zero, so nothing creeps where nothing moves (a face steeper than
-    mu/K whose push is shared by two cells may be such a face). ``static[i]``:
-    cell i stays and exchanges no mass; it does no friction work.
+    mu/K whose push is shared by two cells may be such a face). A cell that
+    stays and then has no mass flux at either face is *static*: it does no
+    friction work (see :func:`_friction_and_states`).
     """
     n = h.size
-    # three branch-free passes (each vectorises): who stays, who is static, no-flux faces
+    # two branch-free passes (each vectorises): who stays, then the no-flux faces
     for i in range(n):
         hi = h[i]
         p = 0.5 * gK * hi * hi
@@ -143,12 +144,6 @@ def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_d
         increment = dt * inv_volume[i] * (push_r - push_l)
         cap = mu_g * (hi + rain_weight[i] * rain_depth) * dt_cap
         stays[i] = (hu[i] == 0.0) & (abs(increment) <= cap)
-    static[0] = stays[0] & (Fh[0] == 0.0) & ((Fh[1] == 0.0) | (stays[1] if n > 1 else False))
-    for i in range(1, n - 1):
-        static[i] = (stays[i] & ((Fh[i] == 0.0) | stays[i - 1])
-                     & ((Fh[i + 1] == 0.0) | stays[i + 1]))
-    if n > 1:
-        static[n - 1] = stays[n - 1] & ((Fh[n - 1] == 0.0) | stays[n - 2]) & (Fh[n] == 0.0)
     for j in range(1, n):
         Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
 
@@ -218,14 +213,15 @@ def _rain(h, hu, volume, gK, h_dry, rain_depth, rain_weight, lo, hi, out):
 
 @njit(**JIT)
 def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
-                         front_threshold, energy, speed, static):
+                         front_threshold, energy, speed, stays, Fh):
     """Dry cells lose their momentum, the Coulomb projection (if ``friction``),
     then the cell states u, sqrt(h) for the next step.
 
     ``energy[i]`` receives the kinetic energy the projection removed from cell
-    i, ``speed[i]`` its (|u| + c) / w. A ``static`` cell (at rest, no mass
-    exchanged, see :func:`_settle`) that the projection keeps at rest has
-    not moved: static friction does no work, so nothing is booked for it.
+    i, ``speed[i]`` its (|u| + c) / w. A static cell (it ``stays`` at rest
+    and no mass crosses either face, ``Fh`` = 0 there; see :func:`_settle`)
+    that the projection keeps at rest has not moved: static friction does no
+    work, so nothing is booked for it.
     Returns (moving, finite, i_front).
     """
     n = h.size
@@ -244,7 +240,8 @@ def _friction_and_states(h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry,
             slowed = hun - cap if hun > 0.0 else hun + cap
             slowed = 0.0 if abs(hun) <= cap else slowed
             lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
-            lost = 0.0 if (static[i] & (slowed == 0.0)) else lost
+            static = stays[i] & (Fh[i] == 0.0) & (Fh[i + 1] == 0.0)
+            lost = 0.0 if (static & (slowed == 0.0)) else lost
             hun = slowed
         hun = hun if wet else 0.0
         energy[i] = volume[i] * lost if wet else 0.0
@@ -282,15 +279,14 @@ def total(values):
 @njit(**JIT)
 def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
            Fh, Fhu, held, friction, mu, rain_depth, rain_weight, rain_lo, rain_hi,
-           external, src_h, src_hu, front_threshold, out, scratch_a, scratch_b,
-           stays, static):
+           external, src_h, src_hu, front_threshold, out, scratch_a, scratch_b, stays):
     """Apply the fluxes and the sources over dt; refresh u and sqrt(h).
 
     Per cell, in this order: flux divergence, external source, clipping of a
     negative depth (ledgered; should never happen), rain on cells
     rain_lo..rain_hi-1, zero momentum where dry, the Coulomb projection.
-    ``scratch_a``, ``scratch_b`` are work arrays of N values, ``stays``,
-    ``static`` boolean work arrays of N (see :func:`_settle`).
+    ``scratch_a``, ``scratch_b`` are work arrays of N values, ``stays`` a
+    boolean work array of N (see :func:`_settle`).
 
     Returns
     -------
@@ -301,9 +297,9 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
     """
     if friction and not external:
         _settle(h, hu, area, inv_volume, dt, dt, gK, mu * g, Fh, Fhu, held, rain_depth,
-                rain_weight, stays, static)
+                rain_weight, stays)
     else:
-        static[:] = False
+        stays[:] = False
     changed, negative = _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held,
                                     external, src_h, src_hu)
     if external:
@@ -317,7 +313,7 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
                          out)
     moving, finite, i_front = _friction_and_states(
         h, hu, u, sq, volume, inv_width, dt, g, sqrt_gK, h_dry, friction, mu,
-        front_threshold, scratch_a, scratch_b, static)
+        front_threshold, scratch_a, scratch_b, stays, Fh)
     if friction:
         out[L.D_FRICTION] += total(scratch_a)
     return moving or changed, i_front, largest(scratch_b), finite
@@ -425,8 +421,7 @@ def step(h, hu, area, volume, cfl_width, dx, dt, gK, g, solver_id, h_dry,
     moving, i_front, cratio, finite = update(
         h, hu, u, sq, area, volume, 1.0 / volume, 1.0 / cfl_width, dt, gK, g, sqrt_gK, h_dry,
         Fh, Fhu, held, friction, mu, rain_depth, rain_weight, lo, hi, external, src_h, src_hu,
-        front_threshold, out, np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_),
-        np.empty(n, dtype=np.bool_))
+        front_threshold, out, np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_))
     outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, out)
     return moving, ratio * dt, i_front, 1.0 / cratio, finite
 
@@ -514,7 +509,6 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
     scratch_a = np.empty(n)
     scratch_b = np.empty(n)
     stays = np.empty(n, dtype=np.bool_)
-    static = np.empty(n, dtype=np.bool_)
     rain_lo, rain_hi = rain_cells(rain_radius_weight)
     hold_slope = mu * dx / (gK / g) if friction else -1.0
     cratio = largest_speed_ratio(u, sq, inv_width, sqrt_gK)
@@ -554,8 +548,7 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         moving, i_front, cratio, finite = update(
             h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK, h_dry,
             Fh, Fhu, held, friction, mu, rain_depth, rain_radius_weight, rain_lo, rain_hi,
-            external, src_h, src_hu, front_threshold, ledger, scratch_a, scratch_b,
-            stays, static)
+            external, src_h, src_hu, front_threshold, ledger, scratch_a, scratch_b, stays)
         outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, ledger)
         t_start = t
         t = t + dt

@@ -132,8 +132,9 @@ def conservative_update(h, hu, h_half, area, inv_volume, dt, gK, Fh, Fhu, held):
 @njit(**JIT)
 def _sources(h, hu, u, sq, volume, inv_width, dt, t0, t1, g, gK, sqrt_gK, h_dry, friction,
              mu, rain_on, rain_t_end, rain_weight, rain_lo, rain_hi, front_threshold, ledger,
-             scratch_a, scratch_b, static):
-    """Rain over [t0, t1], dry rule, Coulomb projection over dt; refresh states."""
+             scratch_a, scratch_b, stays, Fh):
+    """Rain over [t0, t1], dry rule, Coulomb projection over dt; refresh states
+    (``stays``, ``Fh``: the static cells, as in kernel._friction_and_states)."""
     changed = False
     if rain_on and t0 < rain_t_end:
         b = min(t1, rain_t_end)
@@ -144,7 +145,7 @@ def _sources(h, hu, u, sq, volume, inv_width, dt, t0, t1, g, gK, sqrt_gK, h_dry,
     moving, finite, i_front = kn._friction_and_states(h, hu, u, sq, volume, inv_width, dt, g,
                                                       sqrt_gK, h_dry, friction, mu,
                                                       front_threshold, scratch_a, scratch_b,
-                                                      static)
+                                                      stays, Fh)
     if friction:
         ledger[L.D_FRICTION] += kn.total(scratch_a)
     return moving or changed, finite, i_front, largest(scratch_b)
@@ -186,8 +187,7 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
     scratch_a = np.empty(n)
     scratch_b = np.empty(n)
     stays = np.empty(n, dtype=np.bool_)
-    static = np.empty(n, dtype=np.bool_)
-    moving_cells = np.zeros(n, dtype=np.bool_)     # "static" for the first half step: none
+    none_stay = np.zeros(n, dtype=np.bool_)     # the first half step has no static cells
     inv_face_width = kn.face_inverse_widths(cfl_width)
     inv_width = 1.0 / cfl_width
     inv_volume = 1.0 / volume
@@ -222,7 +222,7 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
             moving_a, finite, _, _ = _sources(
                 h, hu, u, sq, volume, inv_width, half, t, t + half, g, gK, sqrt_gK, h_dry,
                 friction, mu, rain_on, rain_t_end, rain_radius_weight, rain_lo, rain_hi,
-                front_threshold, ledger, scratch_a, scratch_b, moving_cells)
+                front_threshold, ledger, scratch_a, scratch_b, none_stay, Fh)
             predicted_faces(h, hu, u, area, inv_volume, dt, gK, sqrt_gK, h_dry, limiter,
                             left_open, right_open, hm, hum, um, sqm, hp, hup, up, sqp, h_half)
             ratio, fb = face_fluxes(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width,
@@ -240,9 +240,9 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         ledger[L.FALLBACKS] += fb
         if friction and not external:
             kn._settle(h, hu, area, inv_volume, dt, half, gK, mu * g, Fh, Fhu, held, 0.0,
-                       rain_radius_weight, stays, static)
+                       rain_radius_weight, stays)
         else:
-            static[:] = False
+            stays[:] = False
         changed, negative = conservative_update(h, hu, h_half, area, inv_volume, dt, gK,
                                                 Fh, Fhu, held)
         if external:
@@ -261,7 +261,7 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         moving_b, finite, i_front, cratio = _sources(
             h, hu, u, sq, volume, inv_width, half, t + half, t + dt, g, gK, sqrt_gK, h_dry,
             friction, mu, rain_on, rain_t_end, rain_radius_weight, rain_lo, rain_hi,
-            front_threshold, ledger, scratch_a, scratch_b, static)
+            front_threshold, ledger, scratch_a, scratch_b, stays, Fh)
         moving = moving_a or moving_b or changed
         raining = rain_on and t < rain_t_end
         t_start = t

@@ -11,10 +11,11 @@ import numpy as np
 from numba import njit
 
 from .hlle import hlle_flux_cells
-from .roe import roe_flux_cells, roe_regular
+from .roe import is_dry_face, roe_dry, roe_flux_cells, roe_regular, roe_wet
 from .states import JIT
 
 ABS_BITS = 0x7FFFFFFFFFFFFFFF
+WET, DRY, ANY = 0, 1, 2   # kinds of face blocks (see _roe_faces)
 
 
 @njit(inline="always", **JIT)
@@ -39,8 +40,73 @@ def _store(j, f_h, f_hu, smax, huL, huR, hL, hR, hold_slope, inv_face_width,
 
 
 @njit(**JIT)
+def dry_extent(hp, hm, h_dry):
+    """(first, last, count) of the interior faces j = 1..n-1 with a dry side.
+
+    Face j has sides hp[j-1] and hm[j]; with no dry face, first = n, last = 0.
+    """
+    n = hm.size
+    first = n
+    last = 0
+    count = 0
+    for j in range(1, n):
+        dry = is_dry_face(hp[j - 1], hm[j], h_dry)
+        first = min(first, j if dry else n)
+        last = max(last, j if dry else 0)
+        count += dry
+    return first, last, count
+
+
+@njit(**JIT)
+def _roe_faces(lo, hi, kind, h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, gK,
+               sqrt_gK, h_dry, efix, hold_slope, Fh, Fhu, held, ratio, irregular):
+    """Roe at faces lo..hi-1, branch-free. ``kind``: WET (both sides wet:
+    :func:`roe_wet`, no HLLE computed), DRY (a side dry at every face:
+    :func:`roe_dry` only) or ANY (:func:`roe_regular`: both, one selected per
+    face). All three give roe_regular's flux bit for bit."""
+    # j = lo + k with k from 0 and lo >= 1: the compiler then knows j - 1 >= 0
+    # (no negative-index wraparound test), so each loop vectorises
+    lo = max(lo, 1)
+    hi = min(hi, h.size)
+    if kind == WET:
+        for k in range(hi - lo):
+            j = lo + k
+            f_h, f_hu, smax, regular = roe_wet(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
+                                               sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j],
+                                               sqm[j], sqrt_gK * sqm[j], gK, efix)
+            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
+                   inv_face_width, Fh, Fhu, held, ratio)
+            irregular[j] = not regular
+    elif kind == DRY:
+        for k in range(hi - lo):
+            j = lo + k
+            f_h, f_hu, smax = roe_dry(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
+                                      sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j], sqm[j],
+                                      sqrt_gK * sqm[j], gK, h_dry)
+            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
+                   inv_face_width, Fh, Fhu, held, ratio)
+            irregular[j] = False
+    else:
+        for k in range(hi - lo):
+            j = lo + k
+            f_h, f_hu, smax, regular = roe_regular(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
+                                                   sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j],
+                                                   sqm[j], sqrt_gK * sqm[j], gK, h_dry, efix)
+            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
+                   inv_face_width, Fh, Fhu, held, ratio)
+            irregular[j] = not regular
+
+
+@njit(**JIT)
 def _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
               sqrt_gK, h_dry, hold_slope, Fh, Fhu, held, ratio, irregular):
+    """All interior faces through the branch-free formulas.
+
+    For Roe, the dry faces usually form one block (the prelayer beyond the
+    front): the faces before and after the block are wet, so they skip the
+    HLLE formulas, and a block that is dry throughout skips Roe's; faces
+    mixed otherwise take both, selected per face.
+    """
     n = h.size
     if solver_id == 2:
         for j in range(1, n):
@@ -50,15 +116,16 @@ def _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_
             _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
                    inv_face_width, Fh, Fhu, held, ratio)
             irregular[j] = False
-    else:
-        efix = solver_id == 0
-        for j in range(1, n):
-            f_h, f_hu, smax, regular = roe_regular(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
-                                                   sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j],
-                                                   sqm[j], sqrt_gK * sqm[j], gK, h_dry, efix)
-            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
-                   inv_face_width, Fh, Fhu, held, ratio)
-            irregular[j] = not regular
+        return
+    efix = solver_id == 0
+    first, last, count = dry_extent(hp, hm, h_dry)
+    if count == 0:
+        first = n
+        last = n - 1
+    block = DRY if count == last - first + 1 else ANY
+    for lo, hi, kind in ((1, first, WET), (first, last + 1, block), (last + 1, n, WET)):
+        _roe_faces(lo, hi, kind, h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width,
+                   gK, sqrt_gK, h_dry, efix, hold_slope, Fh, Fhu, held, ratio, irregular)
 
 
 @njit(inline="always", **JIT)

@@ -55,20 +55,19 @@ def roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK):
 
 
 @njit(inline="always", **JIT)
-def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
-    r"""Roe flux in the regular case, without branches (so loops vectorise).
+def roe_wet(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, efix):
+    r"""Roe flux between two wet cells in the regular case, without branches.
 
     Regular: positive middle depths and (with ``efix``) no wave that might be
     a transonic rarefaction. There the flux is
-    :math:`f(q_L) + \sum_p \min(\lambda_p, 0)\, \mathcal W_p`; where a side is
-    dry it is the HLLE flux (computed for every face and selected).
+    :math:`f(q_L) + \sum_p \min(\lambda_p, 0)\, \mathcal W_p`.
 
     Returns
     -------
     Fh, Fhu, smax : float
         Valid only where ``regular``.
     regular : bool
-        False where :func:`roe_flux_cells` must take its special path.
+        False where :func:`roe_special` must decide.
     """
     ubar, cbar, a1, a2 = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
     s1 = ubar - cbar
@@ -91,9 +90,43 @@ def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     Fh = huL + (f1 * a1 + f2 * a2)
     Fhu = fhuL + (f1 * a1 * s1 + f2 * a2 * s2)
     smax = abs(ubar) + cbar
-    # a dry side: HLLE is the routine choice there (not counted as a fallback)
-    hFh, hFhu, hsmax = hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry)
-    dry = (hL <= h_dry) | (hR <= h_dry)
+    return Fh, Fhu, smax, regular
+
+
+@njit(inline="always", **JIT)
+def roe_dry(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
+    """The flux the Roe solver takes where a side is dry: HLLE with Roe's averages.
+
+    Returns (Fh, Fhu, smax), as :func:`shallow.riemann.hlle.hlle_flux_cells`.
+    """
+    ubar, cbar, _, _ = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
+    return hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry)
+
+
+@njit(inline="always", **JIT)
+def is_dry_face(hL, hR, h_dry):
+    """A face with a side at or below the dry tolerance (Roe takes HLLE there)."""
+    return (hL <= h_dry) | (hR <= h_dry)
+
+
+@njit(inline="always", **JIT)
+def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+    """Roe flux at any face in the regular case, without branches.
+
+    :func:`roe_wet` where both sides are wet, :func:`roe_dry` (HLLE, the
+    routine choice there, not counted as a fallback) where a side is dry;
+    both are computed and one is selected, so loops over faces vectorise.
+
+    Returns
+    -------
+    Fh, Fhu, smax : float
+        Valid only where ``regular``.
+    regular : bool
+        False where :func:`roe_flux_cells` must take its special path.
+    """
+    Fh, Fhu, smax, regular = roe_wet(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, efix)
+    hFh, hFhu, hsmax = roe_dry(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
+    dry = is_dry_face(hL, hR, h_dry)
     return ((hFh if dry else Fh), (hFhu if dry else Fhu), (hsmax if dry else smax),
             dry | regular)
 

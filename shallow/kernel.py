@@ -122,30 +122,57 @@ def cell_states(h, hu, h_dry, sqrt_gK, u, sq):
 
 @njit(**JIT)
 def _settle(h, hu, area, inv_volume, dt, dt_cap, gK, mu_g, Fh, Fhu, held, rain_depth,
-            rain_weight, stays):
+            rain_weight, stays, apply_momentum):
     """With friction: no mass crosses a face whose two cells are at rest and stay so.
 
-    A cell at rest whose explicit momentum increment over dt is within the
-    friction it can mobilise over ``dt_cap`` (mu g h dt_cap, h including this
-    step's rain) stays at rest (``stays``). Where both cells of a face stay,
-    the upwind mass flux -- a pure numerical diffusion between still cells --
-    is set to zero, so nothing creeps where nothing moves (a face steeper than
-    mu/K whose push is shared by two cells may be such a face). A cell that
-    stays and then has no mass flux at either face is *static*: it does no
-    friction work (see :func:`_friction_and_states`).
+    A cell at rest whose explicit momentum increment over dt (the first-order
+    metric form, as in :func:`_hyperbolic`) is within the friction it can
+    mobilise over ``dt_cap`` (mu g h dt_cap, h including this step's rain)
+    stays at rest (``stays``). Where both cells of a face stay, the upwind
+    mass flux -- a pure numerical diffusion between still cells -- is set to
+    zero, so nothing creeps where nothing moves (a face steeper than mu/K
+    whose push is shared by two cells may be such a face). A cell that stays
+    and then has no mass flux at either face is *static*: it does no friction
+    work (see :func:`_friction_and_states`).
+
+    ``apply_momentum``: also add that increment to hu (the first-order
+    update, which then needs only :func:`_mass`); MUSCL-Hancock passes False
+    and makes its own update.
     """
     n = h.size
     # two branch-free passes (each vectorises): who stays, then the no-flux faces
-    for i in range(n):
-        hi = h[i]
-        p = 0.5 * gK * hi * hi
-        push_r = 0.0 if held[i + 1] else area[i + 1] * (Fhu[i + 1] - p)
-        push_l = 0.0 if held[i] else area[i] * (Fhu[i] - p)
-        increment = dt * inv_volume[i] * (push_r - push_l)
-        cap = mu_g * (hi + rain_weight[i] * rain_depth) * dt_cap
-        stays[i] = (hu[i] == 0.0) & (abs(increment) <= cap)
+    if apply_momentum:
+        for i in range(n):
+            hi = h[i]
+            hui = hu[i]
+            increment = _momentum_increment(hi, dt * inv_volume[i], gK, area[i], area[i + 1],
+                                            Fhu[i], Fhu[i + 1], held[i], held[i + 1])
+            stays[i] = _stays(hui, increment, hi, rain_weight[i] * rain_depth, mu_g, dt_cap)
+            hu[i] = hui - increment
+    else:
+        for i in range(n):
+            hi = h[i]
+            increment = _momentum_increment(hi, dt * inv_volume[i], gK, area[i], area[i + 1],
+                                            Fhu[i], Fhu[i + 1], held[i], held[i + 1])
+            stays[i] = _stays(hu[i], increment, hi, rain_weight[i] * rain_depth, mu_g, dt_cap)
     for j in range(1, n):
         Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
+
+
+@njit(inline="always", **JIT)
+def _momentum_increment(hi, lam, gK, a_l, a_r, Fhu_l, Fhu_r, held_l, held_r):
+    """lam [A (F^hu - P)] across a cell of depth hi, lam = dt/V (P = K g hi^2/2;
+    held faces push nothing). Scalars only, so that loops calling it vectorise."""
+    p = 0.5 * gK * hi * hi
+    push_r = 0.0 if held_r else a_r * (Fhu_r - p)
+    push_l = 0.0 if held_l else a_l * (Fhu_l - p)
+    return lam * (push_r - push_l)
+
+
+@njit(inline="always", **JIT)
+def _stays(hu, increment, h, rained, mu_g, dt_cap):
+    """A cell at rest that friction holds at rest over dt_cap."""
+    return (hu == 0.0) & (abs(increment) <= mu_g * (h + rained) * dt_cap)
 
 
 @njit(**JIT)
@@ -158,13 +185,9 @@ def _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held, external, src_h,
     for i in range(n):
         hi = h[i]
         lam = dt * inv_volume[i]
-        p = 0.5 * gK * hi * hi
-        a_l = area[i]
-        a_r = area[i + 1]
-        hn = hi - lam * (a_r * Fh[i + 1] - a_l * Fh[i])
-        push_r = 0.0 if held[i + 1] else a_r * (Fhu[i + 1] - p)
-        push_l = 0.0 if held[i] else a_l * (Fhu[i] - p)
-        hun = hu[i] - lam * (push_r - push_l)
+        hn = hi - lam * (area[i + 1] * Fh[i + 1] - area[i] * Fh[i])
+        hun = hu[i] - _momentum_increment(hi, lam, gK, area[i], area[i + 1], Fhu[i], Fhu[i + 1],
+                                          held[i], held[i + 1])
         if external:
             hn += dt * src_h[i]
             hun += dt * src_hu[i]
@@ -172,6 +195,21 @@ def _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held, external, src_h,
         negative |= hn < 0.0
         h[i] = hn
         hu[i] = hun
+    return changed, negative
+
+
+@njit(**JIT)
+def _mass(h, area, inv_volume, dt, Fh):
+    """h += the mass flux divergence, in place (after :func:`_settle` has
+    updated hu); returns (changed, negative) as :func:`_hyperbolic`."""
+    changed = False
+    negative = False
+    for i in range(h.size):
+        hi = h[i]
+        hn = hi - dt * inv_volume[i] * (area[i + 1] * Fh[i + 1] - area[i] * Fh[i])
+        changed |= hn != hi
+        negative |= hn < 0.0
+        h[i] = hn
     return changed, negative
 
 
@@ -297,11 +335,12 @@ def update(h, hu, u, sq, area, volume, inv_volume, inv_width, dt, gK, g, sqrt_gK
     """
     if friction and not external:
         _settle(h, hu, area, inv_volume, dt, dt, gK, mu * g, Fh, Fhu, held, rain_depth,
-                rain_weight, stays)
+                rain_weight, stays, True)
+        changed, negative = _mass(h, area, inv_volume, dt, Fh)
     else:
         stays[:] = False
-    changed, negative = _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held,
-                                    external, src_h, src_hu)
+        changed, negative = _hyperbolic(h, hu, area, inv_volume, dt, gK, Fh, Fhu, held,
+                                        external, src_h, src_hu)
     if external:
         for i in range(h.size):
             scratch_a[i] = volume[i] * dt * src_h[i]

@@ -240,7 +240,7 @@ def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixe
         ledger[L.FALLBACKS] += fb
         if friction and not external:
             kn._settle(h, hu, area, inv_volume, dt, half, gK, mu * g, Fh, Fhu, held, 0.0,
-                       rain_radius_weight, stays)
+                       rain_radius_weight, stays, False)
         else:
             stays[:] = False
         changed, negative = conservative_update(h, hu, h_half, area, inv_volume, dt, gK,

@@ -53,9 +53,11 @@ def machine_load():
         return float("nan")
 
 
-def timed_interleaved(fns, repeats=5):
+def timed_interleaved(fns, repeats=5, spread=False):
     """Time several callables round-robin (so slow drifts of the machine's
-    load hit all alike); returns {key: (last result, median wall, median CPU)}."""
+    load hit all alike); returns {key: (last result, median wall, median CPU)},
+    with ``spread`` also the fastest and slowest wall times:
+    {key: (last result, median wall, median CPU, min wall, max wall)}."""
     walls = {k: [] for k in fns}
     cpus = {k: [] for k in fns}
     outs = {}
@@ -66,4 +68,7 @@ def timed_interleaved(fns, repeats=5):
             outs[k] = fn()
             walls[k].append(time.perf_counter() - w0)
             cpus[k].append(time.process_time() - c0)
+    if spread:
+        return {k: (outs[k], statistics.median(walls[k]), statistics.median(cpus[k]),
+                    min(walls[k]), max(walls[k])) for k in fns}
     return {k: (outs[k], statistics.median(walls[k]), statistics.median(cpus[k])) for k in fns}

@@ -10,9 +10,15 @@ number of steps for every implementation:
     (``clawpack.riemann.shallow_roe_with_efix_1D``, first order), if
     clawpack is installed (``bash benchmarks/setup_pyclaw.sh``); else skipped.
 
-Two cases: the bare Roe step (all three) and the Roe step with Coulomb
-friction and rain (ours and numpy: PyClaw has neither). Medians of
-``--repeats`` runs; compile time (a fresh numba cache) is measured
+Three cases: the bare Roe step (all three), the Roe step with Coulomb
+friction and rain (ours and numpy: PyClaw has neither), and the paper's
+planar column at a = 7.7 (1000 cells, dt = 1e-3, mu = 0.45, rain for
+t <= t_f = 2.76, then the spreading; length 30 r0, so most faces ahead of
+the front are dry prelayer), ours and numpy. Medians of
+``--repeats`` runs, the implementations of a case timed round-robin (so a
+change in the machine's load hits all alike), with the fastest and slowest
+of our runs beside the median (the machine is shared: a wide spread means
+a noisy session); compile time (a fresh numba cache) is measured
 separately, in a subprocess. Our result is checked against numpy's and
 PyClaw's (same scheme): the largest difference in h and hu is printed with
 the tolerance it must meet.
@@ -30,10 +36,11 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import machine_load, table, timed  # noqa: E402
+from _common import machine_load, table, timed_interleaved  # noqa: E402
 
 from shallow import CoulombFriction, EarthPressure, Numerics, Rain, run  # noqa: E402
 from shallow.problems import dambreak_scene  # noqa: E402
+from shallow.problems.column import column_scene  # noqa: E402
 from shallow.reference import step as numpy_step  # noqa: E402
 
 CELLS, LENGTH, DAM, H_LEFT, H_RIGHT, DT = 1000, 40.0, 20.0, 1.0, 0.1, 1e-3
@@ -42,6 +49,8 @@ AGREE_TOL = 1e-10     # max |difference| in h and hu (values O(1)): round-off ov
 
 
 def scene(effects, steps):
+    if effects == "column a=7.7":
+        return column_scene(7.7, "planar", cells=CELLS, length=30.0, t_end=1.5 * steps * DT)
     extra = []
     if "friction" in effects:
         extra.append(CoulombFriction(MU))
@@ -64,15 +73,16 @@ def numpy_loop(sc, steps):
     g = sc.g
     gK = sc.K * g
     mu = sc.friction.mu if sc.friction else None
-    weight = grid.overlap_fraction(-RAIN_RADIUS, RAIN_RADIUS) if sc.rain else None
-    t_f = sc.rain.fall_time(g) if sc.rain else 0.0
+    rain = sc.rain
+    weight = grid.overlap_fraction(-rain.radius, rain.radius) if rain else None
+    h_dry = Numerics().dry_depth(sc.eps)
+    hu[h <= h_dry] = 0.0
     t = 0.0
     for _ in range(steps):
-        depth = sc.rain.depth_between(t, t + DT, g) if sc.rain else 0.0
-        h, hu = numpy_step(h, hu, grid, DT, gK, g, "roe", 2e-7, mu=mu, rain_depth=depth,
+        depth = rain.depth_between(t, t + DT, g) if rain else 0.0
+        h, hu = numpy_step(h, hu, grid, DT, gK, g, "roe", h_dry, mu=mu, rain_depth=depth,
                            rain_weight=weight)
         t += DT
-    assert t_f == 0.0 or t <= t_f * (1 + 1e-9)
     return h, hu
 
 
@@ -129,7 +139,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     steps, reps = args.steps, args.repeats
     updates = CELLS * steps
-    print(f"dam break, {CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs; "
+    print(f"{CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs; "
           f"load average {machine_load():.2f} on {os.cpu_count()} cores")
     print(f"numba compile time (fresh cache, separate process): {compile_seconds():.1f} s")
 
@@ -147,27 +157,33 @@ def main(argv=None):
         print("PyClaw: clawpack is not installed (bash benchmarks/setup_pyclaw.sh); skipped")
 
     rows, checks = [], []
-    for case in ("roe", "roe+friction+rain"):
+    for case in ("roe", "roe+friction+rain", "column a=7.7"):
         sc = scene(case, steps)
         ours(sc, 10)                                   # load the compiled code first
-        (h_a, hu_a), w_a, c_a = timed(lambda: ours(sc, steps), reps)
-        (h_b, hu_b), w_b, c_b = timed(lambda: numpy_loop(sc, steps), reps)
-        rows.append((case, "ours (numba)", updates / w_a / 1e6, updates / c_a / 1e6, 1.0))
-        rows.append((case, "numpy reference", updates / w_b / 1e6, updates / c_b / 1e6, w_b / w_a))
-        checks.append((case, "ours vs numpy", float(np.max(np.abs(h_a - h_b))),
-                       float(np.max(np.abs(hu_a - hu_b))), AGREE_TOL))
+        fns = {"ours": lambda: ours(sc, steps), "numpy": lambda: numpy_loop(sc, steps)}
         if case == "roe" and have_pyclaw:
             go = pyclaw_setup(sc, steps)
             go()
-            (h_c, hu_c, taken), w_c, c_c = timed(go, reps)
+            fns["pyclaw"] = go
+        timing = timed_interleaved(fns, reps, spread=True)
+        (h_a, hu_a), w_a, c_a, lo_a, hi_a = timing["ours"]
+        (h_b, hu_b), w_b, c_b, _, _ = timing["numpy"]
+        rows.append((case, "ours (numba)", updates / w_a / 1e6, updates / c_a / 1e6,
+                     f"{updates / hi_a / 1e6:.1f}-{updates / lo_a / 1e6:.1f}", 1.0))
+        rows.append((case, "numpy reference", updates / w_b / 1e6, updates / c_b / 1e6, "",
+                     w_b / w_a))
+        checks.append((case, "ours vs numpy", float(np.max(np.abs(h_a - h_b))),
+                       float(np.max(np.abs(hu_a - hu_b))), AGREE_TOL))
+        if "pyclaw" in timing:
+            (h_c, hu_c, taken), w_c, c_c, _, _ = timing["pyclaw"]
             assert taken == steps, f"PyClaw took {taken} steps, not {steps}"
             rows.append((case, "PyClaw Roe+efix (Fortran)", updates / w_c / 1e6,
-                         updates / c_c / 1e6, w_c / w_a))
+                         updates / c_c / 1e6, "", w_c / w_a))
             checks.append((case, "ours vs PyClaw", float(np.max(np.abs(h_a - h_c))),
                            float(np.max(np.abs(hu_a - hu_c))), AGREE_TOL))
     print()
     print(table(rows, ["case", "implementation", "M cell-updates/s (wall)",
-                       "M cell-updates/s (CPU)", "ours faster by (wall)"]))
+                       "M cell-updates/s (CPU)", "slowest-fastest run", "ours faster by (wall)"]))
     print()
     print(table([c + ("yes" if max(c[2], c[3]) <= c[4] else "NO",) for c in checks],
                 ["case", "check", "max|dh|", "max|dhu|", "tolerance", "agrees"]))

@@ -32,12 +32,15 @@ mu/K is therefore exactly static, while one steeper anywhere flows.
 
 Layout of a step: :func:`fluxes` computes every face flux from the cell
 states (u, sqrt(h) and c carried per cell, so each is computed once per step,
-not at both faces), then :func:`update` applies them with the sources and
-refreshes the cell states for the next step. Every pass is a branch-free
-loop that the compiler vectorises (the few irregular faces are redone by the
-full Riemann solver; sums use interleaved accumulators), and the Courant
-number is known before the update, so no step is ever computed twice. The
-loop runs entirely in compiled code; Python only sets it up.
+not at both faces; Roe's wet faces skip the HLLE formulas it needs only at
+dry ones), then :func:`update` applies them with the sources and refreshes
+the cell states for the next step. With friction, :func:`_settle` applies
+the momentum update while it decides which cells stay at rest, and
+:func:`_mass` then only moves mass. Every pass is a branch-free loop that
+the compiler vectorises (the few irregular faces are redone by the full
+Riemann solver; sums use interleaved accumulators), and the Courant number
+is known before the update, so no step is ever computed twice. The loop runs
+entirely in compiled code; Python only sets it up.
 
 Caching: numba's on-disk cache (``cache=True``) is keyed by each function's
 own source file, while a cached caller embeds its callees; ``shallow.jitcache``

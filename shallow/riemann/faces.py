@@ -1,8 +1,13 @@
 """All face fluxes of one step, from the cell states (or reconstructed face states).
 
 The interior faces run through the branch-free regular formulas
-(:func:`~shallow.riemann.roe.roe_regular`, HLLE), a loop the compiler
-vectorises; the few irregular faces (dry sides, non-positive middle depths,
+(:func:`~shallow.riemann.roe.roe_regular`, HLLE), loops the compiler
+vectorises. For Roe they run in blocks: the faces with a dry side usually
+form one run (the prelayer ahead of the front), so the faces before and
+after it are wet and skip the HLLE formulas (:func:`~shallow.riemann.roe.roe_wet`),
+a run dry throughout skips Roe's (:func:`~shallow.riemann.roe.roe_dry`), and
+any other pattern takes both, selected per face; each gives roe_regular's
+flux bit for bit. The few irregular faces (non-positive middle depths,
 possibly transonic waves) and the two boundary faces are then redone with the
 full solver, :func:`~shallow.riemann.roe.roe_flux_cells`. Each cell's u,
 sqrt(h) and c = sqrt(K g) sqrt(h) are computed once per step, by the caller.

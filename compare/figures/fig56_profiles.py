@@ -1,7 +1,8 @@
 """Figures 5 and 6: h/r0 and u/sqrt(g r0) against r/r0 at t/t_inf = 0.3 ... 1.0, a = 9.1.
 
 Shallow water thick (its own cells), grains thin (seed-mean coarse-grained
-profile on the comparison bins). Reads ``dynamics_a9.1.npz`` and
+profile on the comparison bins) inside a shaded band from the lowest to the
+highest seed's profile in each bin (the scatter over seeds). Reads ``dynamics_a9.1.npz`` and
 ``comparison.csv``; the L1 distance of each profile pair is printed beside.
 """
 from __future__ import annotations
@@ -46,9 +47,17 @@ def plot(results_dir, out, field="h", aspect=ASPECT) -> str:
         wet = np.nonzero(d["sw_h"][j] > 1e-4)[0]
         reach = max(reach, float(d["sw_r"][wet[-1]]) if wet.size else 1.0)
         if have:
-            ax.plot(centres, d[g_key][:, j].mean(axis=0), color=colors[j], lw=0.9)
+            seeds = d[g_key][:, j]
+            ax.fill_between(centres, seeds.min(axis=0), seeds.max(axis=0), color=colors[j],
+                            alpha=0.2, lw=0)
+            ax.plot(centres, seeds.mean(axis=0), color=colors[j], lw=0.9)
     ax.plot([], [], color="0.3", lw=2.4, label="shallow water (thick)")
-    ax.plot([], [], color="0.3", lw=0.9, label="grains, seed mean (thin)" if have else "no grain data")
+    if have:
+        ax.plot([], [], color="0.3", lw=0.9, label="grains, seed mean (thin)")
+        ax.fill_between([], [], [], color="0.3", alpha=0.2, lw=0,
+                        label=f"grains, range of {d[g_key].shape[0]} seeds")
+    else:
+        ax.plot([], [], color="0.3", lw=0.9, label="no grain data")
     ax.set_xlim(0, 1.15 * reach)
     ax.set_xlabel(r"$r/r_0$")
     ax.set_ylabel(ylabel)

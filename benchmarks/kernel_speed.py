@@ -23,12 +23,17 @@ separately, in a subprocess. Our result is checked against numpy's and
 PyClaw's (same scheme): the largest difference in h and hu is printed with
 the tolerance it must meet.
 
-Run: ``python benchmarks/kernel_speed.py [--steps 5000] [--repeats 5]``
+With ``--wide-vectors`` (hosts with AVX-512) our kernel is also compiled for
+512-bit vectors (see :func:`wide_vector_env`) and timed in a separate
+process; its final states must equal the default build's bit for bit.
+
+Run: ``python benchmarks/kernel_speed.py [--steps 5000] [--repeats 5] [--wide-vectors]``
 """
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -132,12 +137,60 @@ def compile_seconds():
     return float(out.stdout.strip().splitlines()[-1]) if out.returncode == 0 else float("nan")
 
 
+CASES = ("roe", "roe+friction+rain", "column a=7.7")
+
+
+def wide_vector_env():
+    """numba settings for 512-bit vectors on an AVX-512 host (None if it has none).
+
+    LLVM prefers 256-bit vectors on such CPUs by default (``prefer-256-bit``);
+    ``NUMBA_CPU_FEATURES`` with ``-prefer-256-bit`` lifts that. Elementwise
+    IEEE arithmetic and our explicit reductions give the same bits at either
+    width, so this changes the speed, not the results (checked below).
+    """
+    import llvmlite.binding as ll
+    features = ll.get_host_cpu_features().flatten()
+    if "+avx512f" not in features.split(","):
+        return None
+    return {"NUMBA_CPU_NAME": ll.get_host_cpu_name(),
+            "NUMBA_CPU_FEATURES": features + ",-prefer-256-bit"}
+
+
+def ours_in_subprocess(env, case_index, steps, cache):
+    """One timed run of our kernel on CASES[case_index], in a fresh process with ``env``
+    (compiled code loaded and warmed first); returns (wall s of the run, h, hu)."""
+    with tempfile.TemporaryDirectory() as out_dir:
+        out = os.path.join(out_dir, "ours.npz")
+        full = dict(os.environ, NUMBA_CACHE_DIR=cache, **env)
+        done = subprocess.run([sys.executable, os.path.abspath(__file__), "--ours-only", out,
+                               "--case", str(case_index), "--steps", str(steps)],
+                              capture_output=True, text=True, env=full, timeout=3600)
+        if done.returncode != 0:
+            raise RuntimeError(done.stderr.strip().splitlines()[-1])
+        with np.load(out) as z:
+            return float(z["wall"]), z["h"], z["hu"]
+
+
+def ours_only(path, case_index, steps):
+    """Time one run of our kernel on one case (after a warm-up); save it to ``path``."""
+    sc = scene(CASES[case_index], steps)
+    ours(sc, 10)
+    (h, hu), wall, _ = timed_interleaved({"ours": lambda: ours(sc, steps)}, 1)["ours"]
+    np.savez(path, wall=wall, h=h, hu=hu)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=5000)
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--wide-vectors", action="store_true",
+                   help="also time our kernel compiled for 512-bit vectors (AVX-512 hosts)")
+    p.add_argument("--ours-only", metavar="NPZ", help=argparse.SUPPRESS)
+    p.add_argument("--case", type=int, default=0, help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     steps, reps = args.steps, args.repeats
+    if args.ours_only:
+        return ours_only(args.ours_only, args.case, steps)
     updates = CELLS * steps
     print(f"{CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs; "
           f"load average {machine_load():.2f} on {os.cpu_count()} cores")
@@ -157,7 +210,16 @@ def main(argv=None):
         print("PyClaw: clawpack is not installed (bash benchmarks/setup_pyclaw.sh); skipped")
 
     rows, checks = [], []
-    for case in ("roe", "roe+friction+rain", "column a=7.7"):
+    wide_env = wide_vector_env() if args.wide_vectors else None
+    if args.wide_vectors and wide_env is None:
+        print("--wide-vectors: this CPU has no AVX-512; skipped")
+    if wide_env is not None:
+        wide_cache = tempfile.mkdtemp(prefix="numba-wide-")
+        ours_in_subprocess(wide_env, 0, 10, wide_cache)         # compile once, untimed
+        print(f"512-bit vectors: NUMBA_CPU_NAME={wide_env['NUMBA_CPU_NAME']} "
+              "NUMBA_CPU_FEATURES=<the host's features>,-prefer-256-bit (one fresh process "
+              "per timed run, its own numba cache, warmed first; round-robin with the others)")
+    for i, case in enumerate(CASES):
         sc = scene(case, steps)
         ours(sc, 10)                                   # load the compiled code first
         fns = {"ours": lambda: ours(sc, steps), "numpy": lambda: numpy_loop(sc, steps)}
@@ -165,6 +227,10 @@ def main(argv=None):
             go = pyclaw_setup(sc, steps)
             go()
             fns["pyclaw"] = go
+        wide_runs = []
+        if wide_env is not None:
+            fns["wide"] = lambda: wide_runs.append(ours_in_subprocess(wide_env, i, steps,
+                                                                      wide_cache))
         timing = timed_interleaved(fns, reps, spread=True)
         (h_a, hu_a), w_a, c_a, lo_a, hi_a = timing["ours"]
         (h_b, hu_b), w_b, c_b, _, _ = timing["numpy"]
@@ -172,6 +238,15 @@ def main(argv=None):
                      f"{updates / hi_a / 1e6:.1f}-{updates / lo_a / 1e6:.1f}", 1.0))
         rows.append((case, "numpy reference", updates / w_b / 1e6, updates / c_b / 1e6, "",
                      w_b / w_a))
+        if wide_runs:
+            walls = [w for w, _, _ in wide_runs]
+            w_w, h_w, hu_w = float(np.median(walls)), wide_runs[-1][1], wide_runs[-1][2]
+            rows.append((case, "ours, 512-bit vectors", updates / w_w / 1e6, float("nan"),
+                         f"{updates / max(walls) / 1e6:.1f}-{updates / min(walls) / 1e6:.1f}",
+                         w_w / w_a))
+            checks.append((case, "512-bit vs default build (bits)",
+                           float(np.max(np.abs(h_w - h_a))), float(np.max(np.abs(hu_w - hu_a))),
+                           0.0))
         checks.append((case, "ours vs numpy", float(np.max(np.abs(h_a - h_b))),
                        float(np.max(np.abs(hu_a - hu_b))), AGREE_TOL))
         if "pyclaw" in timing:
@@ -181,6 +256,8 @@ def main(argv=None):
                          updates / c_c / 1e6, "", w_c / w_a))
             checks.append((case, "ours vs PyClaw", float(np.max(np.abs(h_a - h_c))),
                            float(np.max(np.abs(hu_a - hu_c))), AGREE_TOL))
+    if wide_env is not None:
+        shutil.rmtree(wide_cache, ignore_errors=True)
     print()
     print(table(rows, ["case", "implementation", "M cell-updates/s (wall)",
                        "M cell-updates/s (CPU)", "slowest-fastest run", "ours faster by (wall)"]))

@@ -3,6 +3,7 @@
 ``python -m grains summary DATA_DIR`` prints them as Markdown (``--json`` as JSON).
 """
 
+import glob
 import os
 
 import numpy as np
@@ -69,15 +70,7 @@ def summarise_data(data_dir) -> dict:
                                                  "duration_99", "t_front99", "stray_grains",
                                                  "wall_s", "packing_fraction")}
             for a, g in ens.groupby("aspect")}
-    width_dirs = [os.path.join(data_dir, f"width_a4_w{w}") for w in (40, 60)]
-    width = pd.concat([sweep[sweep["aspect"] == 4]]
-                      + [_read(d) for d in width_dirs
-                         if os.path.exists(os.path.join(d, "ensemble.csv"))],
-                      ignore_index=True)
-    out["width_a4"] = {float(w): {c: _stats(g[c]) for c in ("grains", "runout", "runout_thick",
-                                                            "final_height", "duration_99",
-                                                            "stray_grains", "wall_s")}
-                       for w, g in width.groupby("width")}
+    out["width_study"] = _width_study(data_dir, sweep)
     numerics_path = os.path.join(data_dir, "numerics_a4_w30.csv")
     if os.path.exists(numerics_path):
         table = pd.read_csv(numerics_path)
@@ -86,6 +79,29 @@ def summarise_data(data_dir) -> dict:
         out["numerics_wall_s"] = {v: float(g["wall_s"].mean())
                                   for v, g in table.groupby("variant")}
     return out
+
+
+def _width_study(data_dir, reference):
+    """{aspect: {width: stats}} for every aspect with a width study.
+
+    A width study is any ``width_a{A}_w{W}`` directory (and ``extra_a{A}_w{W}``
+    ones); the reference width is the sweep's runs at the same aspect.
+    """
+    found = {}
+    for prefix in ("width", "extra"):
+        for path in sorted(glob.glob(os.path.join(data_dir, f"{prefix}_a*_w*"))):
+            if os.path.exists(os.path.join(path, "ensemble.csv")):
+                runs = _read(path)
+                for aspect in set(runs["aspect"]):
+                    found.setdefault(float(aspect), []).append(runs[runs["aspect"] == aspect])
+    study = {}
+    for aspect, parts in sorted(found.items()):
+        runs = pd.concat([reference[reference["aspect"] == aspect]] + parts, ignore_index=True)
+        study[aspect] = {float(w): {c: _stats(g[c]) for c in ("grains", "runout", "runout_thick",
+                                                              "final_height", "duration_99",
+                                                              "stray_grains", "wall_s")}
+                         for w, g in runs.groupby("width")}
+    return study
 
 
 def _fmt_fit(f):
@@ -133,14 +149,15 @@ def to_markdown(s: dict) -> str:
             f"{_ms(p['t_front99'])} | {p['stray_grains']['mean']:.0f} "
             f"({p['stray_grains']['min']:.0f}–{p['stray_grains']['max']:.0f}) | "
             f"{p['wall_s']['mean']:.0f} |")
-    lines += ["", "### Width study at a = 4", "",
-              "| width [d] | N | runout | runout thick | h∞/r0 | t∞ (99 %) | strays | wall s |",
-              "|---" * 8 + "|"]
-    for w, p in s["width_a4"].items():
-        lines.append(f"| {w:g} | {p['grains']['mean']:.0f} | {_ms(p['runout'])} | "
-                     f"{_ms(p['runout_thick'])} | {_ms(p['final_height'], 3)} | "
-                     f"{_ms(p['duration_99'])} | {p['stray_grains']['mean']:.0f} | "
-                     f"{p['wall_s']['mean']:.0f} |")
+    for aspect, widths in s["width_study"].items():
+        lines += ["", f"### Width study at a = {aspect:g}", "",
+                  "| width [d] | runs | N | runout | runout thick | h∞/r0 | t∞ (99 %) | strays "
+                  "| wall s |", "|---" * 9 + "|"]
+        for w, p in widths.items():
+            lines.append(f"| {w:g} | {p['runout']['n']} | {p['grains']['mean']:.0f} | "
+                         f"{_ms(p['runout'])} | {_ms(p['runout_thick'])} | "
+                         f"{_ms(p['final_height'], 3)} | {_ms(p['duration_99'])} | "
+                         f"{p['stray_grains']['mean']:.0f} | {p['wall_s']['mean']:.0f} |")
     if "numerics" in s:
         lines += ["", "### Numerics and optional effects at a = 4, 30 d box (3 seeds)", "",
                   "| variant | runout | shift | seed scatter (std) | within | runout thick shift "

@@ -32,6 +32,7 @@ from .extrafits import extra_fits
 from .figures import FIGURES
 from .figures.saved import DYNAMICS_KIND, dynamics_path
 from .grainruns import default_data_dir, find_runs, reference_width
+from .widths import width_study
 from .laws import fit_laws
 from .sweeps import run_sweeps, sweep_specs
 
@@ -146,6 +147,7 @@ def compute(out_dir, quick=False, cells=1000, workers=1, grains_dir=None, cache_
         rows.extend(comparison_rows(d, paper))
     write_csv(os.path.join(out_dir, "comparison.csv"),
               pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS)))
+    write_csv(os.path.join(out_dir, "width_study.csv"), width_study(runs, tables["main"]))
     step("dynamics", t)
     if bar is not None:
         bar.close()

@@ -71,6 +71,24 @@ def comparison_section(out_dir) -> str:
     return markdown_table(t1) + "\n\n" + markdown_table(t2)
 
 
+def width_section(out_dir) -> str:
+    """The box-width study (``width_study.csv``) as a table, or a line saying there is none."""
+    if not os.path.exists(os.path.join(out_dir, "width_study.csv")):
+        return "No width study was computed."
+    w = read_csv(out_dir, "width_study.csv")
+    if len(w) == 0:
+        return "No aspect ratio has grain runs in more than one box width."
+    t = pd.DataFrame({
+        "a": [f"{a:g}" for a in w.aspect], "box width [d]": [f"{x:g}" for x in w.width],
+        "N": [f"{x:.0f}" for x in w.grains], "seeds": [int(n) for n in w.seeds],
+        "grain runout": [f"{_f(m, 4)} ± {_f(s, 2)}" for m, s in zip(w.runout_mean, w.runout_std)],
+        "grain t∞ (99 %)": [f"{_f(m, 4)} ± {_f(s, 2)}"
+                            for m, s in zip(w.duration_99_mean, w.duration_99_std)],
+        "SW runout": [_f(x, 4) for x in w.sw_runout], "SW t∞": [_f(x, 4) for x in w.sw_duration],
+        "SW vs grain runout": [_pct(x) for x in w.runout_difference]})
+    return markdown_table(t)
+
+
 def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
     """Write ``out_dir/report.md`` from the saved results; returns its path."""
     from shallow.storage import atomic_write_bytes
@@ -161,6 +179,11 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
               "normalised u distance is 1 by definition; read the absolute L1 there."
               + ("" if have else " No grain data: shallow water alone."), ""]
     lines += ["## Comparison (`comparison.csv`)", "", comparison_section(out_dir), ""]
+    lines += ["## Box width of the grain columns (`width_study.csv`)", "",
+              "The same aspect ratio in a wider box holds more, relatively smaller grains "
+              "(N grows as the width squared). Each row is the ensemble of one width; shallow "
+              "water (μ = 0.45) is the same on every row of an aspect. The comparison above "
+              "uses the width with most seeds.", "", width_section(out_dir), ""]
     # Figure 7
     pl = p.sort_values("aspect")
     eq30 = pl[np.isclose(pl.aspect, 30.0)]
@@ -217,7 +240,7 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
         lines += ["Not done: " + cal.get("note", "no grain runs") + ".", ""]
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
-              "`comparison.csv`, `calibration.json`, `grains_runs.csv`.", ""]
+              "`comparison.csv`, `width_study.csv`, `calibration.json`, `grains_runs.csv`.", ""]
     path = os.path.join(out_dir, "report.md")
     atomic_write_bytes(path, "\n".join(lines).encode())
     return path

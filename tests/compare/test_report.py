@@ -70,6 +70,9 @@ def test_calibration_and_report_text(report):
         assert f"]({name})" in text
     assert "No grain data" not in text
     assert "laws.csv" in text and "comparison.csv" in text
+    # the synthetic runs share one width: the width table is written, empty, and says so
+    assert len(pd.read_csv(out / "width_study.csv")) == 0
+    assert "No aspect ratio has grain runs in more than one box width." in text
 
 
 def test_second_run_uses_the_cache(report):

@@ -21,7 +21,10 @@ SWEEP = os.path.join(DATA, "sweep_w30")
 WIDTH40 = os.path.join(DATA, "width_a4_w40")
 WIDTH60 = os.path.join(DATA, "width_a4_w60")
 EXTRA = os.path.join(DATA, "extra_a7.7_w40")
-ALL_DIRS = [ENSEMBLE, SWEEP, WIDTH40, WIDTH60, EXTRA]
+#: every width study (width_a{A}_w{W}: aspect A in a W d box; the reference 30 d runs are
+#: the sweep's or the ensemble's)
+WIDTH_DIRS = sorted(glob.glob(os.path.join(DATA, "width_a*_w*")))
+ALL_DIRS = [ENSEMBLE, SWEEP, EXTRA] + WIDTH_DIRS
 #: The sweep directory holds these aspects; 7.7 and 9.1 come from ENSEMBLE (same width).
 SWEEP_ASPECTS = {2, 3, 4, 6, 12, 15}
 #: Stored positions are float32: recomputed lengths agree to this [r0].
@@ -56,9 +59,18 @@ def test_ensembles_cover_the_issue():
     assert set(w40["width"]) == {40.0} and set(w60["width"]) == {60.0}
     assert set(w40["aspect"]) == set(w60["aspect"]) == {4.0}
     assert len(w40) >= 3 and len(w60) >= 2
-    for df in (ens, sweep, w40, w60, _csv(EXTRA)):
+    for df in [ens, sweep, _csv(EXTRA)] + [_csv(d) for d in WIDTH_DIRS]:
         assert tuple(df.columns) == COLUMNS
         assert df["runout"].notna().all() and (df["runout"] > 0).all()
+
+
+@pytest.mark.parametrize("directory", WIDTH_DIRS)
+def test_width_study_directories_hold_what_their_names_say(directory):
+    aspect, width = os.path.basename(directory)[len("width_a"):].split("_w")
+    df = _csv(directory)
+    assert len(df) >= 2
+    assert set(df["aspect"]) == {float(aspect)} and set(df["width"]) == {float(width)}
+    assert df["seed"].is_unique
 
 
 @pytest.mark.parametrize("directory", ALL_DIRS)

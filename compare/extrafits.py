@@ -11,6 +11,7 @@ Kinds
     ``norain``            classical collapse runout over 2-30 (paper: ~ a)
     ``fit_mu``            planar runout laws at the calibrated mu
     ``grains``            the grain runs' runout over 2 <= a <= 10 (every run a point;
+                          the caller passes the reference box width's runs;
                           Staron & Hinch's discrete law: 3.25 a^0.7)
 """
 from __future__ import annotations

@@ -126,7 +126,10 @@ def compute(out_dir, quick=False, cells=1000, workers=1, grains_dir=None, cache_
 
     t = time.perf_counter()
     write_csv(os.path.join(out_dir, "laws.csv"), fit_laws(tables["main"]))
-    write_csv(os.path.join(out_dir, "extra_fits.csv"), extra_fits(dict(tables, grains=runs)))
+    # the grain law over the reference box only: the width studies' wider boxes at a few
+    # aspects would bend it
+    write_csv(os.path.join(out_dir, "extra_fits.csv"),
+              extra_fits(dict(tables, grains=reference_width(runs))))
     step("laws", t)
 
     t = time.perf_counter()

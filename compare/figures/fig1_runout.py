@@ -1,7 +1,8 @@
 """Figure 1: runout (r_inf - r0)/r0 and final height h_inf/r0 against a, log-log.
 
 Reads ``sweep_main.csv``, ``sweep_norain.csv``, ``laws.csv``, ``extra_fits.csv``
-and, if present, ``grains_runs.csv`` (planar grain runouts and their fit).
+and, if present, ``grains_runs.csv`` (planar grain runouts and their fit: the
+reference box width filled, the width studies' wider boxes open).
 """
 from __future__ import annotations
 
@@ -9,11 +10,17 @@ import os
 
 import numpy as np
 
+from ..grainruns import reference_width
 from .saved import law_row, read_csv
 from .style import aspect_ticks, figure, save_png
 
 RANGES = {"planar": {"runout": (2.0, 10.0), "final_height": (2.0, 10.0)},
           "axisymmetric": {"runout": (2.0, 10.0), "final_height": (2.0,)}}
+
+
+def _width(runs):
+    widths = sorted(set(runs["width"]))
+    return "/".join(f"{w:g}" for w in widths) + " d"
 
 
 def _law_line(ax, laws, quantity, geometry, a_min, color):
@@ -49,8 +56,13 @@ def plot(results_dir, out) -> str:
             _law_line(ax, laws, "runout", geometry, a_min, "tab:blue")
             _law_line(ax, laws, "final_height", geometry, a_min, "tab:green")
         if geometry == "planar" and grains is not None and len(grains):
-            ax.loglog(grains["aspect"], grains["runout"], "^", color="tab:red", ms=5,
-                      label="grains (pymunk), runout, every seed")
+            reference = reference_width(grains)
+            wider = grains.drop(reference.index)
+            ax.loglog(reference["aspect"], reference["runout"], "^", color="tab:red", ms=5,
+                      label=f"grains (pymunk), runout, every seed, {_width(reference)} box")
+            if len(wider):
+                ax.loglog(wider["aspect"], wider["runout"], "^", mfc="none", color="tab:red",
+                          ms=5, label="grains, wider boxes (width study)")
             fit = extra[extra["kind"] == "grains"]
             if len(fit) and np.isfinite(fit["prefactor"].iloc[0]):
                 f = fit.iloc[0]

@@ -73,8 +73,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue from FILE.npz's checkpoint")
     p.add_argument("--json", action="store_true", help="print the results as one JSON object")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--checkpoint-interval", type=float, default=2.0,
-                   help="simulated time between checkpoints [t0] (default 2)")
+    p.add_argument("--checkpoint-every", type=float, default=300.0, metavar="SECONDS",
+                   help="wall-clock seconds between checkpoints, at least (default 300; a "
+                        "checkpoint is never more than 5%% of the run's wall time)")
     _add_physics(p)
 
     e = sub.add_parser("ensemble", help="many independent runs in parallel",
@@ -124,11 +125,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _cmd_run(args) -> int:
     from .params import RunParams
-    from .runner import result_line, run
+    from .runner import CheckpointPolicy, result_line, run
 
-    params = RunParams(aspect=args.aspect, width=args.width, seed=args.seed,
-                       checkpoint_interval=args.checkpoint_interval, **_physics_kw(args))
-    meta = run(params, out=args.out, resume=args.resume, progress=not args.no_progress)
+    params = RunParams(aspect=args.aspect, width=args.width, seed=args.seed, **_physics_kw(args))
+    meta = run(params, out=args.out, resume=args.resume, progress=not args.no_progress,
+               checkpoints=CheckpointPolicy(every_s=args.checkpoint_every))
     line = result_line(meta)
     if args.json:
         print(json.dumps(line))

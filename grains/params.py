@@ -72,8 +72,6 @@ class RunParams:
     settle_energy : float
         The rained column is settled when the mean kinetic energy per grain is
         below ``settle_energy * m_mean * g * d``.
-    checkpoint_interval : float
-        Simulated time between checkpoints [t0] (only when writing to a file).
     rough_floor : bool
         Optional effect: a row of fixed disks (diameter 1 d, touching) on the floor.
     rolling_resistance : float
@@ -100,7 +98,6 @@ class RunParams:
     front_gap: float = 0.5
     thick_threshold: float = 1.5
     settle_energy: float = 1e-4
-    checkpoint_interval: float = 2.0
     rough_floor: bool = False
     rolling_resistance: float = 0.0
     sleeping: bool = False
@@ -112,7 +109,7 @@ class RunParams:
         for name in ("aspect", "width", "dt", "collision_slop", "polydispersity",
                      "monitor_interval", "snapshot_interval", "max_time", "rest_speed", "rest_hold",
                      "front_gap", "thick_threshold", "settle_energy",
-                     "checkpoint_interval", "rolling_resistance"):
+                     "rolling_resistance"):
             if isinstance(getattr(self, name), bool) or not _finite(getattr(self, name)):
                 bad(name, "must be a finite number")
             object.__setattr__(self, name, float(getattr(self, name)))
@@ -140,7 +137,7 @@ class RunParams:
         if not 0 < self.collision_slop <= 0.1:
             bad("collision_slop", "must be in (0, 0.1] d")
         for name in ("monitor_interval", "snapshot_interval", "max_time", "rest_speed", "front_gap",
-                     "thick_threshold", "settle_energy", "checkpoint_interval"):
+                     "thick_threshold", "settle_energy"):
             if getattr(self, name) <= 0:
                 bad(name, "must be positive")
         if self.rest_hold < 0:

@@ -2,6 +2,12 @@
 
 :func:`run` is the entry point used by the CLI and the ensemble. Results are
 dimensionless (lengths in r0, times in t0 = sqrt(2 r0 / g)).
+
+Checkpoints are paced by wall-clock time (:class:`CheckpointPolicy`), not by
+simulated time: pickling the space costs about as much as a thousand steps
+(mostly its contact arbiters), so their share of a run is bounded whatever
+its size. They do not touch the simulation: a run's results do not depend on
+when, or whether, it was checkpointed.
 """
 
 import os
@@ -20,7 +26,58 @@ from .prepare import advance_preparation, measure_column, start_preparation
 from .provenance import provenance
 from .scene import ROUGH_FLOOR_LEVEL
 from .snapshots import FrameWriter, sidecar_path, write_run
-from .units import GRAVITY, free_fall_time
+from .units import GRAVITY
+
+
+@dataclass(frozen=True)
+class CheckpointPolicy:
+    """When a run writing to a file checkpoints.
+
+    Attributes
+    ----------
+    every_s : float
+        Wall-clock seconds of running between checkpoints, at least (>= 0;
+        0 checkpoints at every monitor time, for tests).
+    max_fraction : float
+        Upper bound on the share of wall time spent checkpointing: after a
+        checkpoint that took c seconds the next one waits at least
+        c / max_fraction seconds (in (0, 1]).
+    """
+
+    every_s: float = 300.0
+    max_fraction: float = 0.05
+
+    def __post_init__(self):
+        if not (isinstance(self.every_s, (int, float)) and 0 <= self.every_s < float("inf")):
+            raise ValueError(f"checkpoint interval must be a finite number of seconds >= 0, "
+                             f"got {self.every_s!r}")
+        if not (isinstance(self.max_fraction, (int, float)) and 0 < self.max_fraction <= 1):
+            raise ValueError(f"checkpoint max_fraction must be in (0, 1], got {self.max_fraction!r}")
+
+
+class _Checkpointer:
+    """Writes a run's checkpoints at the pace of a :class:`CheckpointPolicy`."""
+
+    def __init__(self, out, wall_start: float, policy: CheckpointPolicy):
+        self.out = out
+        self.wall_start = wall_start
+        self.policy = policy
+        self.due = wall_start + policy.every_s
+
+    def __call__(self, state: "RunState") -> None:
+        if self.out is None:
+            return
+        now = time.perf_counter()
+        if now < self.due:
+            return
+        if state.writer is not None:
+            state.writer.flush()
+        wall = state.wall_s
+        state.wall_s = wall + now - self.wall_start
+        save_checkpoint(os.path.join(work_dir(self.out), CHECKPOINT_NAME), state)
+        state.wall_s = wall
+        done = time.perf_counter()
+        self.due = done + max(self.policy.every_s, (done - now) / self.policy.max_fraction)
 
 
 @dataclass
@@ -35,7 +92,6 @@ class RunState:
     collapse: object = None
     writer: FrameWriter = None
     frame_times: list = field(default_factory=list)
-    next_checkpoint: float = 0.0
     wall_s: float = 0.0
     resumed: int = 0
 
@@ -48,7 +104,6 @@ def work_dir(out) -> str:
 def _new_state(params: RunParams, out) -> RunState:
     scene, prep = start_preparation(params)
     state = RunState(params=params, scene=scene, prep=prep)
-    state.next_checkpoint = params.checkpoint_interval * free_fall_time(params.r0)
     if out is not None:
         wd = work_dir(out)
         if os.path.exists(wd):
@@ -69,19 +124,6 @@ def _load_state(params: RunParams, out) -> RunState:
     return state
 
 
-def _checkpoint(state: RunState, out, wall_start: float) -> None:
-    if out is None or state.scene.time < state.next_checkpoint:
-        return
-    state.next_checkpoint = (state.scene.time
-                             + state.params.checkpoint_interval * free_fall_time(state.params.r0))
-    if state.writer is not None:
-        state.writer.flush()
-    wall = state.wall_s
-    state.wall_s = wall + time.perf_counter() - wall_start
-    save_checkpoint(os.path.join(work_dir(out), CHECKPOINT_NAME), state)
-    state.wall_s = wall
-
-
 def _append_frame(state: RunState, arrays) -> None:
     if state.writer is None:
         return
@@ -90,14 +132,14 @@ def _append_frame(state: RunState, arrays) -> None:
     state.frame_times.append(state.collapse.times[-1])
 
 
-def _prepare(state: RunState, out, wall_start, progress) -> None:
+def _prepare(state: RunState, checkpoint: _Checkpointer, progress) -> None:
     p = state.params
     bar = tqdm(desc=f"rain+settle a={p.aspect:g} seed={p.seed}", unit="t", disable=not progress,
                total=round(state.prep.fall_time), leave=False)
     while not state.prep.settled:
         advance_preparation(state.scene, state.prep, p)
         bar.update(state.scene.time - bar.n)
-        _checkpoint(state, out, wall_start)
+        checkpoint(state)
     bar.close()
     scene = state.scene
     x, y, _, _, _ = scene.state_arrays()
@@ -107,10 +149,9 @@ def _prepare(state: RunState, out, wall_start, progress) -> None:
     arrays = monitor(scene, state.collapse, p)
     _append_frame(state, arrays)
     state.phase = "collapse"
-    state.next_checkpoint = p.checkpoint_interval * state.collapse.t0
 
 
-def _collapse(state: RunState, out, wall_start, progress) -> None:
+def _collapse(state: RunState, checkpoint: _Checkpointer, progress) -> None:
     p = state.params
     scene, col = state.scene, state.collapse
     n = steps_per_monitor(p)
@@ -125,7 +166,7 @@ def _collapse(state: RunState, out, wall_start, progress) -> None:
         if p.snapshots and (len(col.times) - 1) % p.monitors_per_snapshot == 0:
             _append_frame(state, arrays)
         bar.update(col.times[-1] - bar.n)
-        _checkpoint(state, out, wall_start)
+        checkpoint(state)
     bar.close()
     if not state.frame_times or state.frame_times[-1] != col.times[-1]:
         # the final state is always stored
@@ -155,7 +196,8 @@ def _meta(state: RunState, wall_s: float) -> dict:
     return meta
 
 
-def run(params: RunParams, out=None, resume: bool = False, progress: bool = False) -> dict:
+def run(params: RunParams, out=None, resume: bool = False, progress: bool = False,
+        checkpoints: CheckpointPolicy = CheckpointPolicy()) -> dict:
     """Run one collapse and return its metadata and results (a JSON-ready dict).
 
     Parameters
@@ -168,6 +210,8 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
         Continue from the checkpoint of ``out`` if there is one.
     progress : bool
         Show progress bars on stderr.
+    checkpoints : CheckpointPolicy
+        When to checkpoint (wall-clock paced; only when writing to a file).
 
     Raises
     ------
@@ -178,6 +222,8 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
     """
     if not isinstance(params, RunParams):
         raise ValueError("params must be a RunParams")
+    if not isinstance(checkpoints, CheckpointPolicy):
+        raise ValueError("checkpoints must be a CheckpointPolicy")
     if out is not None:
         out = os.fspath(out)
         if not out.endswith(".npz"):
@@ -192,11 +238,12 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
         state = _load_state(params, out)
     if state is None:
         state = _new_state(params, out)
+    checkpoint = _Checkpointer(out, wall_start, checkpoints)
     try:
         if state.phase == "prepare":
-            _prepare(state, out, wall_start, progress)
+            _prepare(state, checkpoint, progress)
         if state.phase == "collapse":
-            _collapse(state, out, wall_start, progress)
+            _collapse(state, checkpoint, progress)
     except InstabilityError:
         _discard(state, out)
         raise

@@ -9,6 +9,8 @@ import math
 
 import numpy as np
 import pymunk
+import pymunk.batch
+
 
 from .materials import GRAIN_MATERIAL
 from .units import GRAVITY
@@ -23,6 +25,11 @@ ROUGH_DISK_DIAMETER = 1.0
 ROUGH_FLOOR_LEVEL = 0.5 * ROUGH_DISK_DIAMETER
 #: Half-length of the optional rough floor, in units of r0.
 ROUGH_FLOOR_HALF_LENGTH_R0 = 80.0
+#: Body fields read in one batch call, packed in this order per body.
+_STATE_FIELDS = (pymunk.batch.BodyFields.BODY_ID | pymunk.batch.BodyFields.POSITION
+                 | pymunk.batch.BodyFields.VELOCITY | pymunk.batch.BodyFields.ANGULAR_VELOCITY)
+#: Floats per body in a batch record: x, y, vx, vy, omega.
+_STATE_STRIDE = 5
 
 
 class Scene:
@@ -55,7 +62,15 @@ class Scene:
         self.walls = []
         self.time = 0.0
         self.steps = 0
+        self._batch = None
         self._add_floor()
+
+    def __getstate__(self):
+        # The batch buffer is a C object, and the id map is made of pointers
+        # that change when the space is unpickled: both are rebuilt on demand.
+        state = self.__dict__.copy()
+        state["_batch"] = None
+        return state
 
     def _add_floor(self) -> None:
         body = self.space.static_body
@@ -111,6 +126,7 @@ class Scene:
             GRAIN_MATERIAL.apply(c)
             self.space.add(b, c)
             self.bodies.append(b)
+        self._batch = None
         self.radius = np.concatenate([self.radius, radius])
         self.mass = np.concatenate([self.mass, mass])
         self.moment = np.concatenate([self.moment, moment])
@@ -139,17 +155,32 @@ class Scene:
         self.steps = 0
 
     def state_arrays(self):
-        """Return x, y, vx, vy, omega of the grains as float64 arrays."""
+        """Return x, y, vx, vy, omega of the grains as float64 arrays, in creation order.
+
+        One batch read of the whole space (``pymunk.batch``), about 100 times
+        faster than reading bodies attribute by attribute. The batch comes in
+        the space's own body order, which is neither creation order nor fixed
+        (sleeping moves bodies), so each record is placed by its body id; the
+        static body, which the batch may include, is dropped.
+        """
+        if self._batch is None:
+            ids = np.array([b.id for b in self.bodies], dtype=np.uintp)
+            by_id = np.argsort(ids)
+            self._batch = (pymunk.batch.Buffer(), ids[by_id], by_id)
+        buffer, sorted_ids, by_id = self._batch
+        buffer.clear()
+        pymunk.batch.get_space_bodies(self.space, _STATE_FIELDS, buffer)
+        ids = np.frombuffer(buffer.int_buf(), dtype=np.uintp)
+        records = np.frombuffer(buffer.float_buf()).reshape(-1, _STATE_STRIDE)
         n = len(self.bodies)
-        out = np.empty((5, n))
-        for i, b in enumerate(self.bodies):
-            p = b.position
-            v = b.velocity
-            out[0, i] = p.x
-            out[1, i] = p.y
-            out[2, i] = v.x
-            out[3, i] = v.y
-            out[4, i] = b.angular_velocity
+        slot = np.minimum(np.searchsorted(sorted_ids, ids), n - 1)
+        grain = sorted_ids[slot] == ids  # the static body may come too
+        if np.count_nonzero(grain) != n:
+            raise RuntimeError("the space's bodies are not the scene's grains")
+        if not grain.all():
+            slot, records = slot[grain], records[grain]
+        out = np.empty((_STATE_STRIDE, n))
+        out[:, by_id[slot]] = records.T
         return out[0], out[1], out[2], out[3], out[4]
 
     def energies(self, arrays=None):

@@ -20,7 +20,7 @@ from grains.snapshots import load_run
 from .conftest import REPO, run_cli
 
 KILL_ARGS = ["run", "--aspect", "3", "--width", "10", "--seed", "0",
-             "--checkpoint-interval", "0.25", "--no-progress", "--json"]
+             "--checkpoint-every", "0", "--no-progress", "--json"]
 #: The run is killed at the first checkpoint past this fraction of the uninterrupted
 #: run's duration_99 (late enough that the tiny, chaotic column has mostly spread).
 KILL_AFTER_FRACTION = 0.5
@@ -114,7 +114,7 @@ def test_corrupted_checkpoint_is_one_line_and_exit_2(tmp_path):
 
 
 def test_checkpoint_with_other_parameters_is_refused(tmp_path):
-    params = RunParams(aspect=2.0, width=10.0, checkpoint_interval=0.1)
+    params = RunParams(aspect=2.0, width=10.0)
     out = tmp_path / "r.npz"
     state_dir = work_dir(out)
     from grains.runner import _new_state  # a fresh state as a checkpoint

@@ -84,7 +84,7 @@ RUN_BAD = {
     "--velocity-dtype": (["float64", "", "int8"], ("velocity-dtype", "velocity_dtype")),
     "--max-time": (["0", "-1", "0.001"] + NONNUM, ("max_time", "max-time", "monitor_interval")),
     "--rolling-resistance": (["-1", "-1e-300"] + NONNUM, ("rolling_resistance", "rolling-resistance")),
-    "--checkpoint-interval": (["0", "-1"] + NONNUM, ("checkpoint_interval", "checkpoint-interval")),
+    "--checkpoint-every": (["-1", "-1e-300"] + NONNUM, ("checkpoint interval", "checkpoint-every")),
 }
 
 

@@ -1,113 +1,12 @@
-"""Atomic, checksummed npz files with JSON metadata.
+"""Atomic, checksummed npz files and tables: the names of :mod:`infra.storage`.
 
-Every file carries ``format`` (name and version) and the sha256 of its
-arrays; :func:`load_npz` refuses a truncated or altered file with a
-``ValueError`` naming it.
+The one implementation lives in ``infra`` (shared with ``grains``); this
+module keeps ``shallow``'s imports in one place.
 """
 from __future__ import annotations
 
-import hashlib
-import json
-import os
-import tempfile
+from infra.files import atomic_write_bytes
+from infra.storage import FORMAT_VERSION, load_npz, load_table, save_npz, save_table
 
-import numpy as np
-
-FORMAT_VERSION = 1
-
-
-def _digest(arrays: dict) -> str:
-    h = hashlib.sha256()
-    for name in sorted(arrays):
-        a = np.ascontiguousarray(arrays[name])
-        h.update(name.encode())
-        h.update(str(a.dtype).encode())
-        h.update(str(a.shape).encode())
-        h.update(a.tobytes())
-    return h.hexdigest()
-
-
-def atomic_write_bytes(path: str, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file and a rename."""
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=os.path.basename(path))
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def save_npz(path: str, arrays: dict, meta: dict, kind: str) -> None:
-    """Save arrays and metadata atomically, with format version and checksum."""
-    import io as _io
-    meta = dict(meta)
-    meta["format"] = {"kind": kind, "version": FORMAT_VERSION}
-    meta["sha256"] = _digest(arrays)
-    buf = _io.BytesIO()
-    np.savez_compressed(buf, __meta__=np.array(json.dumps(meta, default=_jsonable)), **arrays)
-    atomic_write_bytes(path, buf.getvalue())
-
-
-def load_npz(path: str, kind: str):
-    """Load and verify a file written by :func:`save_npz`: (arrays, meta)."""
-    try:
-        with np.load(path, allow_pickle=False) as f:
-            meta = json.loads(str(f["__meta__"]))
-            arrays = {k: f[k] for k in f.files if k != "__meta__"}
-        if not isinstance(meta, dict):
-            raise ValueError("metadata is not a mapping")
-    except FileNotFoundError:
-        raise ValueError(f"{path}: no such file") from None
-    except Exception as e:     # a damaged zip/npy can raise almost anything (zlib, tokenize, ...)
-        raise ValueError(f"{path}: not a readable {kind} file ({type(e).__name__}: {e})") from None
-    fmt = meta.get("format", {})
-    if fmt.get("kind") != kind or fmt.get("version") != FORMAT_VERSION:
-        raise ValueError(f"{path}: expected format {kind} v{FORMAT_VERSION}, found {fmt}")
-    if _digest(arrays) != meta.get("sha256"):
-        raise ValueError(f"{path}: checksum mismatch, the file is corrupted")
-    return arrays, meta
-
-
-def _jsonable(obj):
-    if isinstance(obj, (np.floating, np.integer)):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    return str(obj)
-
-
-def save_table(path: str, table, meta: dict, kind: str) -> None:
-    """Write a pandas table as CSV plus a sidecar ``<path>.meta.json`` holding
-    the format, the metadata and the CSV's sha256 (both written atomically)."""
-    data = table.to_csv(index=False).encode()
-    side = {"format": {"kind": kind, "version": FORMAT_VERSION},
-            "sha256": hashlib.sha256(data).hexdigest(), "rows": int(len(table)), **meta}
-    atomic_write_bytes(path, data)
-    atomic_write_bytes(path + ".meta.json", json.dumps(side, indent=1, default=_jsonable).encode())
-
-
-def load_table(path: str, kind: str):
-    """Read a table written by :func:`save_table`, verifying its checksum: (table, meta)."""
-    import pandas as pd
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-        with open(path + ".meta.json") as f:
-            meta = json.load(f)
-    except FileNotFoundError as e:
-        raise ValueError(f"{path}: missing file {e.filename}") from None
-    except (OSError, ValueError) as e:
-        raise ValueError(f"{path}: unreadable ({type(e).__name__}: {e})") from None
-    fmt = meta.get("format", {}) if isinstance(meta, dict) else {}
-    if fmt.get("kind") != kind or fmt.get("version") != FORMAT_VERSION:
-        raise ValueError(f"{path}: expected format {kind} v{FORMAT_VERSION}, found {fmt}")
-    if hashlib.sha256(data).hexdigest() != meta.get("sha256"):
-        raise ValueError(f"{path}: checksum mismatch, the file is truncated or corrupted")
-    import io
-    return pd.read_csv(io.BytesIO(data)), meta
+__all__ = ["FORMAT_VERSION", "atomic_write_bytes", "save_npz", "load_npz", "save_table",
+           "load_table"]

@@ -4,7 +4,7 @@ Each run is a separate :func:`grains.runner.run` in a worker process (forked,
 single-threaded, so it uses the code that was imported when the ensemble
 started). After every finished run the CSV is rewritten atomically, so a killed
 ensemble keeps its finished rows; ``resume=True`` reuses runs whose sidecar
-exists. Unstable runs are not rows: they are listed in ``failures.json``.
+exists and continues unfinished ones from their checkpoints. Unstable runs are not rows: they are listed in ``failures.json``.
 """
 
 import csv
@@ -52,9 +52,11 @@ def row_from_meta(meta: dict, out: str) -> dict:
     return row
 
 
-def _execute(task: Task):
+def _execute(task: Task, resume: bool = False):
+    # resume: a run killed mid-way (its checkpoint is in OUT.npz.partial/)
+    # continues from there instead of starting again.
     try:
-        meta = run(task.params, out=task.out, progress=False)
+        meta = run(task.params, out=task.out, resume=resume, progress=False)
     except InstabilityError as exc:
         return task, None, str(exc)
     return task, row_from_meta(meta, task.out), None
@@ -113,7 +115,7 @@ def run_tasks(tasks, workers: int, csv_path, label_names=(), resume=False,
     bar = tqdm(total=len(tasks), initial=len(done), desc="ensemble", unit="run",
                disable=not progress)
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = [pool.submit(_execute, task) for task in pending]
+        futures = [pool.submit(_execute, task, resume) for task in pending]
         for future in as_completed(futures):
             task, row, error = future.result()
             if error is None:

@@ -1,6 +1,6 @@
 """Sweep speed-up on the local cores, and the 28-run paper sweep's wall time.
 
-The paper sweep: the 14 aspect ratios of ``shallow.paper.ASPECTS`` x planar
+The paper sweep: the 14 aspect ratios of ``infra.paper.ASPECTS`` x planar
 and axisymmetric, 1000 cells, the default numerics, no cache. Timed, in one
 session: serial (one process), the default process pool with 2 workers,
 and the Dask path (:mod:`shallow.distributed`) on a local cluster of 1 and of
@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import machine_load, table  # noqa: E402
 
 from shallow import Numerics  # noqa: E402
-from shallow.paper import ASPECTS  # noqa: E402
+from infra.paper import ASPECTS  # noqa: E402
 from shallow.sweep import column_points, run_sweep  # noqa: E402
 
 LIMIT_S = 10.0

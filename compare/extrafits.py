@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from shallow.fits import fit_power_law
+from infra.fits import fit_power_law
 
 COLUMNS = ("kind", "geometry", "parameter", "a_min", "a_max", "prefactor", "prefactor_lo",
            "prefactor_hi", "exponent", "exponent_lo", "exponent_hi", "n")

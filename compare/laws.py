@@ -1,11 +1,11 @@
-"""Our power-law fits beside every law of the paper (``shallow.paper.LAWS``)."""
+"""Our power-law fits beside every law of the paper (``infra.paper.LAWS``)."""
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-from shallow.fits import fit_power_law
-from shallow.paper import LAWS
+from infra.fits import fit_power_law
+from infra.paper import LAWS
 
 #: Columns of ``laws.csv``.
 COLUMNS = ("quantity", "geometry", "a_min", "a_max", "source", "paper_prefactor",

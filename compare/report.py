@@ -23,7 +23,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from shallow.paper import GRAINS_A77, SHALLOW_A77
+from infra.paper import GRAINS_A77, SHALLOW_A77
 from shallow.storage import atomic_write_bytes, save_npz
 
 from .calibrate import calibrate

@@ -6,7 +6,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from shallow.paper import EQ_OVER_E0_AT_30, GRAINS_LAW
+from infra.paper import EQ_OVER_E0_AT_30, GRAINS_LAW
 
 from .figures.saved import read_csv, read_json
 

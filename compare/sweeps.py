@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import os
 
-from shallow.paper import ASPECTS
+from infra.paper import ASPECTS
 from shallow.sweep import column_points, run_sweep
 
 GEOMETRIES = ("planar", "axisymmetric")

@@ -1,76 +1,19 @@
-"""Power-law fits of ensemble results: y = k a^n by log-log least squares."""
+"""Analysis of ensemble results: power-law fits of CSV files and the front stop time.
+
+The fit itself is :func:`infra.fits.fit_power_law` (one rule for the whole
+project: NaN values dropped, non-positive values and fewer than 3 points refused).
+"""
 
 import math
-from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy import stats
 
-#: Confidence level of the reported intervals.
-CONFIDENCE = 0.95
+from infra.fits import PowerLaw, fit_power_law
 
+#: The fit's result (one class for every fit in the project: :class:`infra.fits.PowerLaw`).
+PowerLawFit = PowerLaw
 
-@dataclass(frozen=True)
-class PowerLawFit:
-    """Fit of ``y = prefactor * a ** exponent``; intervals are 95 % (t distribution).
-
-    Attributes
-    ----------
-    prefactor, exponent : float
-    prefactor_ci, exponent_ci : tuple of float
-        95 % confidence intervals.
-    points : int
-        Number of (a, y) points fitted.
-    residual_std : float
-        Standard deviation of the log residuals.
-    """
-
-    prefactor: float
-    exponent: float
-    prefactor_ci: tuple
-    exponent_ci: tuple
-    points: int
-    residual_std: float
-
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-    def __str__(self):
-        return (f"y = {self.prefactor:.3g} a^{self.exponent:.3f}  "
-                f"(prefactor 95% [{self.prefactor_ci[0]:.3g}, {self.prefactor_ci[1]:.3g}], "
-                f"exponent 95% [{self.exponent_ci[0]:.3f}, {self.exponent_ci[1]:.3f}], "
-                f"{self.points} points)")
-
-
-def fit_power_law(a, y) -> PowerLawFit:
-    """Fit ``log y = log k + n log a`` by least squares.
-
-    Parameters
-    ----------
-    a, y : array_like
-        Positive abscissae and ordinates (each run is one point).
-    """
-    a = np.asarray(a, float)
-    y = np.asarray(y, float)
-    if a.shape != y.shape or a.ndim != 1:
-        raise ValueError("a and y must be 1-d arrays of the same length")
-    if len(a) < 3:
-        raise ValueError(f"need at least 3 points to fit, got {len(a)}")
-    if np.any(a <= 0) or np.any(y <= 0) or not np.all(np.isfinite(a * y)):
-        raise ValueError("a and y must be positive and finite")
-    if np.ptp(np.log(a)) == 0:
-        raise ValueError("a must take at least two different values")
-    res = stats.linregress(np.log(a), np.log(y))
-    dof = len(a) - 2
-    tq = stats.t.ppf(0.5 + CONFIDENCE / 2, dof)
-    resid = np.log(y) - (res.intercept + res.slope * np.log(a))
-    k = math.exp(res.intercept)
-    return PowerLawFit(
-        prefactor=k, exponent=res.slope,
-        prefactor_ci=(math.exp(res.intercept - tq * res.intercept_stderr),
-                      math.exp(res.intercept + tq * res.intercept_stderr)),
-        exponent_ci=(res.slope - tq * res.stderr, res.slope + tq * res.stderr),
-        points=len(a), residual_std=float(np.std(resid, ddof=2)))
+__all__ = ["PowerLawFit", "fit_power_law", "fit_csv", "front_stop_time", "FRONT_STOP_FRACTION"]
 
 
 def fit_csv(paths, column="runout", min_aspect=0.0, max_aspect=math.inf) -> PowerLawFit:

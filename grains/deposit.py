@@ -80,19 +80,6 @@ def contiguous_mask(x, y, radius, gap=DEFAULT_GAP):
     return labels == labels[seed]
 
 
-def front_edges(x, y, radius, gap=DEFAULT_GAP):
-    """Return (left, right) edges of the contiguous mass [d]."""
-    x, y, radius = _arrays(x, y, radius)
-    mask = contiguous_mask(x, y, radius, gap)
-    return float(np.min(x[mask] - radius[mask])), float(np.max(x[mask] + radius[mask]))
-
-
-def front_position(x, y, radius, gap=DEFAULT_GAP):
-    """Return the folded front ``(right - left) / 2`` of the contiguous mass [d]."""
-    left, right = front_edges(x, y, radius, gap)
-    return 0.5 * (right - left)
-
-
 def height_profile(x, y, radius, edges):
     """Return the highest grain top (y + r) per bin [d]; 0 in empty bins.
 
@@ -116,42 +103,6 @@ def _profile_edges(x, radius):
     reach = float(np.max(np.abs(x) + radius)) if len(x) else 0.0
     n = int(np.ceil(reach / PROFILE_BIN_WIDTH)) + 1
     return np.arange(-n, n + 1) * PROFILE_BIN_WIDTH
-
-
-def thick_front_edges(x, y, radius, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP):
-    """Return (left, right) outer edges of the outermost bins >= thickness high [d].
-
-    Only grains of the contiguous mass count. Returns (0, 0) if no bin is thick.
-    """
-    x, y, radius = _arrays(x, y, radius)
-    mask = contiguous_mask(x, y, radius, gap)
-    edges = _profile_edges(x[mask], radius[mask])
-    top = height_profile(x[mask], y[mask], radius[mask], edges)
-    thick = np.nonzero(top >= thickness)[0]
-    if len(thick) == 0:
-        return 0.0, 0.0
-    left = min(float(edges[thick[0]]), 0.0)
-    right = max(float(edges[thick[-1] + 1]), 0.0)
-    return left, right
-
-
-def thick_front_position(x, y, radius, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP):
-    """Return the folded thick front ``(right - left) / 2`` [d]."""
-    left, right = thick_front_edges(x, y, radius, thickness, gap)
-    return 0.5 * (right - left)
-
-
-def central_height(x, y, radius, gap=DEFAULT_GAP):
-    """Return the mean top height of the contiguous mass over |x| < 1 d [d]."""
-    x, y, radius = _arrays(x, y, radius)
-    mask = contiguous_mask(x, y, radius, gap)
-    edges = np.array([-CENTRAL_HALF_WIDTH, 0.0, CENTRAL_HALF_WIDTH])
-    return float(height_profile(x[mask], y[mask], radius[mask], edges).mean())
-
-
-def stray_count(x, y, radius, gap=DEFAULT_GAP):
-    """Return the number of grains outside the contiguous mass."""
-    return int(np.count_nonzero(~contiguous_mask(x, y, radius, gap)))
 
 
 def stop_time(times, condition, hold=0.0):
@@ -188,6 +139,19 @@ def stop_time(times, condition, hold=0.0):
 class DepositMeasure:
     """All deposit measures of one state, computed from one contiguous mask.
 
+    The one implementation of the front, thick front, central height and
+    stray rules (module docstring); the functions ``front_position`` ...
+    ``stray_count`` read single attributes of it.
+
+    Parameters
+    ----------
+    x, y, radius : array_like, shape (N,)
+        Grain centres and radii [d].
+    gap : float
+        Gap rule of the contiguous mass [d] (a run's ``front_gap``).
+    thickness : float
+        Height of the thick front [d] (a run's ``thick_threshold``).
+
     Attributes
     ----------
     mask : ndarray of bool
@@ -221,3 +185,38 @@ class DepositMeasure:
         centre = np.array([-CENTRAL_HALF_WIDTH, 0.0, CENTRAL_HALF_WIDTH])
         self.central_height = float(height_profile(xm, ym, rm, centre).mean())
         self.strays = int(np.count_nonzero(~m))
+
+
+def front_edges(x, y, radius, gap=DEFAULT_GAP):
+    """Return (left, right) edges of the contiguous mass [d] (``DepositMeasure.left/right``)."""
+    m = DepositMeasure(x, y, radius, gap)
+    return m.left, m.right
+
+
+def front_position(x, y, radius, gap=DEFAULT_GAP):
+    """Return the folded front ``(right - left) / 2`` of the contiguous mass [d]."""
+    return DepositMeasure(x, y, radius, gap).front
+
+
+def thick_front_edges(x, y, radius, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP):
+    """Return (left, right) outer edges of the outermost bins >= thickness high [d].
+
+    Only grains of the contiguous mass count. Returns (0, 0) if no bin is thick.
+    """
+    m = DepositMeasure(x, y, radius, gap, thickness)
+    return m.thick_left, m.thick_right
+
+
+def thick_front_position(x, y, radius, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP):
+    """Return the folded thick front ``(right - left) / 2`` [d]."""
+    return DepositMeasure(x, y, radius, gap, thickness).thick_front
+
+
+def central_height(x, y, radius, gap=DEFAULT_GAP):
+    """Return the mean top height of the contiguous mass over |x| < 1 d [d]."""
+    return DepositMeasure(x, y, radius, gap).central_height
+
+
+def stray_count(x, y, radius, gap=DEFAULT_GAP):
+    """Return the number of grains outside the contiguous mass."""
+    return DepositMeasure(x, y, radius, gap).strays

@@ -9,13 +9,16 @@ import os
 import numpy as np
 import pandas as pd
 
-from .analysis import fit_power_law, front_stop_time
-from .snapshots import load_run
-from .numerics import compare_variants
+from infra.paper import GRAINS_A77, GRAINS_LAW
 
-#: Staron & Hinch's discrete law (r_inf - r0)/r0 = 3.25 a^0.7 and the a = 7.7 values.
-LAW_PREFACTOR, LAW_EXPONENT = 3.25, 0.7
-PAPER_RUNOUT_77, PAPER_TINF_77 = 16.03, 8.36
+from .analysis import fit_power_law, front_stop_time
+from .numerics import compare_variants
+from .snapshots import load_run
+
+#: Staron & Hinch's discrete law (r_inf - r0)/r0 = 3.25 a^0.7 and the a = 7.7 values
+#: (the paper's numbers: :mod:`infra.paper`).
+LAW_PREFACTOR, LAW_EXPONENT = GRAINS_LAW
+PAPER_RUNOUT_77, PAPER_TINF_77 = GRAINS_A77["runout"], GRAINS_A77["duration"]
 
 
 def _read(directory, name="ensemble.csv"):

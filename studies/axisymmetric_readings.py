@@ -25,7 +25,7 @@ import sys
 import numpy as np
 import pandas as pd
 
-from shallow.fits import fit_power_law
+from infra.fits import fit_power_law
 from shallow.grid import Grid
 from shallow.reference import face_fluxes
 

@@ -9,7 +9,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from shallow.fits import fit_power_law
+from infra.fits import fit_power_law
 from shallow.sweep import column_points, run_sweep
 
 RESULTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results")

@@ -15,7 +15,7 @@ import pandas as pd
 
 from shallow import Numerics
 from compare.laws import fit_laws
-from shallow.paper import ASPECTS
+from infra.paper import ASPECTS
 from shallow.sweep import column_points, run_sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -35,7 +35,7 @@ def test_every_figure_is_a_png(report):
 def test_laws_table_is_complete_and_finite(report):
     out, _ = report
     laws = pd.read_csv(out / "laws.csv")
-    from shallow.paper import LAWS
+    from infra.paper import LAWS
     assert len(laws) == len(LAWS)
     cols = ["prefactor", "exponent", "prefactor_lo", "prefactor_hi", "prefactor_rel_diff",
             "exponent_diff", "value_rel_diff_mid"]

@@ -1,6 +1,9 @@
-"""The numbers Larrieu, Staron & Hinch (2006) report: the targets.
+"""The numbers Larrieu, Staron & Hinch (2006) report: the targets, in one place.
 
-Each law is y = prefactor * a**exponent over the stated range of a.
+Read by ``compare`` (laws, report), ``grains.summary`` (the discrete law and
+the a = 7.7 values), ``studies/`` and ``benchmarks/``. Each law is
+y = prefactor * a**exponent over the stated range of a; lengths in r0,
+times in t0 = sqrt(2 r0 / g) as in the paper.
 """
 LAWS = [
     # quantity, geometry, a_min, a_max, prefactor, exponent, equation

@@ -18,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 #: Confidence level of the intervals.
 CONFIDENCE = 0.95
@@ -113,6 +112,8 @@ def fit_power_law(a, y, a_min=-np.inf, a_max=np.inf, confidence=CONFIDENCE) -> P
     x, z = np.log(a), np.log(y)
     if np.ptp(x) == 0:
         raise ValueError("a must take at least two different values")
+    from scipy import stats  # here, not at import: it costs a third of a second, and grain runs never fit
+
     res = stats.linregress(x, z)
     dof = a.size - 2
     tq = stats.t.ppf(0.5 + confidence / 2, dof)

@@ -182,6 +182,7 @@ def _meta(state: RunState, wall_s: float) -> dict:
         "t0": col.t0, "g": GRAVITY, "aspect_measured": c.aspect,
         "packing_fraction": c.packing_fraction, "settle_time_t0": c.settle_time / col.t0,
         "wall_s": wall_s, "resumed": state.resumed,
+        "steps_total": state.scene.steps_total, "stepping_s": state.scene.stepping_s,
         "monitor_interval_t0": steps_per_monitor(p) * p.dt / col.t0,
         "snapshot_interval_t0": (p.monitors_per_snapshot * steps_per_monitor(p) * p.dt / col.t0
                                  if p.snapshots else None),

@@ -6,6 +6,7 @@ unit area, so the mass of a disk of radius r is pi r^2.
 """
 
 import math
+import time
 
 import numpy as np
 import pymunk
@@ -48,6 +49,11 @@ class Scene:
         Simulated time of the current phase [sqrt(d/g)].
     steps : int
         Steps taken in the current phase.
+    steps_total : int
+        Steps taken in all phases.
+    stepping_s : float
+        Wall-clock seconds spent inside :meth:`step` over all phases (the
+        engine's share of a run's wall time).
     """
 
     def __init__(self, iterations: int, collision_slop: float):
@@ -62,6 +68,8 @@ class Scene:
         self.walls = []
         self.time = 0.0
         self.steps = 0
+        self.steps_total = 0
+        self.stepping_s = 0.0
         self._batch = None
         self._add_floor()
 
@@ -133,12 +141,16 @@ class Scene:
 
     def step(self, dt: float, n: int = 1, rolling_resistance: float = 0.0) -> None:
         """Advance n steps of dt, optionally applying rolling resistance."""
+        start = time.perf_counter()
+        step = self.space.step
         for _ in range(n):
-            self.space.step(dt)
+            step(dt)
             if rolling_resistance > 0:
                 self._apply_rolling_resistance(dt, rolling_resistance)
-            self.steps += 1
+        self.steps += n
+        self.steps_total += n
         self.time = self.steps * dt
+        self.stepping_s += time.perf_counter() - start
 
     def _apply_rolling_resistance(self, dt: float, mu_r: float) -> None:
         # Torque mu_r m g r on a disk of moment m r^2 / 2 reduces its spin by

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from grains import deposit
 
@@ -101,3 +103,26 @@ def test_stop_time():
 def test_bad_arrays_raise():
     with pytest.raises(ValueError):
         deposit.contiguous_mask([0.0, 1.0], [0.5], [0.5, 0.5])
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 60), st.data())
+def test_component_labels_match_scipy(n, data):
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    m = data.draw(st.integers(0, 3 * n))
+    i = np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)), int)
+    j = np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)), int)
+    ours = deposit.component_labels(n, i, j)
+    _, ref = connected_components(coo_matrix((np.ones(m), (i, j)), shape=(n, n)), directed=False)
+    # the same partition: equal labels exactly where scipy's are equal
+    assert np.array_equal(ours[:, None] == ours[None, :], ref[:, None] == ref[None, :])
+
+
+def test_component_labels_on_a_long_chain():
+    # a chain numbered backwards is the slow case for min-label propagation
+    n = 2000
+    i = np.arange(n - 1)[::-1]
+    labels = deposit.component_labels(n, i, i + 1)
+    assert np.all(labels == 0)

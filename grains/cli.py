@@ -79,12 +79,24 @@ def build_parser() -> argparse.ArgumentParser:
     _add_physics(p)
 
     e = sub.add_parser("ensemble", help="many independent runs in parallel",
-                       description="Run every (width, aspect, seed); write DIR/ensemble.csv.")
+                       description="Run every (width, aspect, seed); write DIR/ensemble.csv. "
+                                   "Runs go to local processes, or with --dask to a Dask "
+                                   "cluster whose finished runs come back and are written "
+                                   "here (no shared file system needed).")
     e.add_argument("--aspects", type=_float_list, required=True, help="e.g. 2,3,4,6,7.7")
     e.add_argument("--seeds", type=int, default=5, help="seeds 0..N-1 (default 5)")
     e.add_argument("--seed-start", type=int, default=0, help="first seed (default 0)")
     e.add_argument("--widths", type=_float_list, default=[40.0], help="box widths [d]")
-    e.add_argument("--workers", type=int, default=1, help="parallel processes (default 1)")
+    e.add_argument("--workers", type=int, default=None,
+                   help="parallel processes (default 1); with --dask and no --scheduler, the "
+                        "local cluster's single-threaded worker processes (default: all cores)")
+    e.add_argument("--dask", action="store_true",
+                   help="run on Dask: a LocalCluster of single-threaded worker processes, or "
+                        "the cluster of --scheduler; a run lost with its worker is redone "
+                        "(needs the dask extra: pip install -e '.[dask]')")
+    e.add_argument("--scheduler", metavar="ADDRESS",
+                   help="with --dask: an existing scheduler, e.g. tcp://10.0.0.1:8786 "
+                        "(workers started with `dask worker ADDRESS --nthreads 1`)")
     e.add_argument("--out", required=True, help="output directory")
     e.add_argument("--resume", action="store_true", help="reuse finished runs in DIR")
     e.add_argument("--json", action="store_true", help="print the rows as JSON")
@@ -144,10 +156,20 @@ def _cmd_ensemble(args) -> int:
 
     if args.seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {args.seeds}")
-    seeds = range(args.seed_start, args.seed_start + args.seeds)
-    rows = run_ensemble(args.aspects, list(seeds), args.out, widths=args.widths,
-                        workers=args.workers, resume=args.resume,
-                        progress=not args.no_progress, **_physics_kw(args))
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"workers must be a positive integer, got {args.workers}")
+    if args.scheduler and not args.dask:
+        raise ValueError("--scheduler needs --dask")
+    seeds = list(range(args.seed_start, args.seed_start + args.seeds))
+    common = dict(widths=args.widths, resume=args.resume, progress=not args.no_progress,
+                  **_physics_kw(args))
+    if args.dask:
+        from .cluster import run_ensemble_dask
+
+        rows = run_ensemble_dask(args.aspects, seeds, args.out, scheduler=args.scheduler,
+                                 workers=args.workers, **common)
+    else:
+        rows = run_ensemble(args.aspects, seeds, args.out, workers=args.workers or 1, **common)
     if args.json:
         print(json.dumps(rows))
     else:

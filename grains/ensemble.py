@@ -81,6 +81,63 @@ def write_rows(path, rows, label_names=()) -> None:
     write_text(path, buf.getvalue())
 
 
+class Ledger:
+    """The finished rows and failures of an ensemble, written after every run.
+
+    Parameters
+    ----------
+    tasks : list of Task
+    csv_path : path-like
+        The ensemble CSV; ``failures.json`` goes beside it.
+    label_names : tuple of str
+        Extra leading CSV columns (a task's ``label``).
+    resume : bool
+        Take the rows of tasks whose output file and sidecar exist.
+    """
+
+    def __init__(self, tasks, csv_path, label_names=(), resume=False):
+        self.tasks = list(tasks)
+        self.csv_path = os.fspath(csv_path)
+        self.label_names = tuple(label_names)
+        self.failures_path = os.path.join(os.path.dirname(os.path.abspath(self.csv_path)),
+                                          FAILURES_NAME)
+        self._order = {task.out: i for i, task in enumerate(self.tasks)}
+        self.done, self.failures, self.pending = {}, [], []
+        for task in self.tasks:
+            side = sidecar_path(task.out)
+            if resume and os.path.exists(side) and os.path.exists(task.out):
+                with open(side, encoding="utf-8") as fh:
+                    self._add(task, row_from_meta(json.load(fh), task.out))
+            else:
+                self.pending.append(task)
+
+    def _add(self, task, row):
+        self.done[task.out] = dict(zip(self.label_names, task.label), **row)
+
+    def record(self, task: Task, row, error) -> None:
+        """Record a finished run (its row) or an unstable one (its error) and flush."""
+        if error is None:
+            self._add(task, row)
+        else:
+            self.failures.append({"file": os.path.basename(task.out), "error": error,
+                                  "params": task.params.to_dict()})
+            tqdm.write(f"unstable: {os.path.basename(task.out)}: {error}")
+        self.flush()
+
+    @property
+    def rows(self) -> list:
+        """The finished rows, in task order."""
+        return [self.done[k] for k in sorted(self.done, key=self._order.get)]
+
+    def flush(self) -> list:
+        """Atomically rewrite the CSV (and failures.json, if any); return the rows."""
+        rows = self.rows
+        write_rows(self.csv_path, rows, self.label_names)
+        if self.failures:
+            write_json(self.failures_path, self.failures)
+        return rows
+
+
 def run_tasks(tasks, workers: int, csv_path, label_names=(), resume=False,
               progress=True) -> list:
     """Run tasks in ``workers`` processes; write the CSV after each; return the rows.
@@ -90,44 +147,18 @@ def run_tasks(tasks, workers: int, csv_path, label_names=(), resume=False,
     """
     if not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be a positive integer, got {workers!r}")
-    tasks = list(tasks)
-    order = {task.out: i for i, task in enumerate(tasks)}
-    done, failures, pending = {}, [], []
-    for task in tasks:
-        side = sidecar_path(task.out)
-        if resume and os.path.exists(side) and os.path.exists(task.out):
-            with open(side, encoding="utf-8") as fh:
-                done[task.out] = dict(zip(label_names, task.label),
-                                      **row_from_meta(json.load(fh), task.out))
-        else:
-            pending.append(task)
-    failures_path = os.path.join(os.path.dirname(os.path.abspath(csv_path)), FAILURES_NAME)
-
-    def flush():
-        rows = [done[k] for k in sorted(done, key=order.get)]
-        write_rows(csv_path, rows, label_names)
-        if failures:
-            write_json(failures_path, failures)
-        return rows
-
-    rows = flush()
+    ledger = Ledger(tasks, csv_path, label_names, resume)
+    ledger.flush()
     context = multiprocessing.get_context("fork")
-    bar = tqdm(total=len(tasks), initial=len(done), desc="ensemble", unit="run",
+    bar = tqdm(total=len(ledger.tasks), initial=len(ledger.done), desc="ensemble", unit="run",
                disable=not progress)
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = [pool.submit(_execute, task, resume) for task in pending]
+        futures = [pool.submit(_execute, task, resume) for task in ledger.pending]
         for future in as_completed(futures):
-            task, row, error = future.result()
-            if error is None:
-                done[task.out] = dict(zip(label_names, task.label), **row)
-            else:
-                failures.append({"file": os.path.basename(task.out), "error": error,
-                                 "params": task.params.to_dict()})
-                tqdm.write(f"unstable: {os.path.basename(task.out)}: {error}")
-            rows = flush()
+            ledger.record(*future.result())
             bar.update(1)
     bar.close()
-    return rows
+    return ledger.rows
 
 
 def ensemble_tasks(aspects, seeds, widths, out_dir, **param_kw) -> list:

@@ -6,10 +6,15 @@ Public API::
     from shallow import EarthPressure, CoulombFriction, Rain, ExternalSource
     from shallow import Uniform, Step, Column, CellValues, Profile
     from shallow.problems import column_scene, dambreak_scene
+
+Importing the package runs :func:`shallow.jitcache.ensure_fresh_cache` once:
+if a compiled source changed since the numba caches were written, they are
+removed (under a lock, so concurrent imports are safe) before any compiled
+function can be loaded from them.
 """
 from .jitcache import ensure_fresh_cache
 
-ensure_fresh_cache()     # before any compiled function is loaded (see jitcache)
+ensure_fresh_cache()     # the one file-system effect of the import (see jitcache)
 
 from .effects import CoulombFriction, EarthPressure, ExternalSource, Rain
 from .errors import DomainTooShortError, ParameterError, UnstableRunError

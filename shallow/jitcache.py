@@ -1,50 +1,116 @@
-"""Guard numba's on-disk cache against stale compiled callees.
+"""Source digests of the solver: numba's cache guard and the sweep cache key.
 
 numba keys a cached function by its own source file only, and a cached
 caller embeds the code of the functions it calls: after an edit to
 ``riemann/roe.py`` alone, ``kernel.advance`` would keep running the old
-fluxes from its cache. Before any compiled function is loaded, this module
-hashes the source files that compiled code is built from (``COMPILED``); if
-the hash differs from the one
-stamped beside the caches, all of the package's numba cache files are
-removed (they are rebuilt on first use).
+fluxes from its cache. :func:`ensure_fresh_cache` hashes the source files
+that compiled code is built from (``COMPILED``); if the hash differs from
+the one stamped beside the caches, it removes the package's numba cache
+files (rebuilt on first use) and stamps the new hash.
+
+It runs once per process, from ``shallow/__init__.py`` (before any compiled
+function can be loaded): library callers (studies, benchmarks, tests) need
+the guard as much as the CLIs do. It is safe when many processes import
+``shallow`` together (pool or Dask workers): the check, the removal and the
+stamp happen under an exclusive lock on ``jit-sources.lock``, the stamp is
+written atomically, and a file already removed by another process is no
+error. Only the first process after an edit removes anything.
+
+:func:`results_digest` hashes every source that can change a solver
+result (all of the package but its command line and Dask driver); the sweep
+cache (:func:`shallow.sweep.point_key`) is keyed on it, so any edit of the
+solver recomputes the sweep points instead of reusing stale numbers.
 """
 from __future__ import annotations
 
+import contextlib
 import glob
 import hashlib
 import os
+import tempfile
 
 PACKAGE = os.path.dirname(os.path.abspath(__file__))
 STAMP = os.path.join(PACKAGE, "__pycache__", "jit-sources.sha256")
-COMPILED = ("kernel.py", "muscl.py", "ledger.py", "riemann/*.py")
+COMPILED = ("kernel.py", "muscl.py", "ledger.py", "loop.py", "passes.py", "records.py",
+            "sources.py", "riemann/*.py")
+#: Sources that cannot change a result (excluded from :func:`results_digest`).
+NOT_RESULTS = ("cli.py", "__main__.py", "distributed.py")
 
 
-def sources_digest() -> str:
+def _digest(package: str, paths) -> str:
     digest = hashlib.sha256()
-    paths = sorted({p for pattern in COMPILED for p in glob.glob(os.path.join(PACKAGE, pattern))})
-    for path in paths:
-        digest.update(os.path.relpath(path, PACKAGE).encode())
+    for path in sorted(paths):
+        digest.update(os.path.relpath(path, package).replace(os.sep, "/").encode())
         with open(path, "rb") as f:
             digest.update(f.read())
     return digest.hexdigest()
 
 
+def sources_digest(package: str | None = None) -> str:
+    """sha256 over the compiled sources (``COMPILED``) of ``package`` (default: shallow)."""
+    package = package or PACKAGE
+    return _digest(package, {p for pattern in COMPILED
+                             for p in glob.glob(os.path.join(package, pattern))})
+
+
+def results_digest(package: str | None = None) -> str:
+    """sha256 over every ``.py`` file of ``package`` (default: shallow, as imported) that
+    can change a result: all but ``NOT_RESULTS``.
+
+    The default is computed once per process (the code that is running, even
+    if files are edited later); an explicit ``package`` is hashed every call.
+    """
+    global _RESULTS_DIGEST
+    if package is None and _RESULTS_DIGEST is not None:
+        return _RESULTS_DIGEST
+    root = package or PACKAGE
+    paths = [p for p in glob.glob(os.path.join(root, "**", "*.py"), recursive=True)
+             if os.path.relpath(p, root) not in NOT_RESULTS]
+    digest = _digest(root, paths)
+    if package is None:
+        _RESULTS_DIGEST = digest
+    return digest
+
+
+_RESULTS_DIGEST = None
+results_digest()        # at import: the sources of the code this process runs
+
+
+@contextlib.contextmanager
+def _locked(path):
+    import fcntl
+    with open(path, "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
 def ensure_fresh_cache() -> bool:
-    """Remove the package's numba caches if any source changed; True if removed."""
+    """Remove the package's numba caches if a compiled source changed; True if removed.
+
+    Idempotent and safe under concurrency (see the module docstring).
+    """
     try:
         digest = sources_digest()
-        if os.path.exists(STAMP) and open(STAMP).read().strip() == digest:
-            return False
-        removed = False
-        for pattern in ("*.nbi", "*.nbc"):
-            for path in glob.glob(os.path.join(PACKAGE, "**", "__pycache__", pattern),
-                                  recursive=True):
-                os.unlink(path)
-                removed = True
         os.makedirs(os.path.dirname(STAMP), exist_ok=True)
-        with open(STAMP, "w") as f:
-            f.write(digest)
-        return removed
+        with _locked(STAMP + ".lock"):
+            with contextlib.suppress(FileNotFoundError):
+                with open(STAMP) as f:
+                    if f.read().strip() == digest:
+                        return False
+            removed = False
+            for pattern in ("*.nbi", "*.nbc"):
+                for path in glob.glob(os.path.join(PACKAGE, "**", "__pycache__", pattern),
+                                      recursive=True):
+                    with contextlib.suppress(FileNotFoundError):
+                        os.unlink(path)
+                        removed = True
+            fd, tmp = tempfile.mkstemp(dir=os.path.dirname(STAMP), prefix=".tmp-stamp-")
+            with os.fdopen(fd, "w") as f:
+                f.write(digest)
+            os.replace(tmp, STAMP)
+            return removed
     except OSError:      # a read-only install: numba then caches elsewhere or not at all
         return False

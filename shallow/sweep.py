@@ -1,4 +1,13 @@
-"""Sweeps over column parameters, one pandas row per run, parallel over processes."""
+"""Sweeps over column parameters, one pandas row per run, parallel over processes.
+
+A finished point can be cached under :func:`point_key`: a hash of its
+parameters, its numerics and the solver's sources
+(:func:`shallow.jitcache.results_digest`), so an edit of any solver source
+makes every point a cache miss (no hand-bumped version). The table is
+written by :func:`write_sweep` (CSV + checksummed sidecar + deposits),
+the one writer of the process-pool sweep here and the Dask sweep
+(:mod:`shallow.distributed`); :func:`load_sweep` reads both.
+"""
 from __future__ import annotations
 
 import hashlib
@@ -10,13 +19,14 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pandas as pd
 
+from . import jitcache
 from .numerics import Numerics
 from .problems.column import solve_column
 from .storage import load_npz, load_table, save_npz, save_table
 
 CACHE_KIND = "shallow-sweep-point"
 TABLE_KIND = "shallow-sweep"
-CACHE_VERSION = 1   # bump when a change to the solver changes results
+DEPOSITS_KIND = "shallow-deposits"
 
 PARAMETER_COLUMNS = ("geometry", "aspect", "mu", "K", "h_i", "eps", "cells", "rain")
 
@@ -30,10 +40,33 @@ def column_points(geometries=("planar",), aspects=(7.7,), mus=(0.45,), cells=(10
 
 
 def point_key(params: dict, numerics: Numerics) -> str:
-    """Hash of a point's parameters and numerics (the cache file name)."""
-    blob = json.dumps({"params": params, "numerics": numerics.__dict__, "v": CACHE_VERSION},
-                      sort_keys=True, default=str)
+    """Hash of a point's parameters, numerics and solver sources (the cache file name)."""
+    blob = json.dumps({"params": params, "numerics": numerics.__dict__,
+                       "sources": jitcache.results_digest()}, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+def point_path(cache_dir: str | None, params: dict, numerics: Numerics) -> str | None:
+    """The cache file of a point in ``cache_dir`` (None without a cache)."""
+    return os.path.join(cache_dir, point_key(params, numerics) + ".npz") if cache_dir else None
+
+
+def cached_point(path: str | None):
+    """A cached point's (row, r, h), or None if absent; a corrupted file is removed."""
+    if path and os.path.exists(path):
+        try:
+            arrays, meta = load_npz(path, CACHE_KIND)
+            return meta["row"], arrays["r"], arrays["h"]
+        except ValueError:
+            os.unlink(path)            # corrupted: recompute
+    return None
+
+
+def store_point(path: str | None, result) -> None:
+    """Cache a point's (row, r, h) at ``path`` (nothing without a path)."""
+    if path:
+        row, r, h = result
+        save_npz(path, {"r": r, "h": h}, {"row": row}, CACHE_KIND)
 
 
 def run_point(args):
@@ -43,19 +76,13 @@ def run_point(args):
     Top-level so that it pickles to worker processes.
     """
     params, numerics, cache_dir = (tuple(args) + (None,))[:3]
-    path = None
-    if cache_dir:
-        path = os.path.join(cache_dir, point_key(params, numerics) + ".npz")
-        if os.path.exists(path):
-            try:
-                arrays, meta = load_npz(path, CACHE_KIND)
-                return meta["row"], arrays["r"], arrays["h"]
-            except ValueError:
-                os.unlink(path)          # corrupted: recompute
-    row, r, h = _compute_point(params, numerics)
-    if path:
-        save_npz(path, {"r": r, "h": h}, {"row": row}, CACHE_KIND)
-    return row, r, h
+    path = point_path(cache_dir, params, numerics)
+    cached = cached_point(path)
+    if cached is not None:
+        return cached
+    result = _compute_point(params, numerics)
+    store_point(path, result)
+    return result
 
 
 def _compute_point(params, numerics):
@@ -100,17 +127,30 @@ def run_sweep(points, numerics: Numerics | None = None, workers: int = 1, out: s
         results = list(tqdm(it, total=len(tasks), disable=None, leave=False) if tqdm and progress else it)
     table = pd.DataFrame([r[0] for r in results])
     if out:
-        arrays = {}
-        for i, (_, r, h) in enumerate(results):
-            arrays[f"r_{i}"] = r
-            arrays[f"h_{i}"] = h
-        # deposits first: a table on disk always has its deposits beside it
-        save_npz(out + ".deposits.npz", arrays, {"rows": len(results)}, "shallow-deposits")
-        from .result import versions
-        save_table(out, table, {"numerics": numerics.__dict__, "versions": versions()}, TABLE_KIND)
+        write_sweep(out, results, numerics)
+    return table
+
+
+def write_sweep(out: str, results, numerics: Numerics) -> pd.DataFrame:
+    """Write a sweep's results [(row, r, h) per point, in order]: the one writer.
+
+    The CSV ``out`` with its checksummed sidecar ``<out>.meta.json`` (numerics,
+    versions, the solver sources' digest) and the final deposits (r, h per
+    run) as ``<out>.deposits.npz``; all atomic, the deposits first so that a
+    table on disk always has its deposits beside it. Returns the table.
+    """
+    from .result import versions
+    table = pd.DataFrame([r[0] for r in results])
+    arrays = {}
+    for i, (_, r, h) in enumerate(results):
+        arrays[f"r_{i}"] = r
+        arrays[f"h_{i}"] = h
+    save_npz(out + ".deposits.npz", arrays, {"rows": len(results)}, DEPOSITS_KIND)
+    save_table(out, table, {"numerics": numerics.__dict__, "versions": versions(),
+                            "sources": jitcache.results_digest()}, TABLE_KIND)
     return table
 
 
 def load_sweep(path: str):
-    """A sweep table written by :func:`run_sweep` (checksum verified): (table, meta)."""
+    """A sweep table written by :func:`write_sweep` (checksum verified): (table, meta)."""
     return load_table(path, TABLE_KIND)

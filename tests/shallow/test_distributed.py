@@ -1,16 +1,18 @@
 """Sweeps through Dask: same table as the default sweep, cached points reused,
-an interrupted sweep resumes, and the default path needs no dask."""
+an interrupted sweep resumes, and its table is the default sweep's file.
+
+(The default sweep without dask: test_sweep_without_dask.py; grain
+ensembles on Dask: tests/grains/test_cluster.py.)"""
 import json
 import os
 import subprocess
 import sys
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from shallow import Numerics
-from shallow.sweep import column_points, point_key, run_sweep
+from shallow.sweep import column_points, load_sweep, point_key, run_sweep
 
 distributed = pytest.importorskip("dask.distributed")
 from shallow import distributed as sd  # noqa: E402
@@ -60,25 +62,12 @@ def test_interrupted_sweep_resumes(dask_table, tmp_path):
     assert sd.pending_points(POINTS, NUMERICS, cache) == []
     assert np.array_equal(resumed["runout"].to_numpy(), table["runout"].to_numpy())
     assert out.exists() and (tmp_path / "sweep.csv.deposits.npz").exists()
-
-
-def _python(code):
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=600)
-
-
-def test_default_sweep_works_without_dask(tmp_path):
-    """With dask made unimportable, the default sweep runs and --dask fails cleanly."""
-    out = tmp_path / "s.csv"
-    block = "import sys; sys.modules['dask'] = None; sys.modules['distributed'] = None; "
-    p = _python(block + "from shallow.cli import main; raise SystemExit(main(['sweep', "
-                f"'--aspects', '2', '--cells', '100', '--out', {str(out)!r}]))")
-    assert p.returncode == 0, p.stderr
-    assert out.exists()
-    p = _python(block + "from shallow.cli import main; raise SystemExit(main(['sweep', "
-                f"'--aspects', '2', '--cells', '100', '--dask', '--out', {str(out)!r}]))")
-    assert p.returncode == 2
-    assert p.stderr.count("\n") == 1 and "dask" in p.stderr and "Traceback" not in p.stderr
+    # one writer: the Dask sweep's table is read (checksum verified) like the default one's
+    loaded, meta = load_sweep(str(out))
+    assert np.array_equal(loaded["runout"].to_numpy(), table["runout"].to_numpy())
+    default_out = tmp_path / "default.csv"
+    run_sweep(POINTS, NUMERICS, out=str(default_out), cache_dir=cache, progress=False)
+    assert set(meta) == set(load_sweep(str(default_out))[1])
 
 
 def test_cli_dask_sweep_with_cache(tmp_path):
@@ -91,18 +80,3 @@ def test_cli_dask_sweep_with_cache(tmp_path):
     rows = json.loads(p.stdout)
     assert [r["aspect"] for r in rows] == [2.0, 3.0]
     assert len(os.listdir(cache)) == 2
-
-
-def test_grain_ensemble_through_dask_matches_the_serial_runner(tmp_path):
-    """Two tiny grain runs on a local cluster equal the same runs made serially."""
-    pytest.importorskip("distributed")
-    from grains import ensemble as ge
-    from shallow.distributed import run_grain_ensemble_dask
-    table = run_grain_ensemble_dask([1.5], [0, 1], tmp_path / "dask", widths=(10.0,),
-                                    workers=2, progress=False)
-    serial = ge.run_ensemble([1.5], [0, 1], str(tmp_path / "serial"), widths=(10.0,),
-                             workers=1, progress=False)
-    serial = pd.DataFrame(serial) if not isinstance(serial, pd.DataFrame) else serial
-    assert list(table.seed) == [0, 1]
-    for key in ("grains", "runout", "final_height", "duration"):
-        assert np.allclose(table[key].to_numpy(float), serial[key].to_numpy(float)), key

@@ -12,7 +12,7 @@ import pandas as pd
 from infra.paper import GRAINS_A77, GRAINS_LAW
 
 from .analysis import fit_power_law, front_stop_time
-from .numerics import compare_variants
+from . import numerics as _numerics
 from .snapshots import load_run
 
 #: Staron & Hinch's discrete law (r_inf - r0)/r0 = 3.25 a^0.7 and the a = 7.7 values
@@ -77,7 +77,7 @@ def summarise_data(data_dir) -> dict:
     numerics_path = os.path.join(data_dir, "numerics_a4_w30.csv")
     if os.path.exists(numerics_path):
         table = pd.read_csv(numerics_path)
-        out["numerics"] = {c: compare_variants(table, c)
+        out["numerics"] = {c: _numerics.compare_variants(table, c)
                            for c in ("runout", "runout_thick", "duration_99")}
         out["numerics_wall_s"] = {v: float(g["wall_s"].mean())
                                   for v, g in table.groupby("variant")}

@@ -9,6 +9,12 @@ mass has been slower than ``rest_speed`` for ``rest_hold`` t0, or at
 ``max_time``. ``duration`` (t_inf) is the start of that final rest period;
 ``duration_99`` is the start of the final period in which at least 99 % of the
 contiguous mass is at rest.
+
+The monitor also records, at every monitor time, the largest speed of the
+contiguous mass and its 99 % speed (the speed below which 99 % of it moves,
+as the rest rule counts). From these :func:`durations_at` replays the stop
+rule for any other rest speed, so the sensitivity of t_inf to that threshold
+is measured from the stored series, not from new runs.
 """
 
 import math
@@ -42,6 +48,8 @@ class CollapseState:
     front_thick: list = field(default_factory=list)
     all_rest: list = field(default_factory=list)
     rest_99: list = field(default_factory=list)
+    speed_max: list = field(default_factory=list)
+    speed_99: list = field(default_factory=list)
     moving_started: bool = False
     stopped_by: str = ""
     last: DepositMeasure = None
@@ -83,6 +91,8 @@ def monitor(scene: Scene, state: CollapseState, params: RunParams):
     state.times.append(t)
     state.front.append(measure.front)
     state.front_thick.append(measure.thick_front)
+    state.speed_max.append(float(speed.max()))
+    state.speed_99.append(rest_quantile(speed))
     if not state.moving_started and speed.max() > MOVING_FACTOR * params.rest_speed:
         state.moving_started = True
     at_rest = speed < params.rest_speed
@@ -94,6 +104,49 @@ def monitor(scene: Scene, state: CollapseState, params: RunParams):
     elif t >= params.max_time - 1e-9:
         state.stopped_by = "max_time"
     return arrays
+
+
+def rest_quantile(speed) -> float:
+    """Return the speed s such that ``mean(speed < v) >= REST_FRACTION`` exactly when v > s.
+
+    The k-th smallest speed, with k the smallest count whose fraction (as the
+    rest rule computes it, in floating point) reaches ``REST_FRACTION``.
+    """
+    speed = np.asarray(speed, float)
+    n = len(speed)
+    k = max(1, math.ceil(REST_FRACTION * n))
+    while k > 1 and (k - 1) / n >= REST_FRACTION:
+        k -= 1
+    while k < n and k / n < REST_FRACTION:
+        k += 1
+    return float(np.partition(speed, k - 1)[k - 1])
+
+
+def durations_at(times, speed_max, speed_99, rest_speed: float, rest_hold: float):
+    """Replay the stop rule of a recorded collapse at another rest speed.
+
+    Parameters
+    ----------
+    times, speed_max, speed_99 : array_like
+        The monitor series of a run [t0, sqrt(g d)].
+    rest_speed : float
+        Rest speed to replay with [sqrt(g d)].
+    rest_hold : float
+        Hold of the all-at-rest rule [t0].
+
+    Returns
+    -------
+    (duration, duration_99) : floats, NaN where the recorded series ends before
+    the rule is met (the run itself stopped by its own, possibly stricter, rest
+    speed). At the run's own rest speed they equal its ``duration`` and
+    ``duration_99``.
+    """
+    speed_max = np.asarray(speed_max, float)
+    speed_99 = np.asarray(speed_99, float)
+    started = np.maximum.accumulate(speed_max > MOVING_FACTOR * rest_speed)
+    duration = stop_time(times, started & (speed_max < rest_speed), rest_hold)
+    duration_99 = stop_time(times, started & (speed_99 < rest_speed), 0.0)
+    return duration, duration_99
 
 
 def summarise(state: CollapseState, params: RunParams) -> dict:

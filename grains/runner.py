@@ -257,7 +257,8 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
         frames = {name: w.read(name) for name in ("x", "y", "vx", "vy")}
         series = {"times": state.frame_times, "front_t": col.times,
                   "front": [(f - col.r0) / col.r0 for f in col.front],
-                  "front_thick": [(f - col.r0) / col.r0 for f in col.front_thick]}
+                  "front_thick": [(f - col.r0) / col.r0 for f in col.front_thick],
+                  "speed_max": col.speed_max, "speed_99": col.speed_99}
         write_run(out, frames, state.scene.radius, series, meta)
         del frames
         _discard(state, out)

@@ -10,8 +10,10 @@ npz members
     ``times`` (n,) [t0]; ``x``, ``y`` (n, N) float32 [d], x from the centre line,
     y up from the floor; ``vx``, ``vy`` (n, N) float32 or float16 [sqrt(g d)];
     ``radius`` (N,) float32 [d]; ``front_t`` [t0], ``front`` and ``front_thick``
-    (n,) folded fronts as (r - r0) / r0 at every monitor time. Without
-    snapshots, x..vy hold only the initial (t = 0) and final states.
+    (n,) folded fronts as (r - r0) / r0 at every monitor time; ``speed_max`` and
+    ``speed_99`` [sqrt(g d)], the largest and the 99 % speed of the contiguous
+    mass at every monitor time (runs made since 2026-12-15; absent before).
+    Without snapshots, x..vy hold only the initial (t = 0) and final states.
 """
 
 import json
@@ -26,6 +28,8 @@ from .atomic import atomic_path, sha256_file, write_json
 FORMAT = "grains-run"
 FORMAT_VERSION = 1
 FIELDS = ("x", "y", "vx", "vy")
+#: Monitor series that runs made before they existed do not have.
+OPTIONAL_SERIES = ("speed_max", "speed_99")
 POSITION_DTYPE = np.float32
 
 
@@ -119,7 +123,8 @@ def write_run(npz_path, frames: dict, radius, series: dict, meta: dict) -> None:
         ``x``, ``y``, ``vx``, ``vy`` arrays (n, N) (memory maps are fine).
     radius : ndarray (N,)
     series : dict
-        1-d arrays ``times``, ``front_t``, ``front``, ``front_thick``.
+        1-d arrays ``times``, ``front_t``, ``front``, ``front_thick`` and
+        optionally ``speed_max``, ``speed_99``.
     meta : dict
         JSON-ready metadata; format, version, npz name and sha256 are added.
     """
@@ -153,11 +158,14 @@ class Snapshot:
 
 @dataclass(frozen=True)
 class FrontSeries:
-    """Folded front at every monitor time: ``t`` [t0], ``r`` and ``r_thick`` as (r - r0)/r0."""
+    """Folded front at every monitor time: ``t`` [t0], ``r`` and ``r_thick`` as (r - r0)/r0;
+    ``speed_max`` and ``speed_99`` of the contiguous mass [sqrt(g d)] (None in older runs)."""
 
     t: np.ndarray
     r: np.ndarray
     r_thick: np.ndarray
+    speed_max: np.ndarray = None
+    speed_99: np.ndarray = None
 
 
 class Run:
@@ -181,7 +189,8 @@ class Run:
         self.x, self.y = arrays["x"], arrays["y"]
         self.vx, self.vy = arrays["vx"], arrays["vy"]
         self.radius = arrays["radius"]
-        self.front = FrontSeries(arrays["front_t"], arrays["front"], arrays["front_thick"])
+        self.front = FrontSeries(arrays["front_t"], arrays["front"], arrays["front_thick"],
+                                 arrays.get("speed_max"), arrays.get("speed_99"))
 
     def __len__(self):
         return len(self.times)
@@ -226,6 +235,7 @@ def load_run(path) -> Run:
     try:
         with np.load(path, allow_pickle=False) as npz:
             arrays = {name: npz[name] for name in names}
+            arrays.update({name: npz[name] for name in OPTIONAL_SERIES if name in npz.files})
     except Exception as exc:  # zipfile/format errors of a damaged file
         raise ValueError(f"cannot read run file {path}: {exc}") from None
     n = len(arrays["times"])

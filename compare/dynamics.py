@@ -174,9 +174,11 @@ def comparison_rows(d: dict, paper=None) -> list:
     where it quotes them (``paper`` = {quantity: (sw, grains)}).
     Profile rows (quantity ``h`` [r0] or ``u`` [sqrt(g r0)], one per
     t/t_inf): ``l1`` = L1 distance between the shallow-water profile and the
-    seed-mean grain profile [r0 x unit], ``l1_relative`` = that over the L1
-    norm of the grain profile, ``l1_seed_mean``/``l1_seed_std`` = the L1
-    distances to each seed's profile (see :func:`compare.misfit.l1_relative`). Missing values are NaN.
+    seed-mean grain profile [r0 x unit], ``l1_relative`` = that over the sum of
+    the two profiles' L1 norms, L1(sw, g) / (|sw|_1 + |g|_1), in [0, 1]
+    (:func:`compare.misfit.l1_relative`: 0 for identical profiles, 1 for
+    disjoint ones), ``l1_seed_mean``/``l1_seed_std`` = the L1 distances to
+    each seed's profile. Missing values are NaN.
     """
     nan = float("nan")
     aspect = float(d["sw_aspect"])

@@ -6,8 +6,9 @@ this module converts to the paper's: lengths over r0 (``r0_d`` diameters),
 times over t0 (already so in the files), velocities over sqrt(g r0)
 (``vx / sqrt(r0_d)``).
 
-t_inf of a grain run is its ``duration`` (start of the final rest of every
-grain of the contiguous mass); ``duration_99`` (99 % at rest) is kept beside it.
+t_inf of a grain run is its ``duration_99`` (start of the final rest of 99 %
+of the contiguous mass; :data:`compare.dynamics.GRAIN_T_INF`); ``duration``
+(every grain of the contiguous mass at rest) is kept beside it.
 """
 from __future__ import annotations
 

@@ -7,7 +7,8 @@ raise a ``ValueError`` -- a ``shallow.ParameterError`` whose ``parameter``
 names the argument. Valid draws must construct and run.
 
 Missing arguments are Python's own ``TypeError`` naming the argument (tested
-once per constructor). Inputs that escape today are strict xfail tests.
+once per constructor). Inputs that escaped the validation once are
+regression tests at the end (they raise ParameterError now).
 """
 import dataclasses
 import math
@@ -86,7 +87,7 @@ ENTRIES = {
          "eps": NEG + [NAN, INF, -INF, 1j], "cells": [5, 0] + NOT_AN_INT,
          "length": NONPOS + [v for v in NOT_A_NUMBER if v is not None] + [0.5, 1.0, 1.05], "t_end": NONPOS + NOT_A_NUMBER,
          "r0": NONPOS + NOT_A_NUMBER, "g": NONPOS + NOT_A_NUMBER,
-         "front_threshold": NONPOS + [NAN, INF, -INF, 1j]},   # other types: xfail below
+         "front_threshold": NONPOS + [NAN, INF, -INF, 1j]},   # other types: tested below
         {"aspect": ("aspect", "h_i"), "length": ("length",)}),
     "dambreak_scene": (
         st.fixed_dictionaries({"h_left": floats(0.1, 2), "h_right": st.sampled_from([0.0, 0.1]),
@@ -102,7 +103,7 @@ ENTRIES = {
         {"dam_at": ("dam_at",)}),
 }
 
-# known escapes: (entry, argument, value predicate) -> held by xfail tests below
+# unhashable choices are drawn apart (test_unhashable_choice_is_a_parameter_error)
 def _unhashable(v):
     return isinstance(v, (list, dict))
 
@@ -141,7 +142,7 @@ def broken(draw, entry):
     values = bad[arg]
     if entry in ("Grid", "Numerics", "column_scene", "dambreak_scene") and arg in (
             "geometry", "solver"):
-        values = [v for v in values if not _unhashable(v)]     # see the xfail below
+        values = [v for v in values if not _unhashable(v)]     # tested apart, below
     value = draw(st.sampled_from(values))
     if entry == "column_scene" and arg == "h_i" and value == 20.0:
         kwargs["aspect"] = 3.0
@@ -232,7 +233,7 @@ def test_missing_arguments_name_them(ctor, missing):
         ctor()
 
 
-# -- escapes found by the fuzzing (defects, strict xfail) ---------------------
+# -- escapes the fuzzing once found (fixed; regression tests) -----------------
 @pytest.mark.parametrize("ctor", [lambda: Grid(["planar"], 3.0, 30),
                                   lambda: Numerics(solver=["roe"]),
                                   lambda: column_scene(geometry={"planar": 1}, cells=50)],

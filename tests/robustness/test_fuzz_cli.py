@@ -9,7 +9,8 @@ stderr that names the option, no traceback, and no output file.
 
 ``shallow.cli.main(argv)`` is called in-process for speed; a few
 subprocess checks confirm the real entry point behaves the same.
-Inputs that currently crash are held by strict xfail tests at the end.
+Extreme inputs that once crashed (``CRASHES``, each with the defect it was)
+are checked at the end to give one clear line like any other bad input.
 """
 import json
 import os

@@ -77,7 +77,7 @@ def test_max_steps_ending_is_flagged_in_the_summary():
     from shallow.problems import column_scene
     from shallow.solver import run
     s = run(column_scene(cells=200), Numerics(max_steps=10)).summary()
-    assert any(k in s for k in ("status", "ended_by", "stopped_by", "max_steps_reached"))
+    assert s["ended_by"] == "max_steps" and s["stopped"] is False and s["steps"] == 10
 
 
 @pytest.mark.slow

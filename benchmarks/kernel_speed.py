@@ -27,7 +27,15 @@ With ``--wide-vectors`` (hosts with AVX-512) our kernel is also compiled for
 512-bit vectors (see :func:`wide_vector_env`) and timed in a separate
 process; its final states must equal the default build's bit for bit.
 
+With ``--against TREE`` (another checkout of the repository, e.g. made by
+``git worktree add``), this tree's kernel and TREE's are timed side by side
+instead: the same cases plus a MUSCL-Hancock column, each run in a fresh
+process (warmed first) with ``PYTHONPATH`` set to its tree, the two trees
+alternating round-robin; the final states must agree bit for bit. Only the
+public API (``shallow.run``) is used, so any two versions can be compared.
+
 Run: ``python benchmarks/kernel_speed.py [--steps 5000] [--repeats 5] [--wide-vectors]``
+or ``python benchmarks/kernel_speed.py --against /tmp/old-tree [--repeats 5]``
 """
 from __future__ import annotations
 
@@ -179,18 +187,106 @@ def ours_only(path, case_index, steps):
     np.savez(path, wall=wall, h=h, hu=hu)
 
 
+TREE_CASES = CASES + ("column a=7.7, MUSCL",)
+TREE_SNIPPET = """
+import sys, time
+from dataclasses import replace
+import numpy as np
+from shallow import CoulombFriction, EarthPressure, Numerics, Rain, run
+from shallow.problems import dambreak_scene
+from shallow.problems.column import column_scene
+case, steps, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+dt = {dt!r}
+if case.startswith("column"):
+    sc = column_scene(7.7, "planar", cells={cells}, length=30.0, t_end=1.5 * steps * dt)
+else:
+    sc = dambreak_scene(h_left={hl}, h_right={hr}, dam_at={dam}, length={length}, cells={cells},
+                        t_end=1.5 * steps * dt)
+    extra = (CoulombFriction({mu}), Rain(radius={rr}, fall_height=(steps * dt) ** 2))
+    sc = sc.replace(effects=(EarthPressure(1.0),) + (extra if "rain" in case else ()),
+                    contain_front=False)
+num = Numerics(dt=dt, stop_at_rest=False, **(dict(order=2) if "MUSCL" in case else {{}}))
+run(sc, replace(num, max_steps=10))
+t0 = time.perf_counter()
+r = run(sc, replace(num, max_steps=steps))
+wall = time.perf_counter() - t0
+assert r.steps == steps
+np.savez(out, wall=wall, h=r.h, hu=r.hu)
+""".format(dt=DT, cells=CELLS, hl=H_LEFT, hr=H_RIGHT, dam=DAM, length=LENGTH, mu=MU,
+           rr=RAIN_RADIUS)
+
+
+def tree_run(tree, case, steps):
+    """One timed run of ``case`` with the package of ``tree``, in a fresh process."""
+    with tempfile.TemporaryDirectory() as out_dir:
+        out = os.path.join(out_dir, "run.npz")
+        env = dict(os.environ, PYTHONPATH=tree)
+        done = subprocess.run([sys.executable, "-c", TREE_SNIPPET, case, str(steps), out],
+                              capture_output=True, text=True, env=env, cwd=tree, timeout=3600)
+        if done.returncode != 0:
+            raise RuntimeError(f"{tree}: {done.stderr.strip().splitlines()[-1]}")
+        with np.load(out) as z:
+            return float(z["wall"]), z["h"].copy(), z["hu"].copy()
+
+
+def against(other, steps, reps):
+    """This tree's kernel beside ``other``'s, round-robin in fresh processes."""
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    trees = {"this tree": here, "other tree": os.path.abspath(other)}
+    updates = CELLS * steps
+    print(f"{CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs per tree, "
+          f"round-robin, fresh process per run; load average {machine_load():.2f} on "
+          f"{os.cpu_count()} cores")
+    for name, tree in trees.items():
+        commit = subprocess.run(["git", "-C", tree, "rev-parse", "--short", "HEAD"],
+                                capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", tree, "status", "--porcelain", "shallow"],
+                               capture_output=True, text=True).stdout.strip()
+        print(f"  {name}: {tree} at {commit}{' + uncommitted shallow/ edits' if dirty else ''}")
+    for tree in trees.values():                  # compile / load both trees' caches first
+        for case in TREE_CASES:
+            tree_run(tree, case, 10)
+    walls = {(c, k): [] for c in TREE_CASES for k in trees}
+    last = {}
+    for _ in range(reps):
+        for case in TREE_CASES:
+            for k, tree in trees.items():
+                w, h, hu = tree_run(tree, case, steps)
+                walls[(case, k)].append(w)
+                last[(case, k)] = (h, hu)
+    rows = []
+    for case in TREE_CASES:
+        med = {k: float(np.median(walls[(case, k)])) for k in trees}
+        for k in trees:
+            ws = walls[(case, k)]
+            rows.append((case, k, updates / med[k] / 1e6,
+                         f"{updates / max(ws) / 1e6:.1f}-{updates / min(ws) / 1e6:.1f}",
+                         med["other tree"] / med[k]))
+        (ha, hua), (hb, hub) = last[(case, "this tree")], last[(case, "other tree")]
+        same = np.array_equal(ha, hb) and np.array_equal(hua, hub)
+        rows.append((case, "final states bit-identical", float("nan"), "yes" if same else "NO",
+                     float("nan")))
+    print()
+    print(table(rows, ["case", "tree", "M cell-updates/s (wall)", "slowest-fastest run",
+                       "other tree's time / this"]))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=5000)
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--wide-vectors", action="store_true",
                    help="also time our kernel compiled for 512-bit vectors (AVX-512 hosts)")
+    p.add_argument("--against", metavar="TREE",
+                   help="time this tree's kernel side by side with another checkout's")
     p.add_argument("--ours-only", metavar="NPZ", help=argparse.SUPPRESS)
     p.add_argument("--case", type=int, default=0, help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     steps, reps = args.steps, args.repeats
     if args.ours_only:
         return ours_only(args.ours_only, args.case, steps)
+    if args.against:
+        return against(args.against, steps, reps)
     updates = CELLS * steps
     print(f"{CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs; "
           f"load average {machine_load():.2f} on {os.cpu_count()} cores")

@@ -39,7 +39,7 @@ def energy(grid: Grid, h, hu, gK: float, h_dry: float) -> float:
 def front_of(grid: Grid, h: np.ndarray, threshold: float) -> float:
     """Outermost point where h exceeds ``threshold``, interpolated between
     cell centres (the kernel's definition, used at every step)."""
-    from .kernel import front_position
+    from .passes import front_position
     above = np.flatnonzero(h > threshold)
     i = int(above[-1]) if above.size else -1
     return float(front_position(np.ascontiguousarray(h, dtype=float), grid.centres, grid.dx, i, threshold))

@@ -3,7 +3,8 @@ r"""Second order: MUSCL-Hancock in the metric form, sources Strang-split.
 One step of length dt:
 
 1. half the sources over [t, t + dt/2]: the rain (exact in time), then the
-   Coulomb projection with dt/2 (both as in :mod:`shallow.kernel`);
+   Coulomb projection with dt/2 (both from :mod:`shallow.sources`, as at
+   first order);
 2. reconstruction: limited slopes of h and u in every cell (minmod or MC,
    ghost cells mirrored at walls, copied at open ends; u has zero slope in a
    cell that is dry or next to a dry one). A limited slope keeps each face
@@ -25,21 +26,23 @@ One step of length dt:
 
 Positivity: with face depths >= 0 and the positive first-order solvers,
 the update keeps h >= 0 for face Courant numbers <= 1/2, the limit enforced
-here (``CFL_MAX``; steps that would exceed it are retaken shorter); any
-clipping that remains is ledgered, as in first order.
+here (``CFL_MAX``; steps that would exceed it are retaken shorter, from a
+copy of the state); any clipping that remains is ledgered, as in first order.
+
+:func:`muscl_step` is one step with the same contract as
+:func:`shallow.kernel.first_order_step`; the time loop is :mod:`shallow.loop`.
 """
-import numpy as np
 from numba import njit
 
-from . import kernel as kn
 from . import ledger as L
+from .passes import cell_states, face_rule, outflow
+from .records import RETAKES
 from .riemann.faces import face_fluxes, largest
-from .riemann.states import cell_state
+from .riemann.states import JIT, cell_state
+from .sources import clip, friction_and_states, rain, rained_depth, settle, source_volume
 
 CFL_MAX = 0.5
 LIMITERS = {"minmod": 0, "mc": 1}
-
-JIT = dict(cache=True, error_model="numpy")
 
 
 @njit(inline="always", **JIT)
@@ -56,12 +59,24 @@ def limited_slope(d_minus, d_plus, limiter):
 
 
 @njit(**JIT)
-def predicted_faces(h, hu, u, area, inv_volume, dt, gK, sqrt_gK, h_dry, limiter, left_open,
-                    right_open, hm, hum, um, sqm, hp, hup, up, sqp, h_half):
-    """Face states at t + dt/2 of every cell: minus (left) side hm, hum, um,
-    sqm and plus (right) side hp, hup, up, sqp; h_half: the predicted cell
-    average depth (written as selections so the loop vectorises)."""
+def predicted_faces(h, hu, geom, phys, ctl, work, dt):
+    """Face states at t + dt/2 of every cell: minus (left) side ``work.minus`` =
+    (hm, hum, um, sqm) and plus (right) side ``work.plus``; ``work.h_half``: the
+    predicted cell average depth (written as selections so the loop vectorises).
+    Uses the cell velocities ``work.u`` and the limiter ``ctl.limiter``."""
     n = h.size
+    u = work.u
+    area = geom.area
+    inv_volume = geom.inv_volume
+    gK = phys.gK
+    sqrt_gK = phys.sqrt_gK
+    h_dry = phys.h_dry
+    limiter = ctl.limiter
+    left_open = ctl.left_open
+    right_open = ctl.right_open
+    hm, hum, um, sqm = work.minus
+    hp, hup, up, sqp = work.plus
+    h_half = work.h_half
     for i in range(n):
         hi = h[i]
         ui = u[i]
@@ -107,11 +122,18 @@ def predicted_faces(h, hu, u, area, inv_volume, dt, gK, sqrt_gK, h_dry, limiter,
 
 
 @njit(**JIT)
-def conservative_update(h, hu, h_half, area, inv_volume, dt, gK, Fh, Fhu, held):
-    """h, hu += flux divergence, hoop pressure at the half step; returns
-    (changed, negative)."""
+def conservative_update(h, hu, geom, phys, work, dt):
+    """h, hu += the flux divergence of ``work.faces``, hoop pressure at the half
+    step (``work.h_half``); returns (changed, negative)."""
     changed = False
     negative = False
+    area = geom.area
+    inv_volume = geom.inv_volume
+    gK = phys.gK
+    h_half = work.h_half
+    Fh = work.faces.Fh
+    Fhu = work.faces.Fhu
+    held = work.faces.held
     for i in range(h.size):
         hi = h[i]
         lam = dt * inv_volume[i]
@@ -130,147 +152,78 @@ def conservative_update(h, hu, h_half, area, inv_volume, dt, gK, Fh, Fhu, held):
 
 
 @njit(**JIT)
-def _sources(h, hu, u, sq, volume, inv_width, dt, t0, t1, g, gK, sqrt_gK, h_dry, friction,
-             mu, rain_on, rain_t_end, rain_weight, rain_lo, rain_hi, front_threshold, ledger,
-             scratch_a, scratch_b, stays, Fh):
-    """Rain over [t0, t1], dry rule, Coulomb projection over dt; refresh states
-    (``stays``, ``Fh``: the static cells, as in kernel._friction_and_states)."""
+def half_sources(h, hu, geom, phys, eff, work, span, stays, front_threshold, ledger):
+    """Rain over ``span`` = (t0, t1), dry rule, Coulomb projection over t1 - t0
+    (given as ``span[2]``); refresh the cell states (``stays``: the static cells,
+    see :func:`shallow.sources.friction_and_states`).
+
+    Returns (moving, finite, i_front, ratio) with ratio = max (|u| + c)/w."""
+    t0, t1, half = span
     changed = False
-    if rain_on and t0 < rain_t_end:
-        b = min(t1, rain_t_end)
-        depth = 0.5 * g * (b * b - t0 * t0)
-        if depth > 0.0:
-            changed = kn._rain(h, hu, volume, gK, h_dry, depth, rain_weight, rain_lo, rain_hi,
-                               ledger)
-    moving, finite, i_front = kn._friction_and_states(h, hu, u, sq, volume, inv_width, dt, g,
-                                                      sqrt_gK, h_dry, friction, mu,
-                                                      front_threshold, scratch_a, scratch_b,
-                                                      stays, Fh)
-    if friction:
-        ledger[L.D_FRICTION] += kn.total(scratch_a)
-    return moving or changed, finite, i_front, largest(scratch_b)
+    depth = rained_depth(eff, phys.g, t0, t1)
+    if depth > 0.0:
+        changed = rain(h, hu, geom, phys, eff, depth, ledger)
+    moving, finite, i_front = friction_and_states(h, hu, geom, phys, eff, work, half, stays,
+                                                  front_threshold, ledger)
+    return moving or changed, finite, i_front, largest(work.speed)
 
 
 @njit(**JIT)
-def advance(h, hu, area, volume, cfl_width, centres, dx, t, t_stop, cfl, dt_fixed,
-            gK, g, solver_id, h_dry, left_open, right_open, friction, mu,
-            rain_on, rain_radius_weight, rain_t_end, external, src_h, src_hu,
-            front_threshold, check_front, stop_at_rest, max_steps,
-            sample_every, next_sample, sample_t, sample_front, n_samples,
-            ledger, counters, front_state, limiter):
-    """Run MUSCL-Hancock steps; arguments and returns as :func:`shallow.kernel.advance`,
-    plus ``limiter`` (see LIMITERS). An external (manufactured) source is
-    added after the update with the rates the caller evaluated at the start
-    of the step, so it is first order in time."""
+def muscl_step(h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt):
+    """One MUSCL-Hancock step from t, of length dt or shorter; contract and returns
+    as :func:`shallow.kernel.first_order_step`.
+
+    A step whose predicted face Courant number exceeds CFL_MAX is retaken
+    from a copy of the state, shorter (counted in ``counters[RETAKES]``). An
+    external (manufactured) source is added after the update with the rates
+    the caller evaluated at the start of the step, so it is first order in
+    time."""
     n = h.size
-    sqrt_gK = np.sqrt(gK)
-    u = np.empty(n)
-    sq = np.empty(n)
-    kn.cell_states(h, hu, h_dry, sqrt_gK, u, sq)
-    Fh = np.empty(n + 1)
-    Fhu = np.empty(n + 1)
-    held = np.empty(n + 1, dtype=np.bool_)
-    ratio_scratch = np.empty(n + 1)
-    hm = np.empty(n)
-    hum = np.empty(n)
-    um = np.empty(n)
-    sqm = np.empty(n)
-    hp = np.empty(n)
-    hup = np.empty(n)
-    up = np.empty(n)
-    sqp = np.empty(n)
-    irregular = np.empty(n + 1, dtype=np.bool_)
-    h_half = np.empty(n)
-    h_old = np.empty(n)
-    hu_old = np.empty(n)
-    ledger_old = np.empty(ledger.size)
-    scratch_a = np.empty(n)
-    scratch_b = np.empty(n)
-    stays = np.empty(n, dtype=np.bool_)
-    none_stay = np.zeros(n, dtype=np.bool_)     # the first half step has no static cells
-    inv_face_width = kn.face_inverse_widths(cfl_width)
-    inv_width = 1.0 / cfl_width
-    inv_volume = 1.0 / volume
-    rain_lo, rain_hi = kn.rain_cells(rain_radius_weight)
-    hold_slope = mu * dx / (gK / g) if friction else -1.0
-    cratio = kn.largest_speed_ratio(u, sq, inv_width, sqrt_gK)
-    taken = 0
-    status = kn.REACHED_T_STOP
+    faces = work.faces
+    rule = face_rule(phys, ctl, eff)
+    front_threshold = ctl.front_threshold
+    work.h_old[:] = h
+    work.hu_old[:] = hu
+    work.ledger_old[:] = ledger
     while True:
-        if t >= t_stop:
-            status = kn.REACHED_T_STOP
+        half = 0.5 * dt
+        moving_a, finite, _, _ = half_sources(h, hu, geom, phys, eff, work, (t, t + half, half),
+                                              work.none_stay, front_threshold, ledger)
+        predicted_faces(h, hu, geom, phys, ctl, work, dt)
+        ratio, fb = face_fluxes((h, hu), work.plus, work.minus, geom.inv_face_width, rule, faces)
+        courant = ratio * dt
+        if courant <= CFL_MAX * (1.0 + 1e-12) or not (courant == courant):
             break
-        if taken >= max_steps:
-            status = kn.MAX_STEPS
-            break
-        if n_samples >= sample_t.size:
-            status = kn.SAMPLES_FULL
-            break
-        dt = cfl / cratio
-        if dt_fixed > 0.0:
-            if dt_fixed <= dt:
-                dt = dt_fixed
-            else:
-                counters[1] += 1
-        if dt > t_stop - t:
-            dt = t_stop - t
-        h_old[:] = h
-        hu_old[:] = hu
-        ledger_old[:] = ledger
-        while True:
-            half = 0.5 * dt
-            moving_a, finite, _, _ = _sources(
-                h, hu, u, sq, volume, inv_width, half, t, t + half, g, gK, sqrt_gK, h_dry,
-                friction, mu, rain_on, rain_t_end, rain_radius_weight, rain_lo, rain_hi,
-                front_threshold, ledger, scratch_a, scratch_b, none_stay, Fh)
-            predicted_faces(h, hu, u, area, inv_volume, dt, gK, sqrt_gK, h_dry, limiter,
-                            left_open, right_open, hm, hum, um, sqm, hp, hup, up, sqp, h_half)
-            ratio, fb = face_fluxes(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width,
-                                    solver_id, gK, sqrt_gK, h_dry, left_open, right_open,
-                                    hold_slope, Fh, Fhu, held, ratio_scratch, irregular)
-            courant = ratio * dt
-            if courant <= CFL_MAX * (1.0 + 1e-12) or not (courant == courant):
-                break
-            h[:] = h_old
-            hu[:] = hu_old
-            ledger[:] = ledger_old
-            kn.cell_states(h, hu, h_dry, sqrt_gK, u, sq)
-            dt = dt * min(cfl, CFL_MAX) / courant
-            counters[2] += 1
-        ledger[L.FALLBACKS] += fb
-        if friction and not external:
-            kn._settle(h, hu, area, inv_volume, dt, half, gK, mu * g, Fh, Fhu, held, 0.0,
-                       rain_radius_weight, stays, False)
-        else:
-            stays[:] = False
-        changed, negative = conservative_update(h, hu, h_half, area, inv_volume, dt, gK,
-                                                Fh, Fhu, held)
-        if external:
-            for i in range(n):
-                h[i] += dt * src_h[i]
-                hu[i] += dt * src_hu[i]
-                scratch_a[i] = volume[i] * dt * src_h[i]
-            ledger[L.SOURCE_VOLUME] += kn.total(scratch_a)
-            changed = True
-            negative = False
-            for i in range(n):
-                negative |= h[i] < 0.0
-        if negative:
-            ledger[L.CLIPPED] += kn._clip(h, volume)
-        kn.outflow(h, hu, area, dt, gK, h_dry, left_open, right_open, Fh, ledger)
-        moving_b, finite, i_front, cratio = _sources(
-            h, hu, u, sq, volume, inv_width, half, t + half, t + dt, g, gK, sqrt_gK, h_dry,
-            friction, mu, rain_on, rain_t_end, rain_radius_weight, rain_lo, rain_hi,
-            front_threshold, ledger, scratch_a, scratch_b, stays, Fh)
-        moving = moving_a or moving_b or changed
-        raining = rain_on and t < rain_t_end
-        t_start = t
-        t = t + dt
-        taken += 1
-        status, n_samples, next_sample = kn.after_step(
-            h, centres, dx, t, t_start, i_front, finite, moving or raining or external,
-            front_threshold, check_front, stop_at_rest, sample_every, next_sample,
-            sample_t, sample_front, n_samples, counters, front_state)
-        if status != kn.CONTINUE:
-            break
-    return status, t, n_samples, next_sample
+        h[:] = work.h_old
+        hu[:] = work.hu_old
+        ledger[:] = work.ledger_old
+        cell_states(h, hu, phys, work.u, work.sq)
+        dt = dt * min(ctl.cfl, CFL_MAX) / courant
+        counters[RETAKES] += 1
+    ledger[L.FALLBACKS] += fb
+    stays = work.stays
+    if eff.friction and not eff.external:
+        settle(h, hu, geom, phys, eff, faces, stays, (dt, half), 0.0, False)
+    else:
+        stays[:] = False
+    changed, negative = conservative_update(h, hu, geom, phys, work, dt)
+    if eff.external:
+        src_h = eff.src_h
+        src_hu = eff.src_hu
+        for i in range(n):
+            h[i] += dt * src_h[i]
+            hu[i] += dt * src_hu[i]
+        source_volume(geom, eff, dt, work.energy, ledger)
+        changed = True
+        negative = False
+        for i in range(n):
+            negative |= h[i] < 0.0
+    if negative:
+        ledger[L.CLIPPED] += clip(h, geom.volume)
+    outflow(h, hu, geom, phys, ctl, dt, faces.Fh, ledger)
+    moving_b, finite, i_front, ratio = half_sources(h, hu, geom, phys, eff, work,
+                                                    (t + half, t + dt, half), stays,
+                                                    front_threshold, ledger)
+    raining = eff.rain_on and t < eff.rain_t_end
+    active = moving_a or moving_b or changed or raining or eff.external
+    return dt, active, finite, i_front, ratio

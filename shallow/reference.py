@@ -80,9 +80,12 @@ def face_fluxes(solver, hL, huL, hR, huR, gK, h_dry):
     return _roe(hL, huL, hR, huR, gK, h_dry, efix=(sid == 0))
 
 
-def step(h, hu, grid, dt, gK, g, solver, h_dry, left_open=False, right_open=False,
-         mu=None, rain_depth=0.0, rain_weight=None):
-    """One step, returning new (h, hu) arrays (inputs untouched)."""
+def step(h, hu, grid, dt, gK, g, solver, h_dry, open_ends=(False, False), mu=None,
+         rain_depth=0.0, rain_weight=None):
+    """One step, returning new (h, hu) arrays (inputs untouched).
+
+    ``open_ends`` = (left_open, right_open); walls by default."""
+    left_open, right_open = open_ends
     hg_l, hug_l = h[0], (hu[0] if left_open else -hu[0])
     hg_r, hug_r = h[-1], (hu[-1] if right_open else -hu[-1])
     hL = np.concatenate([[hg_l], h])

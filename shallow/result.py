@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import kernel as kn
+from . import records as R
 from . import ledger as L
 from .initial import Column
 from .numerics import Numerics
@@ -15,7 +15,7 @@ from .scene import Scene
 from .storage import load_npz, save_npz
 
 FILE_KIND = "shallow-result"
-ENDINGS = {kn.REACHED_T_STOP: "t_end", kn.AT_REST: "rest", kn.MAX_STEPS: "max_steps"}
+ENDINGS = {R.REACHED_T_STOP: "t_end", R.AT_REST: "rest", R.MAX_STEPS: "max_steps"}
 
 
 def column_scales(scene: Scene):

@@ -1,16 +1,19 @@
-"""Run a scene: set up arrays, drive the compiled loop, collect diagnostics."""
+"""Run a scene: build the records (:mod:`shallow.records`), drive the compiled loop
+(:mod:`shallow.loop`) between profile times, collect diagnostics."""
 from __future__ import annotations
 
 import time as _time
 
 import numpy as np
 
-from . import kernel as kn
 from . import ledger as L
 from . import muscl
+from . import records as R
 from .diagnostics import energy, mass
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
+from .loop import advance
 from .numerics import Numerics
+from .passes import front_position
 from .result import Result
 from .riemann import SOLVERS
 from .scene import Scene
@@ -70,39 +73,39 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
     h = np.ascontiguousarray(h, dtype=np.float64)
     hu = np.ascontiguousarray(hu, dtype=np.float64)
     hu[h <= h_dry] = 0.0
-    area = np.ascontiguousarray(grid.face_area, dtype=np.float64)
-    volume = np.ascontiguousarray(grid.volume, dtype=np.float64)
-    cfl_width = np.ascontiguousarray(grid.cfl_width, dtype=np.float64)
-    centres = np.ascontiguousarray(grid.centres, dtype=np.float64)
-    if rain is not None:
-        rain_weight = grid.overlap_fraction(-rain.radius, rain.radius)
-        rain_end = rain.fall_time(g)
-    else:
-        rain_weight = np.zeros(grid.cells)
-        rain_end = 0.0
+    geom = R.geometry(grid)
+    phys = R.physics(g, gK, h_dry)
+    rain_end = rain.fall_time(g) if rain is not None else 0.0
     src_h = np.zeros(grid.cells)
     src_hu = np.zeros(grid.cells)
+    eff = R.effect_params(
+        grid, phys, mu=friction.mu if friction is not None else None,
+        rain=(grid.overlap_fraction(-rain.radius, rain.radius), rain_end) if rain is not None else None,
+        source=(src_h, src_hu) if source is not None else None)
+    ctl = R.Controls(
+        order=int(numerics.order), solver_id=int(SOLVERS[numerics.solver].id),
+        limiter=int(muscl.LIMITERS[numerics.limiter]), cfl=float(numerics.cfl),
+        dt_fixed=float(numerics.dt or 0.0), left_open=scene.left == "open",
+        right_open=scene.right == "open", front_threshold=float(threshold),
+        check_front=bool(scene.far_field_is_dry()), stop_at_rest=bool(numerics.stop_at_rest),
+        max_steps=int(numerics.max_steps), sample_every=float(numerics.sample_every))
 
     E_initial = energy(grid, h, hu, gK, h_dry)
     M_initial = mass(grid, h)
-    check_front = scene.far_field_is_dry()
     i0 = np.flatnonzero(h > threshold)
-    front0 = float(kn.front_position(h, centres, grid.dx, int(i0[-1]) if i0.size else -1, threshold))
+    front0 = float(front_position(h, geom.centres, grid.dx, int(i0[-1]) if i0.size else -1,
+                                  threshold))
 
     ledger = np.zeros(L.SIZE)
-    counters = np.zeros(4, dtype=np.int64)
-    front_state = np.array([front0, 0.0, np.nan])
     # grown on demand (SAMPLES_FULL), so a huge t_end costs no memory up front
     capacity = int(min(np.ceil(scene.t_end / numerics.sample_every), 100_000)) + 4
-    sample_t = np.empty(capacity)
-    sample_front = np.empty(capacity)
-    sample_t[0], sample_front[0] = 0.0, front0
-    n_samples = 1
-    next_sample = numerics.sample_every
+    track = R.track(front0, capacity)
+    counters, front_state = track.counters, track.front
+    front_state[R.NEXT_SAMPLE] = numerics.sample_every
     profiles = _ProfileStore(history, grid.centres)
     stops = [t for t in times] + [scene.t_end]
     t = 0.0
-    status = kn.REACHED_T_STOP
+    status = R.REACHED_T_STOP
     wall0 = _time.perf_counter()
     if 0.0 in times:
         profiles.add(0.0, h, hu)
@@ -110,58 +113,49 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
         while t < t_stop:
             one_step = source is not None
             if one_step:
-                sh, shu = source.func(centres, t)
+                sh, shu = source.func(geom.centres, t)
                 src_h[:] = sh
                 src_hu[:] = shu
-            args = (
-                h, hu, area, volume, cfl_width, centres, grid.dx, t, t_stop,
-                numerics.cfl, numerics.dt or 0.0, gK, g, SOLVERS[numerics.solver].id, h_dry,
-                scene.left == "open", scene.right == "open",
-                friction is not None, friction.mu if friction else 0.0,
-                rain is not None, rain_weight, rain_end,
-                source is not None, src_h, src_hu,
-                threshold, check_front, numerics.stop_at_rest,
-                1 if one_step else numerics.max_steps - int(counters[0]),
-                numerics.sample_every, next_sample, sample_t, sample_front, n_samples,
-                ledger, counters, front_state)
-            if numerics.order == 1:
-                status, t, n_samples, next_sample = kn.advance(*args)
-            else:
-                status, t, n_samples, next_sample = muscl.advance(
-                    *args, muscl.LIMITERS[numerics.limiter])
+            budget = 1 if one_step else numerics.max_steps - int(counters[R.STEPS])
+            status, t = advance(h, hu, geom, phys, ctl._replace(max_steps=int(budget)), eff,
+                                ledger, track, t, t_stop)
             if progress is not None:
                 progress(t, scene.t_end)
-            if status == kn.SAMPLES_FULL:
-                sample_t = np.concatenate([sample_t, np.empty(capacity)])
-                sample_front = np.concatenate([sample_front, np.empty(capacity)])
+            if status == R.SAMPLES_FULL:
+                track = track._replace(
+                    sample_t=np.concatenate([track.sample_t, np.empty(capacity)]),
+                    sample_front=np.concatenate([track.sample_front, np.empty(capacity)]))
                 continue
-            if status == kn.MAX_STEPS and one_step:
+            if status == R.MAX_STEPS and one_step:
                 continue
-            if status != kn.REACHED_T_STOP:
+            if status != R.REACHED_T_STOP:
                 break
-        if status not in (kn.REACHED_T_STOP,):
+        if status not in (R.REACHED_T_STOP,):
             break
         if t_stop in times and t_stop not in profiles:
             profiles.add(t_stop, h, hu)
     wall = _time.perf_counter() - wall0
 
-    if status in (kn.NON_FINITE, kn.FRONT_AT_BOUNDARY):
+    if status in (R.NON_FINITE, R.FRONT_AT_BOUNDARY):
         profiles.finish(status)          # a streamed history is removed, never left half-made
-    if status == kn.NON_FINITE:
-        raise UnstableRunError(f"non-finite values at t = {t:.6g} after {counters[0]} steps "
-                               f"(scene {scene.name}); this is a solver defect, please report it")
-    if status == kn.FRONT_AT_BOUNDARY:
+    if status == R.NON_FINITE:
+        raise UnstableRunError(f"non-finite values at t = {t:.6g} after {counters[R.STEPS]} "
+                               f"steps (scene {scene.name}); this is a solver defect, please "
+                               f"report it")
+    if status == R.FRONT_AT_BOUNDARY:
         raise DomainTooShortError(
             "length", f"the front reached the outer boundary (r = {grid.edges[-1]:g}) at "
             f"t = {t:.4g}: the runout would be truncated; use a longer domain")
-    if status == kn.AT_REST:
+    n_samples = int(counters[R.N_SAMPLES])
+    sample_t, sample_front = track.sample_t, track.sample_front
+    if status == R.AT_REST:
         # the state stays as it is: fill the profiles asked for after the rest time
         for tp in times:
             if tp not in profiles:
                 profiles.add(tp, h, hu)
         if sample_t[n_samples - 1] < t:
             sample_t[n_samples] = t
-            sample_front[n_samples] = front_state[0]
+            sample_front[n_samples] = front_state[R.FRONT]
             n_samples += 1
 
     M_now = mass(grid, h)
@@ -169,11 +163,11 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
     return Result(
         scene=scene, numerics=numerics, t=t, h=h, hu=hu,
         t_front=sample_t[:n_samples].copy(), front=sample_front[:n_samples].copy(),
-        profiles=profiles.finish(status), ledger=ledger.copy(), steps=int(counters[0]),
-        dt_reductions=int(counters[1]), retakes=int(counters[2]),
-        stopped=status == kn.AT_REST,
-        rest_time=float(front_state[2]) if status == kn.AT_REST else float("nan"),
-        front_stop_time=float(front_state[1]),
+        profiles=profiles.finish(status), ledger=ledger.copy(), steps=int(counters[R.STEPS]),
+        dt_reductions=int(counters[R.DT_REDUCTIONS]), retakes=int(counters[R.RETAKES]),
+        stopped=status == R.AT_REST,
+        rest_time=float(front_state[R.REST_TIME]) if status == R.AT_REST else float("nan"),
+        front_stop_time=float(front_state[R.FRONT_MOVED_AT]),
         status=status, wall_s=wall, mass_initial=M_initial, mass_now=M_now,
         energy_initial=E_initial, energy_now=E_now, h_dry=h_dry,
         rain_end=rain_end if rain is not None else float("nan"),
@@ -199,7 +193,7 @@ class _ProfileStore:
 
     def finish(self, status):
         if self.writer is not None:
-            if status in (kn.NON_FINITE, kn.FRONT_AT_BOUNDARY):
+            if status in (R.NON_FINITE, R.FRONT_AT_BOUNDARY):
                 self.writer.abort()
             else:
                 self.writer.close({"status": int(status)})

@@ -11,7 +11,15 @@ flux bit for bit. The few irregular faces (non-positive middle depths,
 possibly transonic waves) and the two boundary faces are then redone with the
 full solver, :func:`~shallow.riemann.roe.roe_flux_cells`. Each cell's u,
 sqrt(h) and c = sqrt(K g) sqrt(h) are computed once per step, by the caller.
+
+Grouped arguments: ``cells = (h, hu)`` the cell averages, ``plus`` and
+``minus`` the (h, hu, u, sqrt h) arrays of every cell's right and left face
+states (first order passes the cell states for both), a :class:`FaceRule`
+(solver, K g, dry tolerance, holding slope, open ends) and the outputs in a
+:class:`FaceArrays`.
 """
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
@@ -22,26 +30,46 @@ from .states import JIT
 ABS_BITS = 0x7FFFFFFFFFFFFFFF
 WET, DRY, ANY = 0, 1, 2   # kinds of face blocks (see _roe_faces)
 
+FaceRule = namedtuple("FaceRule", "solver_id gK sqrt_gK h_dry hold_slope left_open right_open")
+FaceRule.__doc__ = """How faces are computed: solver id (shallow.riemann.SOLVERS), K g,
+sqrt(K g), dry tolerance, holding slope (a face between two cells at rest with
+|depth difference| <= this is held; < 0: friction off), open left/right end."""
+
+FaceArrays = namedtuple("FaceArrays", "Fh Fhu held ratio irregular")
+FaceArrays.__doc__ = """Outputs and scratch at the N+1 faces: mass and momentum fluxes,
+held faces, s_max / w, and the faces the regular formulas could not decide."""
+
 
 @njit(inline="always", **JIT)
-def face_flux(solver_id, hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
-    """The registered solver ``solver_id`` (see shallow.riemann.SOLVERS) at one face."""
+def face_flux(solver_id, L, R, gK, h_dry):
+    """The registered solver ``solver_id`` (see shallow.riemann.SOLVERS) at one face,
+    between the cell states L, R = (h, hu, u, sqrt h, c): (Fh, Fhu, smax, fallback)."""
     if solver_id == 0:
-        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, True)
+        return roe_flux_cells(L, R, gK, h_dry, True)
     if solver_id == 1:
-        return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, False)
-    Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
+        return roe_flux_cells(L, R, gK, h_dry, False)
+    Fh, Fhu, smax = hlle_flux_cells(L, R, gK, h_dry)
     return Fh, Fhu, smax, 0
 
 
 @njit(inline="always", **JIT)
-def _store(j, f_h, f_hu, smax, huL, huR, hL, hR, hold_slope, inv_face_width,
-           Fh, Fhu, held, ratio):
+def _side(arrays, i, sqrt_gK):
+    """The cell-state tuple (h, hu, u, sqrt h, c) of entry i of (h, hu, u, sq) arrays."""
+    return (arrays[0][i], arrays[1][i], arrays[2][i], arrays[3][i], sqrt_gK * arrays[3][i])
+
+
+@njit(inline="always", **JIT)
+def _store(j, flux, averages_l, averages_r, hold_slope, inv_face_width, out):
+    """Face j's flux (Fh, Fhu, smax), held if both cell averages (h, hu) are at rest
+    and differ by at most ``hold_slope`` in depth."""
+    f_h, f_hu, smax = flux
+    hL, huL = averages_l
+    hR, huR = averages_r
     hold = (huL == 0.0) & (huR == 0.0) & (abs(hR - hL) <= hold_slope)
-    Fh[j] = 0.0 if hold else f_h
-    Fhu[j] = f_hu
-    held[j] = hold
-    ratio[j] = smax * inv_face_width[j]
+    out.Fh[j] = 0.0 if hold else f_h
+    out.Fhu[j] = f_hu
+    out.held[j] = hold
+    out.ratio[j] = smax * inv_face_width[j]
 
 
 @njit(**JIT)
@@ -63,12 +91,19 @@ def dry_extent(hp, hm, h_dry):
 
 
 @njit(**JIT)
-def _roe_faces(lo, hi, kind, h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, gK,
-               sqrt_gK, h_dry, efix, hold_slope, Fh, Fhu, held, ratio, irregular):
-    """Roe at faces lo..hi-1, branch-free. ``kind``: WET (both sides wet:
-    :func:`roe_wet`, no HLLE computed), DRY (a side dry at every face:
-    :func:`roe_dry` only) or ANY (:func:`roe_regular`: both, one selected per
-    face). All three give roe_regular's flux bit for bit."""
+def _roe_faces(block, cells, plus, minus, inv_face_width, rule, out):
+    """Roe at faces lo..hi-1 of ``block = (lo, hi, kind)``, branch-free. ``kind``:
+    WET (both sides wet: :func:`roe_wet`, no HLLE computed), DRY (a side dry at
+    every face: :func:`roe_dry` only) or ANY (:func:`roe_regular`: both, one
+    selected per face). All three give roe_regular's flux bit for bit."""
+    lo, hi, kind = block
+    h, hu = cells
+    gK = rule.gK
+    sqrt_gK = rule.sqrt_gK
+    h_dry = rule.h_dry
+    hold_slope = rule.hold_slope
+    efix = rule.solver_id == 0
+    irregular = out.irregular
     # j = lo + k with k from 0 and lo >= 1: the compiler then knows j - 1 >= 0
     # (no negative-index wraparound test), so each loop vectorises
     lo = max(lo, 1)
@@ -76,35 +111,30 @@ def _roe_faces(lo, hi, kind, h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face
     if kind == WET:
         for k in range(hi - lo):
             j = lo + k
-            f_h, f_hu, smax, regular = roe_wet(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
-                                               sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j],
-                                               sqm[j], sqrt_gK * sqm[j], gK, efix)
-            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
-                   inv_face_width, Fh, Fhu, held, ratio)
+            f_h, f_hu, smax, regular = roe_wet(_side(plus, j - 1, sqrt_gK),
+                                               _side(minus, j, sqrt_gK), gK, efix)
+            _store(j, (f_h, f_hu, smax), (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope,
+                   inv_face_width, out)
             irregular[j] = not regular
     elif kind == DRY:
         for k in range(hi - lo):
             j = lo + k
-            f_h, f_hu, smax = roe_dry(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
-                                      sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j], sqm[j],
-                                      sqrt_gK * sqm[j], gK, h_dry)
-            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
-                   inv_face_width, Fh, Fhu, held, ratio)
+            flux = roe_dry(_side(plus, j - 1, sqrt_gK), _side(minus, j, sqrt_gK), gK, h_dry)
+            _store(j, flux, (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope,
+                   inv_face_width, out)
             irregular[j] = False
     else:
         for k in range(hi - lo):
             j = lo + k
-            f_h, f_hu, smax, regular = roe_regular(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
-                                                   sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j],
-                                                   sqm[j], sqrt_gK * sqm[j], gK, h_dry, efix)
-            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
-                   inv_face_width, Fh, Fhu, held, ratio)
+            f_h, f_hu, smax, regular = roe_regular(_side(plus, j - 1, sqrt_gK),
+                                                   _side(minus, j, sqrt_gK), gK, h_dry, efix)
+            _store(j, (f_h, f_hu, smax), (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope,
+                   inv_face_width, out)
             irregular[j] = not regular
 
 
 @njit(**JIT)
-def _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
-              sqrt_gK, h_dry, hold_slope, Fh, Fhu, held, ratio, irregular):
+def _interior(cells, plus, minus, inv_face_width, rule, out):
     """All interior faces through the branch-free formulas.
 
     For Roe, the dry faces usually form one block (the prelayer beyond the
@@ -112,34 +142,33 @@ def _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_
     HLLE formulas, and a block that is dry throughout skips Roe's; faces
     mixed otherwise take both, selected per face.
     """
+    h, hu = cells
     n = h.size
-    if solver_id == 2:
+    if rule.solver_id == 2:
+        sqrt_gK = rule.sqrt_gK
         for j in range(1, n):
-            f_h, f_hu, smax = hlle_flux_cells(hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
-                                              sqrt_gK * sqp[j - 1], hm[j], hum[j], um[j], sqm[j],
-                                              sqrt_gK * sqm[j], gK, h_dry)
-            _store(j, f_h, f_hu, smax, hu[j - 1], hu[j], h[j - 1], h[j], hold_slope,
-                   inv_face_width, Fh, Fhu, held, ratio)
-            irregular[j] = False
+            flux = hlle_flux_cells(_side(plus, j - 1, sqrt_gK), _side(minus, j, sqrt_gK),
+                                   rule.gK, rule.h_dry)
+            _store(j, flux, (h[j - 1], hu[j - 1]), (h[j], hu[j]), rule.hold_slope,
+                   inv_face_width, out)
+            out.irregular[j] = False
         return
-    efix = solver_id == 0
-    first, last, count = dry_extent(hp, hm, h_dry)
+    first, last, count = dry_extent(plus[0], minus[0], rule.h_dry)
     if count == 0:
         first = n
         last = n - 1
     block = DRY if count == last - first + 1 else ANY
     for lo, hi, kind in ((1, first, WET), (first, last + 1, block), (last + 1, n, WET)):
-        _roe_faces(lo, hi, kind, h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width,
-                   gK, sqrt_gK, h_dry, efix, hold_slope, Fh, Fhu, held, ratio, irregular)
+        _roe_faces((lo, hi, kind), cells, plus, minus, inv_face_width, rule, out)
 
 
 @njit(inline="always", **JIT)
-def _face(j, hL, huL, uL, sqL, hR, huR, uR, sqR, hold_hL, hold_huL, hold_hR, hold_huR,
-          solver_id, gK, sqrt_gK, h_dry, hold_slope, inv_face_width, Fh, Fhu, held, ratio):
-    f_h, f_hu, smax, fb = face_flux(solver_id, hL, huL, uL, sqL, sqrt_gK * sqL, hR, huR, uR,
-                                    sqR, sqrt_gK * sqR, gK, h_dry)
-    _store(j, f_h, f_hu, smax, hold_huL, hold_huR, hold_hL, hold_hR, hold_slope,
-           inv_face_width, Fh, Fhu, held, ratio)
+def _face(j, L, R, averages_l, averages_r, inv_face_width, rule, out):
+    """Face j by the full solver between the cell states L and R; the holding rule
+    sees the cell averages ``averages_l``, ``averages_r`` = (h, hu). Returns the
+    fallback count."""
+    f_h, f_hu, smax, fb = face_flux(rule.solver_id, L, R, rule.gK, rule.h_dry)
+    _store(j, (f_h, f_hu, smax), averages_l, averages_r, rule.hold_slope, inv_face_width, out)
     return fb
 
 
@@ -157,21 +186,21 @@ def largest(values):
 
 
 @njit(**JIT)
-def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_open,
-           right_open, hold_slope, Fh, Fhu, held, ratio, irregular):
+def fluxes(states, inv_face_width, rule, out):
     """Numerical fluxes at all N+1 faces, from the cell states (first order).
 
     A face between two cells at rest whose depth difference is at most
-    ``hold_slope`` (< 0: friction off) is held: ``held[j] = True``, no mass
-    crosses it and it pushes neither cell.
+    ``rule.hold_slope`` (< 0: friction off) is held: ``out.held[j] = True``,
+    no mass crosses it and it pushes neither cell.
 
     Parameters
     ----------
-    h, hu, u, sq : ndarray (N,)
-        Cell states: depth, momentum, velocity (0 where dry), sqrt(h).
+    states : tuple of ndarray (N,)
+        Cell states (h, hu, u, sq): depth, momentum, velocity (0 where dry), sqrt(h).
     inv_face_width : ndarray (N+1,)
         1 / (narrower adjacent cell width) at each face.
-    Fh, Fhu, held, ratio, irregular : ndarray (N+1,)
+    rule : FaceRule
+    out : FaceArrays of ndarray (N+1,)
         Outputs and scratch: fluxes, held faces, s_max / w per face.
 
     Returns
@@ -181,39 +210,40 @@ def fluxes(h, hu, u, sq, inv_face_width, solver_id, gK, sqrt_gK, h_dry, left_ope
     fallbacks : int
         Faces where Roe fell back to HLLE.
     """
-    return face_fluxes(h, hu, h, hu, u, sq, h, hu, u, sq, inv_face_width, solver_id, gK,
-                       sqrt_gK, h_dry, left_open, right_open, hold_slope, Fh, Fhu, held, ratio,
-                       irregular)
+    return face_fluxes((states[0], states[1]), states, states, inv_face_width, rule, out)
 
 
 @njit(**JIT)
-def face_fluxes(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
-                sqrt_gK, h_dry, left_open, right_open, hold_slope, Fh, Fhu, held, ratio,
-                irregular):
+def face_fluxes(cells, plus, minus, inv_face_width, rule, out):
     """Fluxes between reconstructed face states (as :func:`fluxes` otherwise).
 
-    Face j lies between the plus (right) side of cell j-1, (hp, hup, up, sqp),
-    and the minus (left) side of cell j, (hm, hum, um, sqm); first order passes
-    the cell states for both. The holding rule looks at the cell averages
-    (h, hu). Ghost states mirror (walls) or copy (open ends) the boundary
-    cell's outer face state.
+    Face j lies between the plus (right) side of cell j-1, ``plus`` = (hp, hup,
+    up, sqp), and the minus (left) side of cell j, ``minus`` = (hm, hum, um,
+    sqm); first order passes the cell states for both. The holding rule looks
+    at the cell averages ``cells`` = (h, hu). Ghost states mirror (walls) or
+    copy (open ends) the boundary cell's outer face state.
     """
+    h, hu = cells
     n = h.size
-    _interior(h, hu, hp, hup, up, sqp, hm, hum, um, sqm, inv_face_width, solver_id, gK,
-              sqrt_gK, h_dry, hold_slope, Fh, Fhu, held, ratio, irregular)
+    sqrt_gK = rule.sqrt_gK
+    _interior(cells, plus, minus, inv_face_width, rule, out)
     fallbacks = 0
+    irregular = out.irregular
     for j in range(1, n):
         if irregular[j]:
-            fallbacks += _face(j, hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1], hm[j], hum[j],
-                               um[j], sqm[j], h[j - 1], hu[j - 1], h[j], hu[j], solver_id, gK,
-                               sqrt_gK, h_dry, hold_slope, inv_face_width, Fh, Fhu, held, ratio)
-    s = 1.0 if left_open else -1.0
-    fallbacks += _face(0, hm[0], s * hum[0], s * um[0], sqm[0], hm[0], hum[0], um[0], sqm[0],
-                       h[0], s * hu[0], h[0], hu[0], solver_id, gK, sqrt_gK, h_dry, hold_slope,
-                       inv_face_width, Fh, Fhu, held, ratio)
-    s = 1.0 if right_open else -1.0
+            fallbacks += _face(j, _side(plus, j - 1, sqrt_gK), _side(minus, j, sqrt_gK),
+                               (h[j - 1], hu[j - 1]), (h[j], hu[j]), inv_face_width, rule, out)
+    s = 1.0 if rule.left_open else -1.0
+    hm, hum, um, sqm = minus
+    inner = (hm[0], hum[0], um[0], sqm[0], sqrt_gK * sqm[0])
+    ghost = (hm[0], s * hum[0], s * um[0], sqm[0], sqrt_gK * sqm[0])
+    fallbacks += _face(0, ghost, inner, (h[0], s * hu[0]), (h[0], hu[0]), inv_face_width,
+                       rule, out)
+    s = 1.0 if rule.right_open else -1.0
     m = n - 1
-    fallbacks += _face(n, hp[m], hup[m], up[m], sqp[m], hp[m], s * hup[m], s * up[m], sqp[m],
-                       h[m], hu[m], h[m], s * hu[m], solver_id, gK, sqrt_gK, h_dry, hold_slope,
-                       inv_face_width, Fh, Fhu, held, ratio)
-    return largest(ratio), fallbacks
+    hp, hup, up, sqp = plus
+    inner = (hp[m], hup[m], up[m], sqp[m], sqrt_gK * sqp[m])
+    ghost = (hp[m], s * hup[m], s * up[m], sqp[m], sqrt_gK * sqp[m])
+    fallbacks += _face(n, inner, ghost, (h[m], hu[m]), (h[m], s * hu[m]), inv_face_width,
+                       rule, out)
+    return largest(out.ratio), fallbacks

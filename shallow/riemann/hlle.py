@@ -5,8 +5,8 @@ speeds :math:`s_L = \min(u_L - c_L, \bar u - \bar c)`,
 :math:`s_R = \max(u_R + c_R, \bar u + \bar c)` with the Roe averages make
 the scheme positivity preserving for CFL <= 1 (also at dry states).
 
-:func:`hlle_flux_cells` takes each side's derived quantities
-(:func:`shallow.riemann.states.cell_state`); :func:`hlle_flux` computes them
+:func:`hlle_flux_cells` takes each side as a cell-state tuple
+``(h, hu, u, sqrt h, c)`` (:func:`shallow.riemann.states.cell_state`); :func:`hlle_flux` computes them
 from (h, hu) and calls it. Both are pure functions of the two states.
 """
 from math import sqrt
@@ -17,11 +17,13 @@ from .states import JIT, cell_state, momentum_carried
 
 
 @njit(inline="always", **JIT)
-def hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry):
+def hlle_from_averages(L, R, ubar, cbar, gK, h_dry):
     """HLLE flux given the Roe averages ubar, cbar (shared with the Roe solver).
 
     Returns (Fh, Fhu, smax) as :func:`hlle_flux_cells`.
     """
+    hL, huL, uL, _, cL = L
+    hR, huR, uR, _, cR = R
     huL = momentum_carried(hL, huL, h_dry)
     huR = momentum_carried(hR, huR, h_dry)
     sL = min(uL - cL, ubar - cbar)
@@ -42,15 +44,14 @@ def hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry):
 
 
 @njit(inline="always", **JIT)
-def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
+def hlle_flux_cells(L, R, gK, h_dry):
     """HLLE flux from two cell states with their derived quantities.
 
     Parameters
     ----------
-    hL, huL, hR, huR : float
-        Depth and momentum either side.
-    uL, sqL, cL, uR, sqR, cR : float
-        Velocity (0 if dry), sqrt(h) and sqrt(K g h) either side.
+    L, R : tuple of float (h, hu, u, sq, c)
+        Each side's cell state: depth, momentum, velocity (0 if dry),
+        sqrt(h) and sqrt(K g h).
     gK : float
         K g (earth-pressure coefficient times gravity).
     h_dry : float
@@ -63,9 +64,11 @@ def hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
     smax : float
         Largest wave speed magnitude used (for the CFL check).
     """
+    hL, _, uL, sqL, _ = L
+    hR, _, uR, sqR, _ = R
     ubar = (sqL * uL + sqR * uR) / (sqL + sqR)
     cbar = sqrt(0.5 * gK * (hL + hR))
-    return hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry)
+    return hlle_from_averages(L, R, ubar, cbar, gK, h_dry)
 
 
 @njit(**JIT)
@@ -78,4 +81,4 @@ def hlle_flux(hL, huL, hR, huR, gK, h_dry):
     s = sqrt(gK)
     uL, sqL, cL = cell_state(hL, huL, h_dry, s)
     uR, sqR, cR = cell_state(hR, huR, h_dry, s)
-    return hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
+    return hlle_flux_cells((hL, huL, uL, sqL, cL), (hR, huR, uR, sqR, cR), gK, h_dry)

@@ -24,9 +24,9 @@ Dry states: where a side is at or below the dry tolerance, or Roe's middle
 depth is not positive (no linearised solver is positive there, Einfeldt et
 al. 1991), the face falls back to HLLE.
 
-:func:`roe_flux_cells` takes each side's derived quantities
-(:func:`shallow.riemann.states.cell_state`), computed once per cell by the
-kernel; :func:`roe_flux` computes them from (h, hu). Both are pure functions
+:func:`roe_flux_cells` takes each side as a *cell-state tuple*
+``(h, hu, u, sqrt h, c)`` (:func:`shallow.riemann.states.cell_state`),
+computed once per cell by the kernel; :func:`roe_flux` computes them from (h, hu). Both are pure functions
 of the two states.
 """
 from math import sqrt
@@ -40,8 +40,10 @@ MARGIN = 1.0 - 1e-9   # the division-free transonic pre-test is looser than the 
 
 
 @njit(inline="always", **JIT)
-def roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK):
-    """Roe averages and wave strengths: (ubar, cbar, a1, a2)."""
+def roe_waves(L, R, gK):
+    """Roe averages and wave strengths of the cell states L, R: (ubar, cbar, a1, a2)."""
+    hL, huL, uL, sqL, _ = L
+    hR, huR, uR, sqR, _ = R
     sqs = sqL + sqR
     cbar = sqrt(0.5 * gK * (hL + hR))
     inv = 1.0 / (sqs * cbar)                 # one division for 1/(sqL + sqR) and 1/cbar
@@ -55,7 +57,7 @@ def roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK):
 
 
 @njit(inline="always", **JIT)
-def roe_wet(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, efix):
+def roe_wet(L, R, gK, efix):
     r"""Roe flux between two wet cells in the regular case, without branches.
 
     Regular: positive middle depths and (with ``efix``) no wave that might be
@@ -69,7 +71,9 @@ def roe_wet(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, efix):
     regular : bool
         False where :func:`roe_special` must decide.
     """
-    ubar, cbar, a1, a2 = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
+    hL, huL, uL, sqL, cL = L
+    hR, huR, uR, sqR, cR = R
+    ubar, cbar, a1, a2 = roe_waves(L, R, gK)
     s1 = ubar - cbar
     s2 = ubar + cbar
     hm = hL + a1
@@ -94,13 +98,13 @@ def roe_wet(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, efix):
 
 
 @njit(inline="always", **JIT)
-def roe_dry(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry):
+def roe_dry(L, R, gK, h_dry):
     """The flux the Roe solver takes where a side is dry: HLLE with Roe's averages.
 
     Returns (Fh, Fhu, smax), as :func:`shallow.riemann.hlle.hlle_flux_cells`.
     """
-    ubar, cbar, _, _ = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
-    return hlle_from_averages(hL, huL, uL, cL, hR, huR, uR, cR, ubar, cbar, gK, h_dry)
+    ubar, cbar, _, _ = roe_waves(L, R, gK)
+    return hlle_from_averages(L, R, ubar, cbar, gK, h_dry)
 
 
 @njit(inline="always", **JIT)
@@ -110,7 +114,7 @@ def is_dry_face(hL, hR, h_dry):
 
 
 @njit(inline="always", **JIT)
-def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+def roe_regular(L, R, gK, h_dry, efix):
     """Roe flux at any face in the regular case, without branches.
 
     :func:`roe_wet` where both sides are wet, :func:`roe_dry` (HLLE, the
@@ -124,19 +128,20 @@ def roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     regular : bool
         False where :func:`roe_flux_cells` must take its special path.
     """
-    Fh, Fhu, smax, regular = roe_wet(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, efix)
-    hFh, hFhu, hsmax = roe_dry(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
-    dry = is_dry_face(hL, hR, h_dry)
+    Fh, Fhu, smax, regular = roe_wet(L, R, gK, efix)
+    hFh, hFhu, hsmax = roe_dry(L, R, gK, h_dry)
+    dry = is_dry_face(L[0], R[0], h_dry)
     return ((hFh if dry else Fh), (hFhu if dry else Fhu), (hsmax if dry else smax),
             dry | regular)
 
 
 @njit(inline="always", **JIT)
-def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+def roe_flux_cells(L, R, gK, h_dry, efix):
     """Roe flux from two cell states with their derived quantities.
 
-    Parameters as :func:`shallow.riemann.hlle.hlle_flux_cells`; ``efix``
-    switches the Harten-Hyman fix on.
+    Parameters as :func:`shallow.riemann.hlle.hlle_flux_cells` (L, R: the
+    cell-state tuples (h, hu, u, sqrt h, c)); ``efix`` switches the
+    Harten-Hyman fix on.
 
     Returns
     -------
@@ -146,23 +151,24 @@ def roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
         1 when Roe's middle depth was not positive and the face fell back to
         HLLE, else 0 (dry sides use HLLE uncounted).
     """
-    Fh, Fhu, smax, regular = roe_regular(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR,
-                                         gK, h_dry, efix)
+    Fh, Fhu, smax, regular = roe_regular(L, R, gK, h_dry, efix)
     if regular:
         return Fh, Fhu, smax, 0
-    return roe_special(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix)
+    return roe_special(L, R, gK, h_dry, efix)
 
 
 @njit(**JIT)
-def roe_special(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
+def roe_special(L, R, gK, h_dry, efix):
     """Roe flux between two wet cells where :func:`roe_regular` does not
     apply: non-positive middle depths (HLLE), transonic rarefactions (the fix)."""
-    ubar, cbar, a1, a2 = roe_waves(hL, huL, uL, sqL, hR, huR, uR, sqR, gK)
+    hL, huL, uL, sqL, cL = L
+    hR, huR, uR, sqR, cR = R
+    ubar, cbar, a1, a2 = roe_waves(L, R, gK)
     s1 = ubar - cbar
     s2 = ubar + cbar
     hm = hL + a1
     if not hm > 0.0:
-        Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
+        Fh, Fhu, smax = hlle_flux_cells(L, R, gK, h_dry)
         return Fh, Fhu, smax, 1
     smax = abs(ubar) + cbar                  # = max(|s1|, |s2|), bit for bit
     fhuL = huL * uL + 0.5 * gK * hL * hL
@@ -188,7 +194,7 @@ def roe_special(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix):
     sr = uR + cR
     hm2 = hR - a2
     if not hm2 > 0.0:
-        Fh, Fhu, smax = hlle_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry)
+        Fh, Fhu, smax = hlle_flux_cells(L, R, gK, h_dry)
         return Fh, Fhu, smax, 1
     sl = (huR - a2 * s2) / hm2 + sqrt(gK * hm2)
     if sl < 0.0 and sr > 0.0:
@@ -212,4 +218,4 @@ def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
     s = sqrt(gK)
     uL, sqL, cL = cell_state(hL, huL, h_dry, s)
     uR, sqR, cR = cell_state(hR, huR, h_dry, s)
-    return roe_flux_cells(hL, huL, uL, sqL, cL, hR, huR, uR, sqR, cR, gK, h_dry, efix)
+    return roe_flux_cells((hL, huL, uL, sqL, cL), (hR, huR, uR, sqR, cR), gK, h_dry, efix)

@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shallow.riemann import SOLVERS
-from shallow.riemann.faces import dry_extent, face_flux, fluxes
+from shallow.riemann.faces import FaceArrays, FaceRule, dry_extent, face_flux, fluxes
 from shallow.riemann.states import cell_state
 
 SETTINGS = settings(max_examples=60, deadline=None,
@@ -72,14 +72,15 @@ def test_every_interior_face_carries_the_pure_solver_flux(solver, case, hold_slo
     inv_face_width = np.linspace(1.0, 2.0, n + 1)
     Fh, Fhu, ratio = np.empty(n + 1), np.empty(n + 1), np.empty(n + 1)
     held, irregular = np.empty(n + 1, dtype=bool), np.empty(n + 1, dtype=bool)
-    _, fallbacks = fluxes(h, hu, u, sq, inv_face_width, sid, GK, np.sqrt(GK), H_DRY, False,
-                          False, hold_slope, Fh, Fhu, held, ratio, irregular)
+    _, fallbacks = fluxes((h, hu, u, sq), inv_face_width,
+                          FaceRule(sid, GK, np.sqrt(GK), H_DRY, hold_slope, False, False),
+                          FaceArrays(Fh, Fhu, held, ratio, irregular))
     s = np.sqrt(GK)
     expected_fallbacks = 0
     for j in range(1, n):
         L, R = j - 1, j
-        f_h, f_hu, smax, fb = face_flux(sid, h[L], hu[L], u[L], sq[L], s * sq[L],
-                                        h[R], hu[R], u[R], sq[R], s * sq[R], GK, H_DRY)
+        f_h, f_hu, smax, fb = face_flux(sid, (h[L], hu[L], u[L], sq[L], s * sq[L]),
+                                        (h[R], hu[R], u[R], sq[R], s * sq[R]), GK, H_DRY)
         hold = hu[L] == 0.0 and hu[R] == 0.0 and abs(h[R] - h[L]) <= hold_slope
         assert held[j] == hold
         assert Fh[j] == (0.0 if hold else f_h) or (np.isnan(Fh[j]) and np.isnan(f_h))

@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from shallow import kernel as kn
 from shallow import ledger as L
 from shallow.grid import Grid
+from shallow.records import physics
 from shallow.reference import step as reference_step
 
 
@@ -29,9 +30,8 @@ def test_kernel_matches_numpy_reference(geometry, solver, mu, rain, seed):
     from shallow.riemann import SOLVERS
     hk, huk = h.copy(), hu.copy()
     out = np.zeros(L.SIZE)
-    kn.step(hk, huk, grid.face_area, grid.volume, grid.cfl_width, grid.dx, dt, gK, g,
-            SOLVERS[solver].id, h_dry, False, False, mu is not None, mu or 0.0, depth, weight,
-            False, np.zeros(n), np.zeros(n), 1e-3, out)
+    kn.step(hk, huk, grid, dt, physics(g, gK, h_dry), SOLVERS[solver].id, mu=mu,
+            rain=(depth, weight), ledger=out)
     hr, hur = reference_step(h, hu, grid, dt, gK, g, solver, h_dry, mu=mu,
                              rain_depth=depth, rain_weight=weight)
     assert np.allclose(hk, hr, rtol=1e-12, atol=1e-14)

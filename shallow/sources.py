@@ -1,0 +1,219 @@
+r"""The compiled effects: rain, Coulomb friction (with held faces), clipping, external source.
+
+Each effect a scene lists (:mod:`shallow.effects`) is one small compiled piece
+with this contract: it reads the records of :mod:`shallow.records`, changes
+(h, hu) in place over a time interval it is given, books what it adds or
+removes in the ledger (:mod:`shallow.ledger`, named slots), and returns
+whether it changed anything. The schemes call them; an effect the scene does
+not list is never called (its switch in :class:`~shallow.records.EffectParams`
+is off).
+
+* Rain, :func:`rained_depth` and :func:`rain`: over :math:`[t_0, t_1]` the
+  exact depth :math:`\int q\,dt = \tfrac12 g (t_1^2 - t_0^2)` (t_1 cut at
+  t_f) times each cell's fraction under the rain, with zero momentum;
+  books :math:`E_q` (potential energy brought) and :math:`D_q` (kinetic
+  energy lost mixing still rain into the flow).
+* Coulomb friction, :func:`friction_and_states`: the exact stopping
+  projection over dt: if :math:`|hu| \le \mu g h\,\Delta t` then
+  :math:`hu = 0`, else :math:`hu` moves toward 0 by :math:`\mu g h \Delta t`;
+  books :math:`D_\mu`. Dry cells (h <= h_dry) lose their momentum.
+* Static deposits, :func:`settle`: a cell at rest whose explicit momentum
+  increment is within the friction it can mobilise stays at rest, and no
+  mass crosses a face between two such cells (see the held faces of
+  :mod:`shallow.riemann.faces`). A static cell does no friction work.
+* :func:`clip`: negative depths (should never happen) raised to 0, the
+  volume added booked.
+* External source: :func:`source_volume` books the volume a prescribed
+  source adds; the schemes add :math:`\Delta t\,(s_h, s_{hu})` themselves
+  (first order inside its update loop, MUSCL after the update).
+"""
+import numpy as np
+from numba import njit
+
+from . import ledger as L
+from .passes import total
+from .riemann.states import JIT
+
+
+@njit(inline="always", **JIT)
+def momentum_increment(hi, lam, gK, areas, fluxes, held):
+    """lam [A (F^hu - P)] across a cell of depth hi, lam = dt/V (P = K g hi^2/2;
+    held faces push nothing). ``areas``, ``fluxes``, ``held``: (left, right) face
+    values. Scalars only, so that loops calling it vectorise."""
+    a_l, a_r = areas
+    Fhu_l, Fhu_r = fluxes
+    held_l, held_r = held
+    p = 0.5 * gK * hi * hi
+    push_r = 0.0 if held_r else a_r * (Fhu_r - p)
+    push_l = 0.0 if held_l else a_l * (Fhu_l - p)
+    return lam * (push_r - push_l)
+
+
+@njit(inline="always", **JIT)
+def stays_at_rest(hu, increment, h, rained, mu_g, dt_cap):
+    """A cell at rest that friction holds at rest over dt_cap."""
+    return (hu == 0.0) & (abs(increment) <= mu_g * (h + rained) * dt_cap)
+
+
+@njit(**JIT)
+def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_momentum):
+    """With friction: no mass crosses a face whose two cells are at rest and stay so.
+
+    A cell at rest whose explicit momentum increment over dt (the first-order
+    metric form) is within the friction it can mobilise over dt_cap
+    (mu g h dt_cap, h including this step's rain, ``rain_depth`` per unit
+    area) stays at rest (``stays``). Where both cells of a face stay, the
+    upwind mass flux ``faces.Fh`` -- a pure numerical diffusion between still
+    cells -- is set to zero, so nothing creeps where nothing moves (a face
+    steeper than mu/K whose push is shared by two cells may be such a face).
+    A cell that stays and then has no mass flux at either face is *static*:
+    it does no friction work (see :func:`friction_and_states`).
+
+    ``steps`` = (dt, dt_cap). ``apply_momentum``: also add that increment to
+    hu (the first-order update, which then moves only mass); MUSCL-Hancock
+    passes False and makes its own update.
+    """
+    dt, dt_cap = steps
+    n = h.size
+    area = geom.area
+    inv_volume = geom.inv_volume
+    rain_weight = eff.rain_weight
+    gK = phys.gK
+    mu_g = eff.mu * phys.g
+    Fh = faces.Fh
+    Fhu = faces.Fhu
+    held = faces.held
+    # two branch-free passes (each vectorises): who stays, then the no-flux faces
+    if apply_momentum:
+        for i in range(n):
+            hi = h[i]
+            hui = hu[i]
+            increment = momentum_increment(hi, dt * inv_volume[i], gK, (area[i], area[i + 1]),
+                                           (Fhu[i], Fhu[i + 1]), (held[i], held[i + 1]))
+            stays[i] = stays_at_rest(hui, increment, hi, rain_weight[i] * rain_depth, mu_g,
+                                     dt_cap)
+            hu[i] = hui - increment
+    else:
+        for i in range(n):
+            hi = h[i]
+            increment = momentum_increment(hi, dt * inv_volume[i], gK, (area[i], area[i + 1]),
+                                           (Fhu[i], Fhu[i + 1]), (held[i], held[i + 1]))
+            stays[i] = stays_at_rest(hu[i], increment, hi, rain_weight[i] * rain_depth, mu_g,
+                                     dt_cap)
+    for j in range(1, n):
+        Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
+
+
+@njit(**JIT)
+def clip(h, volume):
+    """Raise negative depths to 0; returns the volume added (ledgered)."""
+    added = 0.0
+    for i in range(h.size):
+        if h[i] < 0.0:
+            added -= volume[i] * h[i]
+            h[i] = 0.0
+    return added
+
+
+@njit(**JIT)
+def rained_depth(eff, g, t0, t1):
+    """Depth per unit area rained over [t0, t1]: g (b^2 - t0^2)/2 with b = min(t1, t_f)."""
+    if eff.rain_on and t0 < eff.rain_t_end:
+        b = min(t1, eff.rain_t_end)
+        return 0.5 * g * (b * b - t0 * t0)
+    return 0.0
+
+
+@njit(**JIT)
+def rain(h, hu, geom, phys, eff, depth, ledger):
+    """Add the rained ``depth`` with zero momentum on cells rain_lo..rain_hi-1;
+    book E_q, D_q and the rained volume. Returns True if any depth changed."""
+    e_rain = 0.0
+    d_rain = 0.0
+    rain_volume = 0.0
+    volume = geom.volume
+    rain_weight = eff.rain_weight
+    gK = phys.gK
+    h_dry = phys.h_dry
+    for i in range(eff.rain_lo, eff.rain_hi):
+        dh = rain_weight[i] * depth
+        if dh > 0.0:
+            hn = h[i]
+            hun = hu[i]
+            vol = volume[i]
+            e_rain += vol * gK * (hn * dh + 0.5 * dh * dh)
+            if hn > h_dry and hun != 0.0:
+                d_rain += vol * 0.5 * hun * hun * (1.0 / hn - 1.0 / (hn + dh))
+            rain_volume += vol * dh
+            h[i] = hn + dh
+    ledger[L.E_RAIN] += e_rain
+    ledger[L.D_RAIN] += d_rain
+    ledger[L.RAIN_VOLUME] += rain_volume
+    return rain_volume > 0.0
+
+
+@njit(**JIT)
+def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold, ledger):
+    """Dry cells lose their momentum, the Coulomb projection over dt (if
+    ``eff.friction``), then the cell states ``work.u``, ``work.sq`` for the next step.
+
+    ``work.energy[i]`` receives the kinetic energy the projection removed
+    from cell i, ``work.speed[i]`` its (|u| + c) / w. A static cell (it
+    ``stays`` at rest and no mass crosses either face, ``work.faces.Fh`` = 0
+    there; see :func:`settle`) that the projection keeps at rest has not
+    moved: static friction does no work, so nothing is booked for it. The
+    energy removed is booked as D_mu. Returns (moving, finite, i_front).
+    """
+    n = h.size
+    moving = False
+    finite = True
+    i_front = -1
+    friction = eff.friction
+    mu_g = eff.mu * phys.g
+    h_dry = phys.h_dry
+    sqrt_gK = phys.sqrt_gK
+    volume = geom.volume
+    inv_width = geom.inv_width
+    energy = work.energy
+    speed = work.speed
+    u = work.u
+    sq = work.sq
+    Fh = work.faces.Fh
+    for i in range(n):
+        hn = h[i]
+        hun = hu[i]
+        wet = hn > h_dry
+        inv_h = 1.0 / hn
+        lost = 0.0
+        if friction:
+            cap = mu_g * hn * dt
+            slowed = hun - cap if hun > 0.0 else hun + cap
+            slowed = 0.0 if abs(hun) <= cap else slowed
+            lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
+            static = stays[i] & (Fh[i] == 0.0) & (Fh[i + 1] == 0.0)
+            lost = 0.0 if (static & (slowed == 0.0)) else lost
+            hun = slowed
+        hun = hun if wet else 0.0
+        energy[i] = volume[i] * lost if wet else 0.0
+        ui = hun * inv_h if wet else 0.0
+        sqi = np.sqrt(hn)
+        speed[i] = (abs(ui) + sqrt_gK * sqi) * inv_width[i]
+        moving |= hun != 0.0
+        finite &= (hn < np.inf) & (abs(hun) < np.inf)
+        i_front = i if hn > front_threshold else i_front
+        hu[i] = hun
+        u[i] = ui
+        sq[i] = sqi
+    if friction:
+        ledger[L.D_FRICTION] += total(energy)
+    return moving, finite, i_front
+
+
+@njit(**JIT)
+def source_volume(geom, eff, dt, scratch, ledger):
+    """Book the volume the external source adds over dt (rates ``eff.src_h``)."""
+    volume = geom.volume
+    src_h = eff.src_h
+    for i in range(volume.size):
+        scratch[i] = volume[i] * dt * src_h[i]
+    ledger[L.SOURCE_VOLUME] += total(scratch)

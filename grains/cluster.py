@@ -49,9 +49,22 @@ class Finished:
     error: str = None
 
 
+def _scratch_dir():
+    """The Dask worker's local directory (Dask purges those of dead workers), else None."""
+    try:
+        from dask.distributed import get_worker
+        return get_worker().local_directory
+    except (ImportError, ValueError, AttributeError):   # not on a worker
+        return None
+
+
 def run_remote(task: Task) -> Finished:
-    """Run ``task`` in a temporary directory of this (worker) machine; return its bytes."""
-    with tempfile.TemporaryDirectory(prefix="grains-run-") as tmp:
+    """Run ``task`` in a temporary directory of this (worker) machine; return its bytes.
+
+    The directory is inside the worker's local directory, so the leftovers
+    of a worker killed mid-run are removed with the dead worker's directory.
+    """
+    with tempfile.TemporaryDirectory(prefix="grains-run-", dir=_scratch_dir()) as tmp:
         out = os.path.join(tmp, os.path.basename(task.out))
         try:
             run(task.params, out=out, progress=False)

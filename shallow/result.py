@@ -1,8 +1,7 @@
 """The outcome of a run, its summary in the paper's variables, and its file."""
 from __future__ import annotations
 
-import platform
-import subprocess
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -155,12 +154,8 @@ def load_result(path: str):
 
 
 def versions() -> dict:
-    import numba
-    out = {"python": platform.python_version(), "numpy": np.__version__, "numba": numba.__version__}
-    try:
-        out["git_commit"] = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
-                                           text=True, cwd=__file__.rsplit("/", 2)[0],
-                                           timeout=5).stdout.strip() or "unknown"
-    except Exception:
-        out["git_commit"] = "unknown"
+    """Python, numpy and numba versions and the git commit (:mod:`infra.provenance`)."""
+    from infra.provenance import git_commit, library_versions
+    out = library_versions(("numpy", "numba"))
+    out["git_commit"] = git_commit(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     return out

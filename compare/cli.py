@@ -1,16 +1,21 @@
-"""Command line: ``python -m compare report|calibrate|figures ...``.
+"""Command line: ``python -m compare report|calibrate|figures|animate ...``.
 
-Lengths in r0, times in t0 = sqrt(2 r0/g). Bad input prints one line on
-stderr and exits with status 2.
+Lengths in r0, times in t0 = sqrt(2 r0/g). Long jobs print their stages
+with elapsed time and progress bars on stderr (``--quiet`` silences them).
+Bad input, and an output that cannot be written, print one line on stderr
+and exit with status 2.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
 
 from shallow.cli import EXIT_BAD_INPUT, OneLineParser
+
+from .accuracy import SETTINGS
 
 
 def _positive_int(text):
@@ -41,38 +46,85 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("report", help="the main job: sweeps, comparisons, figures 1-7, report.md",
                        description="Run the shallow-water sweeps (cached), read the grain data, "
-                                   "write figures 1-7 (PNG), laws.csv, comparison.csv and report.md.")
+                                   "write figures 1-7 (PNG), laws.csv, comparison.csv, "
+                                   "accuracy.csv and report.md. Stages and progress on stderr.")
     r.add_argument("--out", required=True, help="output directory")
     r.add_argument("--quick", action="store_true", help="fewer aspect ratios and h_i values")
-    r.add_argument("--cells", type=_positive_int, default=1000, help="shallow-water cells (default 1000)")
-    r.add_argument("--workers", type=_positive_int, default=1, help="processes for the sweeps")
+    r.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
+                   help="shallow-water numerics: 'accurate' (MUSCL-Hancock MC, 3200/1600 cells, "
+                        "default) or 'paper' (first-order Roe, 1000 cells, dt = 1e-3)")
+    r.add_argument("--workers", type=_positive_int, default=2,
+                   help="processes for the shallow-water runs (default 2)")
     r.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
     r.add_argument("--cache", default=None, help="sweep cache directory (default: OUT/cache)")
     r.add_argument("--bootstrap", type=_positive_int, default=400, help="bootstrap resamples")
+    r.add_argument("--quiet", action="store_true", help="no stage lines or progress bars")
     r.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
 
     c = sub.add_parser("calibrate", help="fit the shallow-water mu to the grain runouts",
                        description="Fit mu (planar, the paper's model) to the grain runs' runouts "
-                                   "by least squares in log runout, with a bootstrap interval "
-                                   "over the seeds.")
+                                   "at each run's measured aspect ratio, by least squares in log "
+                                   "runout, with a bootstrap interval over the seeds.")
     c.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
-    c.add_argument("--aspects", type=_floats, default=None, help="use only these aspect ratios")
-    c.add_argument("--cells", type=_positive_int, default=1000, help="shallow-water cells")
+    c.add_argument("--aspects", type=_floats, default=None, help="use only these (nominal) aspect ratios")
+    c.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
+                   help="shallow-water numerics (default 'accurate': MUSCL-Hancock MC)")
+    c.add_argument("--cells", type=_positive_int, default=None,
+                   help="shallow-water cells (default: the setting's sweep cells, 1600)")
+    c.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
+    c.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
     c.add_argument("--bootstrap", type=_positive_int, default=400, help="bootstrap resamples")
     c.add_argument("--seed", type=int, default=0, help="random seed of the bootstrap")
-    c.add_argument("--json", action="store_true", help="print JSON (keys mu, interval, ...)")
+    c.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    c.add_argument("--json", action="store_true",
+                   help="print JSON (keys mu, interval, numerics, aspect_used, ...)")
 
     f = sub.add_parser("figures", help="redraw every figure from the results in --out",
                        description="Redraw the figures from a report directory's saved results.")
     f.add_argument("--out", required=True, help="report directory")
+
+    a = sub.add_parser("animate", help="a film of one grain run with shallow water over it",
+                       description="Grains as disks coloured by speed, the shallow-water height "
+                                   "h(x, t) drawn over them (units of r0), time in t0. Reads the "
+                                   "grain snapshots and the shallow-water profiles saved by the "
+                                   "compute step (animation_a<A>.npz in --results); if that file "
+                                   "is missing, the compute step saves it there first.")
+    a.add_argument("--aspect", type=_finite, required=True, help="aspect ratio (7.7 or 9.1)")
+    a.add_argument("--seed", type=int, default=None, help="grain seed (default: the first)")
+    a.add_argument("--width", type=_finite, default=None, help="box width in d (default: the narrowest)")
+    a.add_argument("--out", required=True, help="FILE.gif (Pillow) or FILE.mp4 (needs ffmpeg)")
+    a.add_argument("--results", default=None,
+                   help="report directory holding animation_a<A>.npz (default: "
+                        "$XDG_CACHE_HOME/granular-collapse/animation, or ~/.cache/...)")
+    a.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
+                   help="shallow-water numerics if the profiles must be computed")
+    a.add_argument("--every", type=_positive_int, default=1, help="draw every n-th snapshot")
+    a.add_argument("--fps", type=_positive_int, default=10, help="frames per second")
+    a.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
+    a.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    a.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
     return p
+
+
+def _finite(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return value
 
 
 def _calibrate(args):
     import numpy as np
 
+    from .accuracy import get_setting
     from .calibrate import calibrate
     from .grainruns import default_data_dir, find_runs, reference_width
+    from .progress import Stages
+    from .sweeps import Runner, SweepModel
+    setting = get_setting(args.setting)
     data = args.grains or default_data_dir()
     runs = reference_width(find_runs(data))
     if args.aspects:
@@ -80,22 +132,34 @@ def _calibrate(args):
     if len(runs) == 0:
         raise ValueError(f"grains: no grain runs found in {data}"
                          + (f" for aspects {args.aspects}" if args.aspects else ""))
-    out = calibrate(runs, cells=args.cells, n_boot=args.bootstrap, seed=args.seed)
+    stages = Stages(quiet=args.quiet)
+    stages.compiling_notice()
+    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    try:
+        with stages.stage("calibration", f"{len(runs)} grain runs at their measured aspects"):
+            out = calibrate(runs, n_boot=args.bootstrap, seed=args.seed,
+                            model=SweepModel(runner, args.cells or setting.sweep_cells))
+    finally:
+        runner.close()
+    out["setting"] = setting.name
     if args.json:
-        print(json.dumps(out))
+        print(json.dumps(out, default=float))
     else:
         lo, hi = out["interval"]
-        print(f"mu = {out['mu']:.4f}  95% bootstrap interval [{lo:.4f}, {hi:.4f}]  "
-              f"({out['n_runs']} runs, aspects {out['aspects']}, seeds per aspect "
-              f"{out['seeds_per_aspect']}; paper 0.45)"
+        num = out["numerics"]
+        print(f"mu = {out['mu']:.4f}  95% bootstrap interval [{lo:.4f}, {hi:.4f}] (seed scatter "
+              f"only; discretisation ± {out['mu_discretisation_error']:.2g})  "
+              f"({out['n_runs']} runs at their {out['aspect_used']} aspect ratios, aspects "
+              f"{out['aspects']}, seeds per aspect {out['seeds_per_aspect']}; "
+              f"{num['scheme']}, {num['cells']} cells; paper 0.45)"
               + ("  [degenerate: one seed per aspect]" if out["degenerate"] else ""))
 
 
 def _report(args):
     from .report import build_report
-    out = build_report(args.out, quick=args.quick, cells=args.cells, workers=args.workers,
+    out = build_report(args.out, quick=args.quick, setting=args.setting, workers=args.workers,
                        grains_dir=args.grains, cache_dir=args.cache, n_boot=args.bootstrap,
-                       progress=True)
+                       progress=not args.quiet)
     if args.json:
         print(json.dumps(out, default=float))
     else:
@@ -105,15 +169,67 @@ def _report(args):
 
 def _figures(args):
     from .report import draw
-    for path in draw(args.out):
+    for path in draw(args.out, progress=False):
         print(path)
+
+
+def default_animation_dir() -> str:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "granular-collapse", "animation")
+
+
+def _animate(args):
+    from .accuracy import get_setting
+    from .animate import animation_path, load_inputs, save_animation_profiles, write_movie
+    from .progress import Stages
+    from .report import ensure_out_dir
+    ext = os.path.splitext(args.out)[1].lower()
+    if ext not in (".gif", ".mp4"):
+        raise ValueError(f"out: the film is written as .gif or .mp4, not {ext or 'no extension'!r}")
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(out_dir) or not os.access(out_dir, os.W_OK):
+        raise ValueError(f"out: cannot write in {out_dir}")
+    stages = Stages(quiet=args.quiet)
+    results = args.results or default_animation_dir()
+    setting = get_setting(args.setting)
+    if not os.path.exists(animation_path(results, args.aspect)):
+        ensure_out_dir(results)
+        stages.compiling_notice()
+        with stages.stage("shallow water", f"h(x, t) at a = {args.aspect:g} saved to {results}"):
+            save_animation_profiles(results, args.aspect, setting)
+    run, sw = load_inputs(results, args.aspect, args.seed, args.width, args.grains)
+    n = len(run.times[::args.every])
+    bar = stages.bar(n, "frames")
+    with stages.stage("film", f"{args.out}"):
+        frames = write_movie(args.out, run, sw, every=args.every, fps=args.fps,
+                             progress=(bar.update if bar is not None else None))
+    if bar is not None:
+        bar.close()
+    info = {"out": args.out, "frames": frames, "aspect": args.aspect,
+            "seed": int(run.meta.get("seed")), "width": float(run.meta.get("width")),
+            "results": results}
+    if args.json:
+        print(json.dumps(info))
+    else:
+        print(f"{args.out} ({frames} frames, a = {args.aspect:g}, seed {info['seed']}, "
+              f"width {info['width']:g} d)")
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    commands = {"calibrate": _calibrate, "report": _report, "figures": _figures,
+                "animate": _animate}
     try:
-        {"calibrate": _calibrate, "report": _report, "figures": _figures}[args.command](args)
+        commands[args.command](args)
     except ValueError as exc:
-        sys.stderr.write(f"python -m compare {args.command}: error: {exc}\n")
+        sys.stderr.write(f"python -m compare {args.command}: error: {_one_line(exc)}\n")
+        return EXIT_BAD_INPUT
+    except OSError as exc:      # a disk that fills, a directory removed under us
+        sys.stderr.write(f"python -m compare {args.command}: error: {exc.filename or ''}: "
+                         f"{exc.strerror or exc}\n")
         return EXIT_BAD_INPUT
     return 0
+
+
+def _one_line(exc) -> str:
+    return " ".join(str(exc).split())

@@ -55,9 +55,21 @@ def normalised_front(t, runout, t_inf, r_inf):
     return np.interp(TAU, t / t_inf, runout / r_inf, right=np.nan)
 
 
+def half_grid(aspect, mu, cells, length, numerics=None) -> dict:
+    """Runout, t_inf and h_inf of a planar column on ``cells // 2`` cells over ``length`` [r0]."""
+    from shallow.problems.column import solve_column
+    s = solve_column(dict(aspect=float(aspect), geometry="planar", mu=float(mu),
+                          cells=max(int(cells) // 2, 1), length=float(length)), numerics).summary()
+    return {"cells": int(cells), "half_cells": max(int(cells) // 2, 1),
+            "runout_half": float(s["runout"]), "duration_half": float(s["duration"]),
+            "final_height_half": float(s["final_height"])}
+
+
 def sw_part(aspect, mu, cells, bin_r0, fractions, numerics=None, prefix="sw_"):
     """Shallow-water arrays (prefixed) and the comparison edges for one column."""
     sw = run_dynamics(aspect, mu=mu, cells=cells, fractions=fractions, numerics=numerics)
+    # the same column on half the cells, same domain: the discretisation error
+    sw.update(half_grid(aspect, mu, cells, float(sw["edges"][-1]), numerics))
     factor, edges = comparison_edges(sw, bin_r0)
     _, h, u = rebin(sw["edges"], sw["h"], sw["hu"], factor)
     out = {f"{prefix}{k}": np.asarray(v) for k, v in sw.items()}
@@ -81,7 +93,7 @@ def grain_part(runs, edges, fractions, load_run) -> dict:
     load_run : callable
         ``grains.load_run``.
     """
-    seeds, runout, duration, duration_99, fronts = [], [], [], [], []
+    seeds, runout, duration, duration_99, fronts, final_height = [], [], [], [], [], []
     h, h_top, u, t_snap, outside = [], [], [], [], []
     for _, row in runs.iterrows():
         run = load_run(row["path"])
@@ -106,8 +118,10 @@ def grain_part(runs, edges, fractions, load_run) -> dict:
         runout.append(r_inf)
         duration.append(float(row["duration"]))
         duration_99.append(float(row["duration_99"]))
+        final_height.append(float(row["final_height"]) if "final_height" in row else np.nan)
     return {"g_seed": np.array(seeds, int), "g_width": np.asarray(runs["width"], float), "g_runout": np.array(runout),
             "g_duration": np.array(duration), "g_duration_99": np.array(duration_99),
+            "g_final_height": np.array(final_height, float),
             "g_front_norm": np.array(fronts).reshape(len(seeds), TAU.size),
             "g_h": np.array(h).reshape(len(seeds), len(fractions), edges.size - 1),
             "g_h_top": np.array(h_top).reshape(len(seeds), len(fractions), edges.size - 1),
@@ -158,20 +172,44 @@ def dynamics(aspect, runs=None, mu=0.45, mu_fit=None, cells=1000, bin_r0=0.1,
     return out
 
 
-COMPARISON_COLUMNS = ("aspect", "quantity", "t_over_tinf", "shallow_water", "grains_mean",
-                      "grains_std", "seeds", "relative_difference", "l1", "l1_relative",
-                      "l1_seed_mean", "l1_seed_std", "paper_shallow_water", "paper_grains")
+COMPARISON_COLUMNS = ("aspect", "quantity", "t_over_tinf", "shallow_water", "shallow_water_error",
+                      "shallow_water_error_relative", "shallow_water_cells", "shallow_water_setting",
+                      "grains_mean", "grains_std", "seeds", "relative_difference", "l1",
+                      "l1_relative", "l1_seed_mean", "l1_seed_std", "paper_shallow_water",
+                      "paper_grains")
 
 
-def comparison_rows(d: dict, paper=None) -> list:
+def setting_summary(aspect, setting, mu=0.45) -> dict:
+    """Runout, t_inf, h_inf of the planar column on a named setting and on half its cells.
+
+    Keys ``runout``, ``duration``, ``final_height`` and the same with
+    ``_half``, ``cells``, ``setting`` (the paper's setting's row in ``comparison.csv``).
+    """
+    from shallow.problems.column import solve_column
+    s = solve_column(dict(aspect=float(aspect), geometry="planar", mu=float(mu),
+                          cells=int(setting.cells)), setting.numerics).summary()
+    out = {"runout": float(s["runout"]), "duration": float(s["duration"]),
+           "final_height": float(s["final_height"]), "setting": setting.name,
+           "cells": int(setting.cells)}
+    out.update(half_grid(aspect, mu, setting.cells, float(s["length"]), setting.numerics))
+    return out
+
+
+def comparison_rows(d: dict, paper=None, setting="accurate", alternative=None) -> list:
     """Rows of ``comparison.csv`` for one aspect from a :func:`dynamics` dict.
 
     Scalar rows (quantity ``runout`` [r0]; ``duration`` and ``duration_99``
     [t0]; the shallow-water value of ``duration_99`` is its ``duration``;
-    ``runout_mu_fit`` and ``duration_99_mu_fit`` for shallow water at the
-    calibrated mu, if it was run): shallow-water value, grain ensemble mean and standard deviation,
-    seeds, relative difference (SW - grains)/grains, and the paper's values
-    where it quotes them (``paper`` = {quantity: (sw, grains)}).
+    ``final_height`` [r0]; ``runout_mu_fit`` and ``duration_99_mu_fit`` for
+    shallow water at the calibrated mu, if it was run): shallow-water value,
+    its estimated discretisation error (``shallow_water_error`` [units of the
+    quantity] and ``_relative``, from the same run on half the cells,
+    :func:`compare.accuracy.richardson_error`), its cells and setting name,
+    grain ensemble mean and standard deviation, seeds, relative difference
+    (SW - grains)/grains, and the paper's values where it quotes them
+    (``paper`` = {quantity: (sw, grains)}). ``alternative``
+    (:func:`setting_summary` of another setting) adds the rows
+    ``runout_<setting>`` and ``duration_<setting>``.
     Profile rows (quantity ``h`` [r0] or ``u`` [sqrt(g r0)], one per
     t/t_inf): ``l1`` = L1 distance between the shallow-water profile and the
     seed-mean grain profile [r0 x unit], ``l1_relative`` = that over the sum of
@@ -180,6 +218,7 @@ def comparison_rows(d: dict, paper=None) -> list:
     disjoint ones), ``l1_seed_mean``/``l1_seed_std`` = the L1 distances to
     each seed's profile. Missing values are NaN.
     """
+    from .accuracy import richardson_error
     nan = float("nan")
     aspect = float(d["sw_aspect"])
     have = "g_runout" in d and len(d["g_runout"]) > 0
@@ -188,32 +227,46 @@ def comparison_rows(d: dict, paper=None) -> list:
 
     def blank(quantity, frac):
         return dict({c: nan for c in COMPARISON_COLUMNS}, aspect=aspect, quantity=quantity,
-                    t_over_tinf=frac, seeds=int(len(d["g_runout"])) if have else 0)
+                    t_over_tinf=frac, seeds=int(len(d["g_runout"])) if have else 0,
+                    shallow_water_setting="")
 
-    for quantity, sw_key, g_key in (("runout", "sw_runout", "g_runout"),
-                                    ("duration", "sw_duration", "g_duration"),
-                                    ("duration_99", "sw_duration", "g_duration_99")):
+    def scalar(quantity, value, half, cells, name, g_key):
         r = blank(quantity, nan)
-        r["shallow_water"] = float(d[sw_key])
-        if have:
+        r["shallow_water"] = float(value)
+        if half is not None:
+            r["shallow_water_error"] = float(richardson_error(value, half))
+            r["shallow_water_error_relative"] = r["shallow_water_error"] / abs(float(value))
+        r["shallow_water_cells"] = cells
+        r["shallow_water_setting"] = name
+        if have and g_key is not None and g_key in d:
             g = np.asarray(d[g_key], float)
             r["grains_mean"] = float(np.mean(g))
             r["grains_std"] = float(np.std(g, ddof=1)) if g.size > 1 else nan
             r["relative_difference"] = relative_difference(r["shallow_water"], r["grains_mean"])
         p_sw, p_g = paper.get(quantity, (nan, nan))
         r["paper_shallow_water"], r["paper_grains"] = p_sw, p_g
-        rows.append(r)
+        return r
+
+    def half_of(prefix, q):
+        key = f"{prefix}{q}_half"
+        return float(d[key]) if key in d else None
+
+    cells = int(d["sw_cells"]) if "sw_cells" in d else nan
+    for quantity, q, g_key in (("runout", "runout", "g_runout"),
+                               ("duration", "duration", "g_duration"),
+                               ("duration_99", "duration", "g_duration_99"),
+                               ("final_height", "final_height", "g_final_height")):
+        rows.append(scalar(quantity, d[f"sw_{q}"], half_of("sw_", q), cells, setting, g_key))
     if "swfit_runout" in d:          # shallow water at the calibrated mu
-        for quantity, sw_key, g_key in (("runout_mu_fit", "swfit_runout", "g_runout"),
-                                        ("duration_99_mu_fit", "swfit_duration", "g_duration_99")):
-            r = blank(quantity, nan)
-            r["shallow_water"] = float(d[sw_key])
-            if have:
-                g = np.asarray(d[g_key], float)
-                r["grains_mean"] = float(np.mean(g))
-                r["grains_std"] = float(np.std(g, ddof=1)) if g.size > 1 else nan
-                r["relative_difference"] = relative_difference(r["shallow_water"], r["grains_mean"])
-            rows.append(r)
+        for quantity, q, g_key in (("runout_mu_fit", "runout", "g_runout"),
+                                   ("duration_99_mu_fit", "duration", "g_duration_99")):
+            rows.append(scalar(quantity, d[f"swfit_{q}"], half_of("swfit_", q), cells, setting,
+                               g_key))
+    if alternative:
+        for q, g_key in (("runout", "g_runout"), ("duration", "g_duration_99")):
+            rows.append(scalar(f"{q}_{alternative['setting']}_setting", alternative[q],
+                               alternative.get(f"{q}_half"), alternative["cells"],
+                               alternative["setting"], g_key))
     edges = d["edges_bin"]
     for j, f in enumerate(d["sw_fractions"]):
         for quantity, sw_key, g_key in (("h", "sw_h_bin", "g_h"), ("u", "sw_u_bin", "g_u")):

@@ -12,7 +12,8 @@ Kinds
     ``fit_mu``            planar runout laws at the calibrated mu
     ``grains``            the grain runs' runout over 2 <= a <= 10 (every run a point;
                           the caller passes the reference box width's runs;
-                          Staron & Hinch's discrete law: 3.25 a^0.7)
+                          Staron & Hinch's discrete law: 3.25 a^0.7), against each
+                          run's measured aspect (:func:`compare.grainruns.column_aspect`)
 """
 from __future__ import annotations
 
@@ -67,5 +68,6 @@ def extra_fits(tables: dict) -> pd.DataFrame:
             rows.append(_row("fit_mu", "planar", mu, t["aspect"], t["runout"], lo, hi))
     if "grains" in tables and len(tables["grains"]):
         t = tables["grains"]
-        rows.append(_row("grains", "planar", np.nan, t["aspect"], t["runout"], 2.0, 10.0))
+        from .grainruns import column_aspect
+        rows.append(_row("grains", "planar", np.nan, column_aspect(t), t["runout"], 2.0, 10.0))
     return pd.DataFrame(rows, columns=list(COLUMNS))

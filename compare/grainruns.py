@@ -58,6 +58,27 @@ def reference_width(runs: pd.DataFrame) -> pd.DataFrame:
     return runs[runs["width"] == width]
 
 
+#: The aspect ratio a grain column is compared at (:func:`column_aspect`).
+ASPECT_USED = "measured"
+
+
+def column_aspect(runs: pd.DataFrame) -> np.ndarray:
+    """The aspect ratio each grain run is compared at: its measured one.
+
+    A packed grain column is 1-3 % lower than its nominal a (the packing
+    settles), and the runout goes roughly as a^0.65, so shallow water is run
+    at ``aspect_measured`` (h0/r0 of the settled column) wherever it is
+    recorded, the nominal ``aspect`` elsewhere. The one place this choice is
+    made: the calibration, the width study and the grain fits all call it.
+    The nominal ``aspect`` still labels the ensembles (seeds of one a).
+    """
+    nominal = np.asarray(runs["aspect"], float)
+    if "aspect_measured" not in runs:
+        return nominal
+    measured = np.asarray(pd.to_numeric(runs["aspect_measured"], errors="coerce"), float)
+    return np.where(np.isfinite(measured) & (measured > 0), measured, nominal)
+
+
 def find_runs(data_dir, exclude=EXCLUDED_PREFIXES) -> pd.DataFrame:
     """Every finished grain reference run under ``data_dir`` (recursively), one row each.
 

@@ -1,16 +1,25 @@
 """The main job: every comparison of the paper, from our solver and our grain data.
 
-``build_report(out_dir, ...)`` runs in two stages:
+``build_report(out_dir, ...)`` runs in two stages, printing each with its
+elapsed time on stderr (:mod:`compare.progress`; ``progress=False`` is quiet):
 
-1. compute (:func:`compute`): the grain runs in ``data/grains`` are listed
-   (``grains_runs.csv``); mu is calibrated to them (``calibration.json``);
-   the shallow-water sweeps run through :func:`shallow.sweep.run_sweep`
-   with a parameter-hash cache (``sweep_*.csv`` + deposits); the laws are
-   fitted (``laws.csv``, ``extra_fits.csv``); the dynamics at a = 7.7 and 9.1
-   are computed (``dynamics_a*.npz``) and compared (``comparison.csv``).
+1. compute (:func:`compute`), every shallow-water number on one named
+   setting (:mod:`compare.accuracy`; default ``accurate``, MUSCL-Hancock MC):
+   the grain runs in ``data/grains`` are listed (``grains_runs.csv``); mu is
+   calibrated to them at their measured aspect ratios (``calibration.json``);
+   the sweeps run with a parameter-hash cache (``sweep_*.csv`` + deposits)
+   and their discretisation error is checked on twice the cells
+   (``accuracy.csv``); the laws are fitted (``laws.csv``, ``extra_fits.csv``);
+   the dynamics at a = 7.7 and 9.1 are computed on the setting's ``cells``
+   and on half of them (``dynamics_a*.npz``) and compared
+   (``comparison.csv``, with the error columns and one row of the paper's own
+   setting); the shallow-water h(x, t) for the animation is saved
+   (``animation_a7.7.npz``); the box-width study (``width_study.csv``).
 2. draw (:func:`draw`): every figure is drawn from those files only, then
    ``report.md`` is written from them (:mod:`compare.reportmd`).
 
+The output directory is checked to be creatable and writable before any
+computation (:func:`ensure_out_dir`); every file is written atomically.
 Without grain data the report still runs: the grain columns are NaN, the
 calibration is absent, and ``report.md`` says so.
 """
@@ -18,7 +27,7 @@ from __future__ import annotations
 
 import json
 import os
-import time
+import tempfile
 
 import numpy as np
 import pandas as pd
@@ -26,15 +35,19 @@ import pandas as pd
 from infra.paper import GRAINS_A77, SHALLOW_A77
 from shallow.storage import atomic_write_bytes, save_npz
 
+from .accuracy import PAPER, check_table, get_setting, scheme_name
+from .animate import ANIMATION_ASPECT, save_animation_profiles
 from .calibrate import calibrate
-from .dynamics import GRAIN_T_INF, COMPARISON_COLUMNS, comparison_rows, dynamics, pick_width
+from .dynamics import (COMPARISON_COLUMNS, GRAIN_T_INF, comparison_rows, dynamics, pick_width,
+                       setting_summary)
 from .extrafits import extra_fits
 from .figures import FIGURES
 from .figures.saved import DYNAMICS_KIND, dynamics_path
 from .grainruns import default_data_dir, find_runs, reference_width
 from .widths import width_study
 from .laws import fit_laws
-from .sweeps import run_sweeps, sweep_specs
+from .progress import Stages
+from .sweeps import Runner, SweepModel, run_sweeps, sweep_specs
 
 #: Aspect ratios of the dynamics comparisons (figures 3, 5, 6).
 DYNAMICS_ASPECTS = (7.7, 9.1)
@@ -48,17 +61,8 @@ def write_json(path, obj) -> None:
     atomic_write_bytes(path, (json.dumps(obj, indent=2, default=float) + "\n").encode())
 
 
-def _stages(progress, total):
-    try:
-        from tqdm import tqdm
-    except ImportError:  # pragma: no cover
-        return None
-    # on a terminal only (disable=None), never when progress is off
-    return tqdm(total=total, disable=None if progress else True, desc="report", unit="stage")
-
-
-def compute(out_dir, quick=False, cells=1000, workers=1, grains_dir=None, cache_dir=None,
-            n_boot=400, progress=True, calibrate_cells=None) -> dict:
+def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None,
+            cache_dir=None, n_boot=400, progress=True, stages=None) -> dict:
     """Stage 1: compute and save every result the figures and report read.
 
     Parameters
@@ -67,131 +71,178 @@ def compute(out_dir, quick=False, cells=1000, workers=1, grains_dir=None, cache_
         Output directory (created).
     quick : bool
         Fewer aspect ratios and h_i values, 100 bootstrap resamples.
-    cells : int
-        Shallow-water cells (1000 = the paper's).
+    setting : str or compare.accuracy.Setting
+        Shallow-water numerics and cells (:data:`compare.accuracy.SETTINGS`).
     workers : int
-        Processes for the sweeps.
+        Processes for the shallow-water runs.
     grains_dir : str, optional
         Grain reference data (default: the repository's ``data/grains``).
     cache_dir : str, optional
         Sweep cache (default ``out_dir/cache``).
     n_boot : int
         Bootstrap resamples of the calibration.
+    progress : bool
+        Stage lines and progress bars on stderr (ignored if ``stages`` is given).
+    stages : compare.progress.Stages, optional
 
     Returns
     -------
     dict
-        Timings per stage [s] and the paths written.
+        Timings per stage [s], the number of grain runs used, mu, the setting.
     """
-    cells = int(cells)
-    if cells < 50:
-        raise ValueError(f"cells: need at least 50, got {cells}")
+    setting = get_setting(setting)
     if int(workers) < 1:
         raise ValueError(f"workers: must be >= 1, got {workers}")
-    os.makedirs(out_dir, exist_ok=True)
+    ensure_out_dir(out_dir)
     cache_dir = cache_dir or os.path.join(out_dir, "cache")
     grains_dir = default_data_dir() if grains_dir is None else grains_dir
-    timings = {}
-    bar = _stages(progress, 5)
-
-    def step(name, t):
-        timings[name] = time.perf_counter() - t
-        if bar is not None:
-            bar.set_postfix_str(name)
-            bar.update()
-
-    t = time.perf_counter()
-    runs = find_runs(grains_dir)
-    # a run that never came to rest has no runout or t_inf: listed, not used
-    runs["usable"] = np.isfinite(runs["runout"]) & np.isfinite(runs["duration_99"])
-    write_csv(os.path.join(out_dir, "grains_runs.csv"), runs)
-    runs = runs[runs["usable"]]
-    step("grains", t)
-
-    t = time.perf_counter()
-    if len(runs):
-        cal = calibrate(reference_width(runs), cells=calibrate_cells or cells,
-                        n_boot=100 if quick else n_boot)
-        cal["grains_dir"] = os.path.abspath(grains_dir)
-    else:
-        cal = {"mu": None, "interval": [None, None], "n_runs": 0,
-               "note": f"no grain runs found in {os.path.abspath(grains_dir)}"}
-    write_json(os.path.join(out_dir, "calibration.json"), cal)
-    step("calibration", t)
-
-    t = time.perf_counter()
-    tables = run_sweeps(sweep_specs(quick, cells, cal["mu"]), out_dir, cache_dir, workers,
-                        progress=progress)
-    step("sweeps", t)
-
-    t = time.perf_counter()
-    write_csv(os.path.join(out_dir, "laws.csv"), fit_laws(tables["main"]))
-    # the grain law over the reference box only: the width studies' wider boxes at a few
-    # aspects would bend it
-    write_csv(os.path.join(out_dir, "extra_fits.csv"),
-              extra_fits(dict(tables, grains=reference_width(runs))))
-    step("laws", t)
-
-    t = time.perf_counter()
-    rows = []
-    for aspect in DYNAMICS_ASPECTS:
-        # the dynamics need snapshots (runs made without them are for runouts only)
-        sub = runs[np.isclose(runs["aspect"], aspect) & runs["snapshots"]] if len(runs) else runs
-        sub = pick_width(sub)
-        d = dynamics(aspect, sub, cells=cells, mu_fit=cal["mu"])
-        meta = {"aspect": aspect, "grain_files": [os.path.abspath(p) for p in sub["path"]],
-                "grain_t_inf": GRAIN_T_INF,
-                "mu": 0.45, "mu_fit": cal["mu"], "cells": cells,
-                "units": {"lengths": "r0", "times": "t0", "u": "sqrt(g r0)"}}
-        save_npz(dynamics_path(out_dir, aspect), d, meta, DYNAMICS_KIND)
-        paper = ({"runout": (SHALLOW_A77["runout"], GRAINS_A77["runout"]),
-                  "duration": (SHALLOW_A77["duration"], GRAINS_A77["duration"])}
-                 if np.isclose(aspect, 7.7) else {})
-        rows.extend(comparison_rows(d, paper))
-    write_csv(os.path.join(out_dir, "comparison.csv"),
-              pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS)))
-    write_csv(os.path.join(out_dir, "width_study.csv"), width_study(runs, tables["main"]))
-    step("dynamics", t)
-    if bar is not None:
-        bar.close()
-    return {"timings": timings, "grain_runs": int(len(runs)), "mu": cal["mu"]}
+    stages = stages or Stages(quiet=not progress)
+    stages.compiling_notice()
+    runner = Runner(setting.numerics, cache_dir, int(workers), stages)
+    try:
+        info = _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner)
+    finally:
+        runner.close()
+    info["timings"] = dict(stages.timings)
+    return info
 
 
-def draw(out_dir, progress=True) -> list:
+def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dict:
+    cells = setting.sweep_cells
+    with stages.stage("grains", f"reading the runs in {grains_dir}") as st:
+        runs = find_runs(grains_dir)
+        # a run that never came to rest has no runout or t_inf: listed, not used
+        runs["usable"] = np.isfinite(runs["runout"]) & np.isfinite(runs["duration_99"])
+        write_csv(os.path.join(out_dir, "grains_runs.csv"), runs)
+        runs = runs[runs["usable"]]
+        st["done"] = f"{len(runs)} usable runs"
+
+    with stages.stage("calibration", f"mu at the measured aspects, {scheme_name(setting.numerics)},"
+                      f" {cells} cells") as st:
+        if len(runs):
+            cal = calibrate(reference_width(runs), n_boot=100 if quick else n_boot,
+                            model=SweepModel(runner, cells))
+            cal["grains_dir"] = os.path.abspath(grains_dir)
+            cal["setting"] = setting.as_dict()
+            st["done"] = f"mu = {cal['mu']:.4f}"
+        else:
+            cal = {"mu": None, "interval": [None, None], "n_runs": 0,
+                   "note": f"no grain runs found in {os.path.abspath(grains_dir)}"}
+            st["done"] = "no grain runs"
+        write_json(os.path.join(out_dir, "calibration.json"), cal)
+
+    specs = sweep_specs(quick, cells, cal["mu"])
+    with stages.stage("sweeps", f"{sum(len(p) for p in specs.values())} runs on "
+                      f"{runner.workers} process(es)"):
+        tables = run_sweeps(specs, out_dir, runner)
+        write_csv(os.path.join(out_dir, "accuracy.csv"),
+                  check_table(tables["main"], tables["check"]))
+
+    with stages.stage("laws"):
+        write_csv(os.path.join(out_dir, "laws.csv"), fit_laws(tables["main"]))
+        # the grain law over the reference box only: the width studies' wider boxes at a few
+        # aspects would bend it
+        write_csv(os.path.join(out_dir, "extra_fits.csv"),
+                  extra_fits(dict(tables, grains=reference_width(runs))))
+
+    with stages.stage("dynamics", f"a = {', '.join(f'{a:g}' for a in DYNAMICS_ASPECTS)} on "
+                      f"{setting.cells} and {setting.cells // 2} cells, grain profiles") as st:
+        rows = []
+        for aspect in DYNAMICS_ASPECTS:
+            # the dynamics need snapshots (runs made without them are for runouts only)
+            sub = runs[np.isclose(runs["aspect"], aspect) & runs["snapshots"]] if len(runs) else runs
+            sub = pick_width(sub)
+            d = dynamics(aspect, sub, cells=setting.cells, mu_fit=cal["mu"],
+                         numerics=setting.numerics)
+            meta = {"aspect": aspect, "grain_files": [os.path.abspath(p) for p in sub["path"]],
+                    "grain_t_inf": GRAIN_T_INF,
+                    "mu": 0.45, "mu_fit": cal["mu"], "cells": setting.cells,
+                    "setting": setting.as_dict(),
+                    "units": {"lengths": "r0", "times": "t0", "u": "sqrt(g r0)"}}
+            save_npz(dynamics_path(out_dir, aspect), d, meta, DYNAMICS_KIND)
+            paper = ({"runout": (SHALLOW_A77["runout"], GRAINS_A77["runout"]),
+                      "duration": (SHALLOW_A77["duration"], GRAINS_A77["duration"])}
+                     if np.isclose(aspect, 7.7) else {})
+            # the paper's own setting, once, as a row beside ours
+            other = (setting_summary(aspect, PAPER)
+                     if np.isclose(aspect, 7.7) and setting.name != PAPER.name else None)
+            rows.extend(comparison_rows(d, paper, setting.name, other))
+        comparison = pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS))
+        write_csv(os.path.join(out_dir, "comparison.csv"), comparison)
+        worst = comparison["shallow_water_error_relative"].max()
+        st["done"] = f"largest estimated error {100 * worst:.2f} %"
+
+    with stages.stage("animation", "shallow-water h(x, t) every 0.1 t0 at a = 7.7"):
+        save_animation_profiles(out_dir, ANIMATION_ASPECT, setting)
+
+    with stages.stage("widths", "box-width study at the measured aspects"):
+        def shallow_water(aspects):
+            from .calibrate import column_point
+            return runner.table([column_point(a, 0.45, cells) for a in aspects], desc="widths")
+        write_csv(os.path.join(out_dir, "width_study.csv"), width_study(runs, shallow_water))
+    return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict()}
+
+
+def ensure_out_dir(out_dir) -> None:
+    """Create ``out_dir`` and check it takes files, before any computation.
+
+    Raises ValueError naming the directory (one line for the CLI) if it
+    cannot be created or written; nothing is left behind.
+    """
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"out: cannot create {out_dir} ({exc.strerror or exc})") from None
+    if not os.path.isdir(out_dir) or not os.access(out_dir, os.W_OK | os.X_OK):
+        raise ValueError(f"out: {out_dir} is not a writable directory")
+    try:
+        fd, probe = tempfile.mkstemp(dir=out_dir, prefix=".probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ValueError(f"out: cannot write in {out_dir} ({exc.strerror or exc})") from None
+
+
+def draw(out_dir, progress=True, stages=None) -> list:
     """Stage 2: every figure from the saved results; returns the PNG paths."""
     if not os.path.exists(os.path.join(out_dir, "sweep_main.csv")):
         raise ValueError(f"out: {out_dir} holds no report results (run python -m compare report)")
+    stages = stages or Stages(quiet=not progress)
     paths = []
-    try:
-        from tqdm import tqdm
-        items = tqdm(FIGURES.items(), disable=None if progress else True, desc="figures",
-                     leave=False)
-    except ImportError:  # pragma: no cover
-        items = FIGURES.items()
-    for name, plot in items:
-        paths.append(plot(out_dir, os.path.join(out_dir, name)))
+    with stages.stage("figures", f"{len(FIGURES) + 1} PNG files from the saved results") as st:
+        bar = stages.bar(len(FIGURES) + 1, "figures")
+        for name, plot in FIGURES.items():
+            paths.append(plot(out_dir, os.path.join(out_dir, name)))
+            if bar is not None:
+                bar.update()
+        from .animate import STRIP_NAME, write_strip
+        paths.append(write_strip(out_dir, os.path.join(out_dir, STRIP_NAME), ANIMATION_ASPECT))
+        if bar is not None:
+            bar.close()
+        st["done"] = f"{len(paths)} figures"
     return paths
 
 
-def build_report(out_dir, quick=False, cells=1000, workers=1, grains_dir=None, cache_dir=None,
-                 n_boot=400, progress=True) -> dict:
+def build_report(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None,
+                 cache_dir=None, n_boot=400, progress=True) -> dict:
     """Compute, draw and write ``report.md`` (see the module docstring).
 
     Returns
     -------
     dict
         ``report`` (path), ``figures``, ``tables``, ``wall_s``, ``timings``,
-        ``grain_runs``, ``mu``.
+        ``grain_runs``, ``mu``, ``setting``.
     """
     from .reportmd import write_report
-    start = time.perf_counter()
-    info = compute(out_dir, quick, cells, workers, grains_dir, cache_dir, n_boot, progress)
-    t = time.perf_counter()
-    figures = draw(out_dir, progress)
-    info["timings"]["figures"] = time.perf_counter() - t
-    wall = time.perf_counter() - start
-    report = write_report(out_dir, wall_s=wall, timings=info["timings"], quick=quick, cells=cells)
+    stages = Stages(quiet=not progress)
+    info = compute(out_dir, quick, setting, workers, grains_dir, cache_dir, n_boot,
+                   stages=stages)
+    figures = draw(out_dir, stages=stages)
+    report = write_report(out_dir, wall_s=stages.elapsed(), timings=dict(stages.timings),
+                          quick=quick, setting=info["setting"])
+    stages.say(f"wrote {report} ({stages.elapsed():.1f} s in all)")
     return {"report": report, "figures": figures,
-            "tables": [os.path.join(out_dir, n) for n in ("laws.csv", "comparison.csv")],
-            "wall_s": time.perf_counter() - start, "timings": info["timings"],
-            "grain_runs": info["grain_runs"], "mu": info["mu"]}
+            "tables": [os.path.join(out_dir, n) for n in ("laws.csv", "comparison.csv",
+                                                          "accuracy.csv")],
+            "wall_s": stages.elapsed(), "timings": dict(stages.timings),
+            "grain_runs": info["grain_runs"], "mu": info["mu"], "setting": info["setting"]}

@@ -27,6 +27,25 @@ def _pct(x):
     return "—" if not np.isfinite(x) else f"{100 * x:+.1f} %"
 
 
+def _pm(x, err, digits=4):
+    """'16.93 ± 0.024' (the error to two significant figures)."""
+    try:
+        x, err = float(x), float(err)
+    except (TypeError, ValueError):
+        return _f(x, digits)
+    if not np.isfinite(x):
+        return "—"
+    return _f(x, digits) if not np.isfinite(err) else f"{_f(x, digits)} ± {err:.2g}"
+
+
+def _pct_abs(x):
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return "—"
+    return "—" if not np.isfinite(x) else f"{100 * x:.2f} %"
+
+
 def markdown_table(df: pd.DataFrame) -> str:
     """A pipe table of ``df`` (values already formatted as strings)."""
     head = "| " + " | ".join(df.columns) + " |"
@@ -52,10 +71,15 @@ def laws_section(out_dir) -> str:
 
 def comparison_section(out_dir) -> str:
     c = read_csv(out_dir, "comparison.csv")
-    scal = c[c["quantity"].isin(["runout", "duration", "duration_99", "runout_mu_fit", "duration_99_mu_fit"])]
+    scal = c[~c["quantity"].isin(["h", "u"])]
     t1 = pd.DataFrame({
         "a": [f"{a:g}" for a in scal.aspect], "quantity": scal.quantity,
-        "shallow water": [_f(x, 4) for x in scal.shallow_water],
+        "shallow water ± est. error": [_pm(x, e) for x, e in zip(scal.shallow_water,
+                                                                 scal.shallow_water_error)],
+        "error": [_pct_abs(x) for x in scal.shallow_water_error_relative],
+        "setting (cells)": [f"{s} ({int(n)})" if isinstance(s, str) and np.isfinite(n) else "—"
+                            for s, n in zip(scal.shallow_water_setting.fillna(""),
+                                            scal.shallow_water_cells)],
         "grains (mean ± sd, n)": [f"{_f(m, 4)} ± {_f(s, 2)} (n={int(n)})"
                                   for m, s, n in zip(scal.grains_mean, scal.grains_std, scal.seeds)],
         "SW vs grains": [_pct(x) for x in scal.relative_difference],
@@ -80,6 +104,8 @@ def width_section(out_dir) -> str:
         return "No aspect ratio has grain runs in more than one box width."
     t = pd.DataFrame({
         "a": [f"{a:g}" for a in w.aspect], "box width [d]": [f"{x:g}" for x in w.width],
+        "measured a": ([f"{x:.3f}" for x in w.aspect_used] if "aspect_used" in w
+                       else ["—"] * len(w)),
         "N": [f"{x:.0f}" for x in w.grains], "seeds": [int(n) for n in w.seeds],
         "grain runout": [f"{_f(m, 4)} ± {_f(s, 2)}" for m, s in zip(w.runout_mean, w.runout_std)],
         "grain t∞ (99 %)": [f"{_f(m, 4)} ± {_f(s, 2)}"
@@ -89,7 +115,64 @@ def width_section(out_dir) -> str:
     return markdown_table(t)
 
 
-def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
+def accuracy_section(out_dir, comp, setting) -> str:
+    """The numerical setting, the headline numbers with their errors, the sweep check."""
+    lines = [f"Every shallow-water number below is computed on the `{setting.get('setting')}` "
+             f"setting: {setting.get('description')} ({setting.get('scheme')}, CFL "
+             f"{_f(setting.get('cfl'))}). Each headline number carries its estimated "
+             "discretisation error: the same run on half the cells, error = |Q_N − Q_N/2| "
+             "(Richardson with order p = 1, conservative: the observed order of the runout is "
+             "1.9–2.4 at these grids, `benchmarks/results/work_precision.txt`).", ""]
+    head = comp[comp["quantity"].isin(["runout", "duration", "final_height"])]
+    rows = []
+    for _, r in head.iterrows():
+        unit = "t0" if r["quantity"] == "duration" else "r0"
+        label = {"runout": "runout (r∞ − r0)/r0", "duration": "t∞",
+                 "final_height": "h∞/r0"}[r["quantity"]]
+        rows.append({"a": f"{r['aspect']:g}", "quantity": label,
+                     "shallow water": f"{_pm(r['shallow_water'], r['shallow_water_error'])} {unit}",
+                     "est. error": _pct_abs(r["shallow_water_error_relative"]),
+                     "cells (half)": f"{int(r['shallow_water_cells'])} ({int(r['shallow_water_cells']) // 2})"
+                     if np.isfinite(r["shallow_water_cells"]) else "—"})
+    paper_rows = comp[comp["quantity"].str.endswith("_paper_setting")]
+    for _, r in paper_rows.iterrows():
+        unit = "t0" if r["quantity"].startswith("duration") else "r0"
+        rows.append({"a": f"{r['aspect']:g}",
+                     "quantity": ("runout" if r["quantity"].startswith("runout") else "t∞")
+                     + " — the paper's setting (first-order Roe, dt = 1e-3)",
+                     "shallow water": f"{_pm(r['shallow_water'], r['shallow_water_error'])} {unit}",
+                     "est. error": _pct_abs(r["shallow_water_error_relative"]),
+                     "cells (half)": f"{int(r['shallow_water_cells'])} ({int(r['shallow_water_cells']) // 2})"})
+    if rows:
+        lines += [markdown_table(pd.DataFrame(rows)), ""]
+    if len(paper_rows):
+        lines += ["The paper's setting is shown once, for comparison; its half-grid estimate "
+                  "understates its error (first order converges slowly: the work-precision "
+                  "study puts it 8.7 % short of the converged runout).", ""]
+    path = os.path.join(out_dir, "accuracy.csv")
+    if os.path.exists(path):
+        acc = read_csv(out_dir, "accuracy.csv")
+        if len(acc):
+            worst = acc.loc[acc["error_relative"].idxmax()]
+            t = acc.pivot_table(index=["geometry", "aspect"], columns="quantity",
+                                values="error_relative").reset_index()
+            t = pd.DataFrame({"geometry": t["geometry"], "a": [f"{a:g}" for a in t["aspect"]],
+                              **{f"{q} error": [_pct_abs(x) for x in t[q]]
+                                 for q in ("runout", "duration", "final_height") if q in t}})
+            lines += [f"The sweeps (figures 1, 2, 4, 7, the laws, μ and h_i studies, the "
+                      f"calibration, the width study) run on {int(acc['cells'].iloc[0])} cells. "
+                      f"Their error, checked at a few aspects on {int(acc['finer_cells'].iloc[0])} "
+                      "cells (error = 2 |Q_N − Q_2N|, p = 1; `accuracy.csv`):", "",
+                      markdown_table(t), "",
+                      f"The largest is {_pct_abs(worst['error_relative'])} ({worst['quantity']}, "
+                      f"{worst['geometry']} a = {worst['aspect']:g})"
+                      + (": above 0.5 %, so the sweep values at the largest aspects carry up to "
+                         "that error (the headline numbers above do not)."
+                         if worst["error_relative"] > 0.005 else "."), ""]
+    return "\n".join(lines)
+
+
+def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
     """Write ``out_dir/report.md`` from the saved results; returns its path."""
     from shallow.storage import atomic_write_bytes
     listed = read_csv(out_dir, "grains_runs.csv")
@@ -100,8 +183,9 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
     comp = read_csv(out_dir, "comparison.csv")
     have = len(runs) > 0
     lines = ["# Raining into shallow water: our reproduction against the paper and our grains", ""]
+    setting = setting or {}
     lines.append(f"Generated by `python -m compare report` ({'quick' if quick else 'full'} set, "
-                 f"{cells} cells, wall time {wall_s:.0f} s; stages: "
+                 f"setting `{setting.get('setting')}`, wall time {wall_s:.0f} s; stages: "
                  + ", ".join(f"{k} {v:.1f} s" for k, v in timings.items()) + ").")
     lines.append("Units: lengths r0, times t0 = √(2 r0/g), velocities √(g r0). Friction μ = 0.45, "
                  "K = 1, h_i = 0.1 r0 unless stated.")
@@ -124,6 +208,8 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
                   "beside it."
                   + (f" {skipped} listed run(s) never came to rest and are not used." if skipped else ""),
                   ""]
+    lines += ["## Numerical accuracy (`comparison.csv`, `accuracy.csv`)", "",
+              accuracy_section(out_dir, comp, setting), ""]
     # Figure 1
     p = main[main.geometry == "planar"]
     nr = extra[extra.kind == "norain"]
@@ -154,7 +240,8 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
     c77 = comp[np.isclose(comp.aspect, 7.7)].set_index("quantity")
     lines += ["## Figure 3: front propagation at a = 7.7", "", "![](figure3_front.png)", "",
               f"Front (r − r0)/(r∞ − r0) against t/t∞. Shallow water: runout "
-              f"{_f(c77.loc['runout', 'shallow_water'], 4)} r0, t∞ {_f(c77.loc['duration', 'shallow_water'], 4)} t0 "
+              f"{_pm(c77.loc['runout', 'shallow_water'], c77.loc['runout', 'shallow_water_error'])} r0, "
+              f"t∞ {_pm(c77.loc['duration', 'shallow_water'], c77.loc['duration', 'shallow_water_error'])} t0 "
               "(paper: 16.6 and 9.4). "
               + (f"Grains: runout {_f(c77.loc['runout', 'grains_mean'], 4)} r0 "
                  f"({_pct(c77.loc['runout', 'relative_difference'])} SW vs grains), t∞ (99 % at rest) "
@@ -165,6 +252,12 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
                  "No grain data at a = 7.7.")
               + (f" The dashed line is shallow water at the calibrated μ = {_f(cal.get('mu'), 4)}."
                  if cal.get("mu") is not None else ""), ""]
+    lines += ["## The collapse at a = 7.7, frame by frame", "", "![](animation_a7.7_strip.png)", "",
+              "One grain run (disks coloured by speed |v|/√(g r0)) with the shallow-water "
+              "height h(x, t) drawn over it in the same units (r0), at t/t0 = 0, 1, 2, 4, 6, 9. "
+              "The whole film: `python -m compare animate --aspect 7.7 --results "
+              f"{out_dir} --out a77.gif` (it reads `animation_a7.7.npz` and the grain "
+              "snapshots).", ""]
     # Figure 4
     lines += ["## Figure 4: duration", "", "![](figure4_duration.png)", "",
               "t∞/t0 against a in both geometries with our fits (paper: 4.35 a^0.36 planar, "
@@ -181,8 +274,9 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
     lines += ["## Comparison (`comparison.csv`)", "", comparison_section(out_dir), ""]
     lines += ["## Box width of the grain columns (`width_study.csv`)", "",
               "The same aspect ratio in a wider box holds more, relatively smaller grains "
-              "(N grows as the width squared). Each row is the ensemble of one width; shallow "
-              "water (μ = 0.45) is the same on every row of an aspect. The comparison above "
+              "(N grows as the width squared), and packs a slightly lower column. Each row is the "
+              "ensemble of one width; shallow water (μ = 0.45) runs at that width's mean measured "
+              "aspect ratio. The comparison above "
               "uses the width with most seeds.", "", width_section(out_dir), ""]
     # Figure 7
     pl = p.sort_values("aspect")
@@ -215,13 +309,21 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
     lines += ["## Calibration of μ (`calibration.json`)", ""]
     if cal.get("mu") is not None:
         fit = extra[extra.kind == "fit_mu"]
+        num = cal.get("numerics") or {}
         lines += [f"Fitted μ = {_f(cal['mu'], 4)}, 95 % bootstrap interval "
                   f"[{_f(cal['interval'][0], 4)}, {_f(cal['interval'][1], 4)}] over {cal['n_runs']} "
                   f"grain runs (aspects {', '.join(f'{a:g}' for a in cal['aspects'])}; seeds per "
-                  f"aspect {cal['seeds_per_aspect']}); the paper's value is 0.45. Objective: mean "
+                  f"aspect {cal['seeds_per_aspect']}); the paper's value is 0.45. Shallow water "
+                  f"ran on {num.get('scheme')} with {num.get('cells')} cells, at each grain "
+                  f"column's {cal.get('aspect_used', 'nominal')} aspect ratio. Objective: mean "
                   "squared log-runout misfit; rms log misfit at the optimum "
-                  f"{_f(cal['rms_log_misfit'])}. The interval is the seed scatter only; it "
-                  "does not include the misfit of one μ across aspects."
+                  f"{_f(cal['rms_log_misfit'])}. The interval includes "
+                  f"{cal.get('interval_includes', 'the seed scatter')}; it does not include "
+                  + "; ".join(cal.get("interval_excludes", ["the misfit of one μ across aspects"]))
+                  + "."
+                  + (f" The discretisation moves μ by about ± {cal['mu_discretisation_error']:.2g} "
+                     "(the fit repeated on half the cells)."
+                     if cal.get("mu_discretisation_error") is not None else "")
                   + (" **The fit hit the bound of the search interval "
                      f"{cal.get('bounds')}: it is not a minimum.**" if cal.get("at_bound") else "")
                   + (" **With one seed per aspect the bootstrap has no scatter to resample: the "
@@ -240,7 +342,8 @@ def write_report(out_dir, wall_s, timings, quick=False, cells=1000) -> str:
         lines += ["Not done: " + cal.get("note", "no grain runs") + ".", ""]
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
-              "`comparison.csv`, `width_study.csv`, `calibration.json`, `grains_runs.csv`.", ""]
+              "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `calibration.json`, "
+              "`grains_runs.csv`, `animation_a7.7.npz`.", ""]
     path = os.path.join(out_dir, "report.md")
     atomic_write_bytes(path, "\n".join(lines).encode())
     return path

@@ -1,8 +1,9 @@
 """The shallow-water sweeps the report needs, run through :func:`shallow.sweep.run_sweep`.
 
 Each sweep is written as ``<name>.csv`` (+ ``<name>.csv.deposits.npz``) in
-the results directory; points are cached by a hash of their parameters in
-``cache_dir``, so a second report is fast.
+the results directory; points are cached by a hash of their parameters and
+numerics in ``cache_dir``, so a second report is fast. Every sweep runs on
+the report's setting (:mod:`compare.accuracy`) at its ``sweep_cells``.
 
 Sweeps
     ``main``    both geometries, the paper's aspects, mu = 0.45 (figures 1, 2, 4, 7, laws)
@@ -10,13 +11,19 @@ Sweeps
     ``mu``      planar, 2 <= a <= 10, mu in {0.3, 0.45, 0.6, 0.9} (prefactor vs mu)
     ``h_i``     planar, h_i in {0.05, 0.1, 0.25, 0.5, 1.0, 1.5} (runout vs h_i)
     ``fit``     planar at the calibrated mu (the runout law it implies)
+    ``check``   the check aspects (:data:`compare.accuracy.CHECK_ASPECTS`) on twice
+                the cells: the sweeps' discretisation error (``accuracy.csv``)
 """
 from __future__ import annotations
 
 import os
 
+import numpy as np
+
 from infra.paper import ASPECTS
 from shallow.sweep import column_points, run_sweep
+
+from .accuracy import CHECK_ASPECTS
 
 GEOMETRIES = ("planar", "axisymmetric")
 MUS = (0.3, 0.45, 0.6, 0.9)
@@ -25,7 +32,7 @@ QUICK_ASPECTS = (2.0, 4.0, 7.7, 9.1, 10.0, 15.0, 30.0)
 QUICK_H_IS = (0.05, 0.1, 1.0, 1.5)
 
 
-def sweep_specs(quick=False, cells=1000, mu_fit=None) -> dict:
+def sweep_specs(quick=False, cells=1000, mu_fit=None, check=True) -> dict:
     """{name: list of points} of every sweep (see the module docstring)."""
     aspects = QUICK_ASPECTS if quick else tuple(float(a) for a in ASPECTS)
     low = tuple(a for a in aspects if a <= 10.0)
@@ -39,15 +46,119 @@ def sweep_specs(quick=False, cells=1000, mu_fit=None) -> dict:
     if mu_fit is not None:
         specs["fit"] = column_points(geometries=("planar",), aspects=aspects, mus=(float(mu_fit),),
                                      cells=(cells,))
+    if check:
+        specs["check"] = column_points(geometries=GEOMETRIES, aspects=CHECK_ASPECTS,
+                                       cells=(2 * cells,))
     return specs
 
 
-def run_sweeps(specs: dict, results_dir, cache_dir, workers=1, progress=True) -> dict:
-    """Run each sweep into ``results_dir/<name>.csv``; returns {name: DataFrame}."""
+class Runner:
+    """Runs column points on one process pool for the whole report, with a progress bar.
+
+    Parameters
+    ----------
+    numerics : shallow.Numerics
+    cache_dir : str or None
+        The sweep cache (:func:`shallow.sweep.run_point`).
+    workers : int
+        Processes (1: in this process).
+    stages : compare.progress.Stages, optional
+        Where the progress bars go (None: no bar).
+    """
+
+    def __init__(self, numerics, cache_dir=None, workers=1, stages=None):
+        self.numerics = numerics
+        self.cache_dir = cache_dir
+        self.workers = int(workers)
+        self.stages = stages
+        self._pool = None
+        if cache_dir:
+            os.makedirs(cache_dir, exist_ok=True)
+
+    def results(self, points, desc="shallow water"):
+        """[(row, r, h)] of every point, in order (computed or read from the cache)."""
+        from shallow.sweep import run_point
+        tasks = [(p, self.numerics, self.cache_dir) for p in points]
+        bar = self.stages.bar(len(tasks), desc) if self.stages is not None else None
+        if self.workers > 1 and len(tasks) > 1:
+            if self._pool is None:
+                import multiprocessing
+                from concurrent.futures import ProcessPoolExecutor
+                # fork: the workers inherit the loaded kernels instead of loading them again
+                methods = multiprocessing.get_all_start_methods()
+                ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
+                self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+            it = self._pool.map(run_point, tasks)
+        else:
+            it = map(run_point, tasks)
+        out = []
+        for r in it:
+            out.append(r)
+            if bar is not None:
+                bar.update()
+        if bar is not None:
+            bar.close()
+        return out
+
+    def table(self, points, desc="shallow water"):
+        """One row per point (a DataFrame), in order."""
+        import pandas as pd
+        return pd.DataFrame([r[0] for r in self.results(points, desc)])
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+
+def run_sweeps(specs: dict, results_dir, runner: Runner) -> dict:
+    """Run each sweep into ``results_dir/sweep_<name>.csv``; returns {name: DataFrame}.
+
+    All points of all sweeps go to the runner together (one progress bar),
+    then each sweep's table is written from the cache.
+    """
     os.makedirs(results_dir, exist_ok=True)
+    everything = [p for points in specs.values() for p in points]
+    runner.results(everything, desc=f"sweeps ({len(everything)} runs)")
     tables = {}
     for name, points in specs.items():
         out = os.path.join(results_dir, f"sweep_{name}.csv")
-        tables[name] = run_sweep(points, workers=workers, out=out, cache_dir=cache_dir,
-                                 progress=progress)
+        # every point is in the cache now: this only reads and writes
+        tables[name] = run_sweep(points, runner.numerics, workers=1, out=out,
+                                 cache_dir=runner.cache_dir, progress=False)
     return tables
+
+
+class SweepModel:
+    """Planar runouts R_sw(a, mu) through a :class:`Runner`: parallel and cached.
+
+    The calibration's model in the report (:func:`compare.calibrate.calibrate`):
+    ``many`` runs a batch of points on the runner's processes; the cache
+    shares them with the sweeps and with the next report.
+    """
+
+    def __init__(self, runner: Runner, cells, h_i=0.1, desc="calibration"):
+        self.runner = runner
+        self.numerics = runner.numerics
+        self.cells = int(cells)
+        self.h_i = float(h_i)
+        self.desc = desc
+        self.evaluations = 0
+        self._memo = {}
+
+    def many(self, pairs) -> np.ndarray:
+        from .calibrate import column_point
+        keys = [(float(a), float(m)) for a, m in pairs]
+        todo = sorted(set(k for k in keys if k not in self._memo))
+        if todo:
+            points = [column_point(a, m, self.cells, self.h_i) for a, m in todo]
+            table = self.runner.table(points, desc=f"{self.desc} ({len(points)} runs)")
+            self._memo.update({k: float(r) for k, r in zip(todo, table["runout"])})
+            self.evaluations += len(todo)
+        return np.array([self._memo[k] for k in keys], float)
+
+    def __call__(self, aspect, mu) -> float:
+        return float(self.many([(aspect, mu)])[0])
+
+    def half(self) -> "SweepModel":
+        return SweepModel(self.runner, max(self.cells // 2, 1), self.h_i, self.desc)

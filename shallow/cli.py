@@ -88,7 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-rain", action="store_true", help="classical collapse of the whole column")
     r.add_argument("--cells", type=_int, help="number of cells (column 1000, dambreak 2000)")
     r.add_argument("--length", type=_float, help="domain length in r0 (column default: automatic)")
-    r.add_argument("--eps", type=_float, default=1e-7, help="prelayer depth in r0")
+    r.add_argument("--eps", type=_float, default=1e-7,
+                   help="prelayer depth in r0 (column: at most 1e-5 of the initial layer h_i, "
+                        "beyond which it changes the runout)")
     r.add_argument("--t-end", dest="t_end", type=_float, help="final time in t0")
     r.add_argument("--h-left", dest="h_left", type=_float, help="dam break: upstream depth (default 1)")
     r.add_argument("--h-right", dest="h_right", type=_float, help="dam break: downstream depth (default 0)")
@@ -108,7 +110,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--cells", type=_ints, default=[1000])
     s.add_argument("--h-i", dest="h_i", type=_floats, default=[0.1])
     s.add_argument("--K", type=_float, default=1.0)
-    s.add_argument("--eps", type=_float, default=1e-7)
+    s.add_argument("--eps", type=_float, default=1e-7,
+                   help="prelayer depth in r0 (at most 1e-5 of h_i)")
     s.add_argument("--no-rain", action="store_true")
     s.add_argument("--workers", type=_int, default=None,
                    help="worker processes (default: 1; with --dask, all cores of the local cluster)")

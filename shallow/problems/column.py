@@ -18,6 +18,12 @@ from ..scene import Scene
 MAX_ASPECT = 1e4      # the model is meant for a <~ 50; beyond 1e4 nothing is meaningful
 MAX_LENGTH = 1e5      # domain length in r0
 MAX_T_END = 1e6       # in t0
+#: Largest prelayer eps accepted, as a fraction of the initial layer (h_i with rain, the
+#: column a r0 without). Measured at a = 7.7 (docs/compare.md, "The prelayer eps"): the
+#: runout moves by 0.004 % at eps = 1e-6 h_i, 0.10 % at 1e-5 h_i (MUSCL MC, 1600 cells;
+#: 0.02 % first order), 0.84 % at 1e-4 h_i and 3 % at 1e-3 h_i, so beyond 1e-5 the
+#: prelayer changes the answer by more than a fifth of the report's 0.5 % accuracy.
+EPS_MAX_FRACTION = 1e-5
 
 
 def auto_length(aspect: float, mu: float, K: float, geometry: str, rain: bool,
@@ -53,7 +59,9 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
     geometry : str      'planar' (symmetry line at x = 0) or 'axisymmetric'
     mu, K : float       basal friction (0: no friction effect) and earth pressure
     h_i : float         initial squat layer, in r0 (rain only)
-    eps : float         prelayer depth, in r0
+    eps : float         prelayer depth, in r0; at most ``EPS_MAX_FRACTION`` (1e-5) of
+                        the initial layer (h_i with rain, a without): larger values change
+                        the answer (see :data:`EPS_MAX_FRACTION`)
     cells : int
     length : float      domain length in r0 (None: chosen by :func:`auto_length`)
     rain : bool         the paper's model (True) or the classical collapse (False)
@@ -75,6 +83,12 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
     if rain and h_i >= aspect:
         raise ParameterError("h_i", f"the initial layer h_i = {h_i} must be below the column "
                              f"height a = {aspect} (or run without rain)")
+    layer = h_i if rain else aspect
+    if eps > EPS_MAX_FRACTION * layer * (1.0 + 1e-9):
+        raise ParameterError("eps", f"the prelayer eps = {eps:g} r0 is {eps / layer:.2g} of the "
+                             f"initial layer {'h_i' if rain else 'a'} = {layer:g} r0; above "
+                             f"{EPS_MAX_FRACTION:g} of it the prelayer changes the runout by more "
+                             f"than 0.1 % (keep eps <= {EPS_MAX_FRACTION * layer:g})")
     if length is None:
         length = auto_length(aspect, mu, K, geometry, rain, t_end, g=2.0)
     length = require_finite("length", length, positive=True, upper=MAX_LENGTH)

@@ -51,3 +51,42 @@ def test_bad_input_is_one_line_and_exit_2(args, word, capsys):
     err = capsys.readouterr().err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and word in lines[0] and "Traceback" not in err
+
+
+def _code_and_err(args, capsys):
+    try:
+        code = main(args)
+    except SystemExit as exc:
+        code = exc.code
+    return code, capsys.readouterr().err
+
+
+def test_report_into_an_uncreatable_directory_is_one_line_and_writes_nothing(capsys):
+    code, err = _code_and_err(["report", "--quick", "--quiet", "--out", "/proc/forbidden"], capsys)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "/proc/forbidden" in lines[0] and "Traceback" not in err
+    assert not os.path.exists("/proc/forbidden")
+
+
+def test_calibrate_json_states_scheme_resolution_and_measured_aspects(tmp_path, capsys):
+    write_ensemble(tmp_path / "g", aspects=(2.0,), seeds=(0, 1))
+    assert main(["calibrate", "--grains", str(tmp_path / "g"), "--cells", "100",
+                 "--bootstrap", "10", "--quiet", "--workers", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["numerics"]["scheme"] == "MUSCL-Hancock MC" and out["numerics"]["cells"] == 100
+    assert out["aspect_used"] == "measured" and len(out["aspects_used"]) == 2
+    assert "seed scatter" in out["interval_includes"] and out["interval_excludes"]
+
+
+@pytest.mark.parametrize("args,word", [
+    (["animate", "--aspect", "7.7", "--out", "film.avi"], ".gif or .mp4"),
+    (["animate", "--aspect", "-1", "--out", "a.gif"], "--aspect"),
+    (["animate", "--aspect", "7.7", "--out", "/nonexistent/dir/a.gif"], "cannot write"),
+    (["report", "--out", "x", "--setting", "fast"], "--setting"),
+])
+def test_animate_and_report_bad_input(args, word, capsys):
+    code, err = _code_and_err(args, capsys)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and word in lines[0] and "Traceback" not in err

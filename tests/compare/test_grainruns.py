@@ -88,3 +88,12 @@ def test_numerics_studies_and_repeats_are_not_reference_data(tmp_path):
     t = find_runs(tmp_path)
     assert len(t) == 2 and sorted(t["seed"]) == [0, 1]
     assert len(find_runs(tmp_path, exclude=())) == 3
+
+
+def test_column_aspect_is_the_measured_one_where_recorded():
+    import pandas as pd
+
+    from compare.grainruns import column_aspect
+    runs = pd.DataFrame({"aspect": [7.7, 7.7, 9.1], "aspect_measured": [7.66, np.nan, 9.02]})
+    assert list(column_aspect(runs)) == [7.66, 7.7, 9.02]
+    assert list(column_aspect(runs.drop(columns="aspect_measured"))) == [7.7, 7.7, 9.1]

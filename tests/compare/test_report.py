@@ -1,17 +1,20 @@
-"""The report end to end on a reduced set (quick sweeps, coarse grid, synthetic grains)."""
+"""The report end to end on a reduced set (quick sweeps, coarse grids, synthetic grains)."""
 import json
 import os
+import stat
 
 import numpy as np
 import pandas as pd
 import pytest
 
+from compare.accuracy import ACCURATE, Setting
 from compare.figures import FIGURES
-from compare.report import build_report
+from compare.report import build_report, ensure_out_dir
 
 from .synthetic import write_ensemble
 
-CELLS = 100
+#: The accurate scheme on coarse grids, so the test is fast.
+TINY = Setting("tiny", ACCURATE.numerics, cells=200, sweep_cells=100, description="test grids")
 
 
 @pytest.fixture(scope="module")
@@ -19,17 +22,28 @@ def report(tmp_path_factory):
     root = tmp_path_factory.mktemp("report")
     write_ensemble(root / "grains", aspects=(7.7, 9.1), seeds=(0, 1))
     out = root / "out"
-    info = build_report(str(out), quick=True, cells=CELLS, grains_dir=str(root / "grains"),
-                        n_boot=20, progress=False)
+    old = os.umask(0o022)
+    try:
+        info = build_report(str(out), quick=True, setting=TINY, grains_dir=str(root / "grains"),
+                            n_boot=20, progress=False, workers=1)
+    finally:
+        os.umask(old)
     return out, info
 
 
 def test_every_figure_is_a_png(report):
     out, info = report
-    assert len(info["figures"]) == len(FIGURES) >= 9
-    for name in FIGURES:
+    assert len(info["figures"]) == len(FIGURES) + 1 >= 10
+    for name in list(FIGURES) + ["animation_a7.7_strip.png"]:
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+
+
+def test_files_get_the_users_umask(report):
+    out, _ = report
+    for name in ("report.md", "comparison.csv", "calibration.json", "dynamics_a7.7.npz",
+                 "figure1_runout_height.png", "animation_a7.7.npz"):
+        assert stat.S_IMODE(os.stat(out / name).st_mode) == 0o644, name
 
 
 def test_laws_table_is_complete_and_finite(report):
@@ -42,20 +56,40 @@ def test_laws_table_is_complete_and_finite(report):
     assert np.all(np.isfinite(laws[cols].to_numpy()))
 
 
-def test_comparison_table_is_finite(report):
+def test_comparison_table_is_finite_and_carries_the_errors(report):
     out, _ = report
     c = pd.read_csv(out / "comparison.csv")
     assert set(c["aspect"]) == {7.7, 9.1}
+    head = c[c["quantity"].isin(["runout", "duration", "final_height"])]
+    assert len(head) == 6
+    assert np.all(np.isfinite(head[["shallow_water", "shallow_water_error",
+                                    "shallow_water_error_relative"]].to_numpy()))
+    assert np.all(head["shallow_water_error"] > 0)
+    assert set(head["shallow_water_cells"]) == {200} and set(head["shallow_water_setting"]) == {"tiny"}
+    assert np.allclose(head["shallow_water_error_relative"],
+                       head["shallow_water_error"] / head["shallow_water"])
     scal = c[c["quantity"].isin(["runout", "duration", "duration_99", "runout_mu_fit",
                                  "duration_99_mu_fit"])]
     assert len(scal) == 10
     assert np.all(np.isfinite(scal[["shallow_water", "grains_mean", "grains_std",
                                     "relative_difference"]].to_numpy()))
+    # the paper's setting, once, as a row at a = 7.7
+    paper = c[c["quantity"].str.endswith("_paper_setting")]
+    assert list(paper["quantity"]) == ["runout_paper_setting", "duration_paper_setting"]
+    assert set(paper["aspect"]) == {7.7} and set(paper["shallow_water_cells"]) == {1000}
     prof = c[c["quantity"].isin(["h", "u"])]
     assert len(prof) == 2 * 2 * 8
     assert np.all(np.isfinite(prof[["l1", "l1_relative", "l1_seed_mean"]].to_numpy()))
     assert np.all((prof["l1_relative"] >= 0) & (prof["l1_relative"] <= 1 + 1e-12))
     assert np.all(scal["seeds"] == 2)
+
+
+def test_sweep_check_on_twice_the_cells(report):
+    out, _ = report
+    acc = pd.read_csv(out / "accuracy.csv")
+    assert set(acc["cells"]) == {100} and set(acc["finer_cells"]) == {200}
+    assert set(acc["geometry"]) == {"planar", "axisymmetric"} and len(acc) == 2 * 3 * 3
+    assert np.all(np.isfinite(acc["error"])) and np.all(acc["error"] >= 0)
 
 
 def test_calibration_and_report_text(report):
@@ -65,11 +99,14 @@ def test_calibration_and_report_text(report):
     # sits at the upper bound of the search, and the calibration says so
     assert np.isfinite(cal["mu"]) and cal["interval"][0] <= cal["interval"][1]
     assert cal["at_bound"] is True
+    assert cal["aspect_used"] == "measured" and cal["numerics"]["cells"] == 100
+    assert cal["setting"]["setting"] == "tiny"
     text = (out / "report.md").read_text()
-    for name in FIGURES:
+    for name in list(FIGURES) + ["animation_a7.7_strip.png"]:
         assert f"]({name})" in text
     assert "No grain data" not in text
-    assert "laws.csv" in text and "comparison.csv" in text
+    assert "laws.csv" in text and "comparison.csv" in text and "accuracy.csv" in text
+    assert "the paper's setting" in text and " ± " in text
     # the synthetic runs share one width: the width table is written, empty, and says so
     assert len(pd.read_csv(out / "width_study.csv")) == 0
     assert "No aspect ratio has grain runs in more than one box width." in text
@@ -78,15 +115,39 @@ def test_calibration_and_report_text(report):
 def test_second_run_uses_the_cache(report):
     from compare.report import compute
     out, info = report
-    again = compute(str(out), quick=True, cells=CELLS, grains_dir=str(out.parent / "grains"),
+    again = compute(str(out), quick=True, setting=TINY, grains_dir=str(out.parent / "grains"),
                     n_boot=20, progress=False)
     # every sweep point is read back from the cache: no solver run
     assert again["timings"]["sweeps"] < max(0.5 * info["timings"]["sweeps"], 0.5)
 
 
+def test_stages_are_printed_with_elapsed_time_unless_quiet(tmp_path, capsys):
+    from compare.progress import Stages
+    st = Stages()
+    with st.stage("sweeps", "12 runs") as info:
+        info["done"] = "done"
+    err = capsys.readouterr().err.splitlines()
+    assert err[0].endswith("sweeps: 12 runs") and err[0].startswith("[")
+    assert "s] sweeps: done (" in err[1]
+    quiet = Stages(quiet=True)
+    with quiet.stage("sweeps"):
+        pass
+    assert quiet.bar(3, "x") is None and capsys.readouterr().err == ""
+    assert "sweeps" in quiet.timings
+
+
+def test_unwritable_output_is_refused_before_any_work(tmp_path):
+    with pytest.raises(ValueError, match="out: cannot create"):
+        ensure_out_dir("/proc/forbidden")
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(ValueError, match="out"):
+        ensure_out_dir(str(blocker / "sub"))
+
+
 def test_report_without_grain_data_says_so(tmp_path):
     out = tmp_path / "out"
-    info = build_report(str(out), quick=True, cells=CELLS, grains_dir=str(tmp_path / "none"),
+    info = build_report(str(out), quick=True, setting=TINY, grains_dir=str(tmp_path / "none"),
                         progress=False, cache_dir=str(tmp_path / "cache"))
     assert info["grain_runs"] == 0 and info["mu"] is None
     text = (out / "report.md").read_text()

@@ -71,7 +71,7 @@ def _cells():
         out.append(Cell("paper", g))
         for a in (0.5, 2.0, 30.0, 50.0):
             out.append(Cell(f"a={a:g}", g, {"aspect": a}))
-        for eps in (0.0, 1e-12, 1e-3):
+        for eps in (0.0, 1e-12, 1e-6):   # 1e-6 = 1e-5 h_i, the largest accepted
             out.append(Cell(f"eps={eps:g}", g, {"eps": eps}))
         out.append(Cell("cells=50", g, {"cells": 50}))
         out.append(Cell("cells=16000", g, {"cells": 16000}, slow=True))

@@ -64,7 +64,7 @@ def assert_close(a, b, rel=1e-11, energy_abs=1e-12):
 
 
 @st.composite
-def columns(draw, eps=st.sampled_from([1e-7, 1e-12, 1e-3])):
+def columns(draw, eps=st.sampled_from([1e-7, 1e-12, 1e-8])):
     return dict(aspect=draw(st.floats(0.5, 30)),
                 geometry=draw(st.sampled_from(["planar", "axisymmetric"])),
                 mu=draw(st.floats(0.2, 1.0)), K=draw(st.floats(0.5, 2.0)),
@@ -73,7 +73,7 @@ def columns(draw, eps=st.sampled_from([1e-7, 1e-12, 1e-3])):
 
 
 @SET
-@given(columns(eps=st.sampled_from([1e-7, 1e-3])), st.integers(-4, 4))
+@given(columns(eps=st.sampled_from([1e-7, 1e-8])), st.integers(-4, 4))
 def test_similarity_is_exact_for_powers_of_four(p, n):
     """Exact while the dry tolerance 2 eps r0 stays above its absolute floor 1e-14."""
     count("similarity r0 = 4^n (exact)", True)
@@ -121,7 +121,7 @@ def test_dimensional_cli_units_are_t0_and_r0():
 
 
 @SET
-@given(columns(eps=st.sampled_from([0.0, 1e-12, 1e-7, 1e-3])), st.integers(4, 6),
+@given(columns(eps=st.sampled_from([0.0, 1e-12, 1e-7, 1e-8])), st.integers(4, 6),
        st.floats(1.2, 2.0), st.booleans())
 def test_longer_domain_same_cells_changes_nothing_inside(p, log2_cells_per_r0, factor, frictionless):
     dx = 2.0 ** -log2_cells_per_r0               # exact cell size

@@ -1,0 +1,72 @@
+"""What the report is doing, on stderr: its stages with elapsed time, progress bars, compiling.
+
+``Stages(quiet=False)`` prints one line per stage as it starts and ends::
+
+    [   0.0 s] grains: reading the runs in data/grains
+    [   0.1 s] grains: 43 runs (0.1 s)
+
+and hands out tqdm progress bars (:meth:`Stages.bar`) on stderr for the
+sweeps. ``quiet=True`` silences all of it. Nothing here touches results.
+"""
+from __future__ import annotations
+
+import contextlib
+import glob
+import os
+import sys
+import time
+
+
+def kernels_cached() -> bool:
+    """True if numba's on-disk cache holds the shallow-water kernels (no compile ahead)."""
+    import shallow
+    package = os.path.dirname(os.path.abspath(shallow.__file__))
+    roots = [package]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        roots.append(os.environ["NUMBA_CACHE_DIR"])
+    return any(glob.glob(os.path.join(root, "**", "*.nbi"), recursive=True) for root in roots)
+
+
+class Stages:
+    """Stage lines with elapsed time and progress bars on ``stream`` (stderr)."""
+
+    def __init__(self, quiet=False, stream=None):
+        self.quiet = bool(quiet)
+        self.stream = stream or sys.stderr
+        self.start = time.perf_counter()
+        self.timings = {}
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
+
+    def say(self, text) -> None:
+        if not self.quiet:
+            self.stream.write(f"[{self.elapsed():6.1f} s] {text}\n")
+            self.stream.flush()
+
+    @contextlib.contextmanager
+    def stage(self, name, what=""):
+        """Time a stage; ``yield`` a dict whose ``done`` entry is printed at its end."""
+        self.say(f"{name}: {what}" if what else f"{name} ...")
+        t = time.perf_counter()
+        info = {"done": ""}
+        yield info
+        self.timings[name] = time.perf_counter() - t
+        self.say(f"{name}: {info['done'] + ' ' if info['done'] else ''}"
+                 f"({self.timings[name]:.1f} s)")
+
+    def bar(self, total, desc):
+        """A tqdm bar on the stream (None when quiet or tqdm is missing)."""
+        if self.quiet:
+            return None
+        try:
+            from tqdm import tqdm
+        except ImportError:  # pragma: no cover
+            return None
+        return tqdm(total=total, desc=desc, file=self.stream, leave=False, mininterval=0.2)
+
+    def compiling_notice(self) -> None:
+        """Say so when the first solver call will compile the kernels."""
+        if not kernels_cached():
+            self.say("compiling the shallow-water kernels (first run after install or an edit "
+                     "of the solver: about 45 s, cached afterwards)")

@@ -238,7 +238,19 @@ def write_strip(results_dir, out, aspect=ANIMATION_ASPECT, grains_dir=None,
     from .figures.style import save_png
     import matplotlib.pyplot as plt
     try:
-        run, sw = load_inputs(results_dir, aspect, grains_dir=grains_dir)
+        if grains_dir is None:
+            # the grain runs the report compared at this aspect (its saved dynamics say which)
+            from grains import load_run
+
+            from .figures.saved import read_dynamics
+            _, meta = read_dynamics(results_dir, aspect)
+            files = meta.get("grain_files") or []
+            if not files:
+                raise ValueError(f"grains: no grain run with snapshots at a = {aspect:g}")
+            sw, _ = read_animation_profiles(results_dir, aspect)
+            run = load_run(files[0])
+        else:
+            run, sw = load_inputs(results_dir, aspect, grains_dir=grains_dir)
     except ValueError as exc:       # no grain run with snapshots: say so in the figure
         fig, ax = plt.subplots(figsize=(6, 1.5))
         ax.axis("off")

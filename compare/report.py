@@ -146,14 +146,25 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
                   extra_fits(dict(tables, grains=reference_width(runs))))
 
     with stages.stage("dynamics", f"a = {', '.join(f'{a:g}' for a in DYNAMICS_ASPECTS)} on "
-                      f"{setting.cells} and {setting.cells // 2} cells, grain profiles") as st:
-        rows = []
+                      f"{setting.cells} and {setting.cells // 2} cells, grain profiles; the "
+                      "paper's setting; h(x, t) for the animation") as st:
+        calls, subs = [], []
         for aspect in DYNAMICS_ASPECTS:
             # the dynamics need snapshots (runs made without them are for runouts only)
             sub = runs[np.isclose(runs["aspect"], aspect) & runs["snapshots"]] if len(runs) else runs
             sub = pick_width(sub)
-            d = dynamics(aspect, sub, cells=setting.cells, mu_fit=cal["mu"],
-                         numerics=setting.numerics)
+            subs.append(sub)
+            calls.append((dynamics, (aspect, sub), dict(cells=setting.cells, mu_fit=cal["mu"],
+                                                        numerics=setting.numerics)))
+        # the paper's own setting, once, as a row beside ours
+        with_paper = setting.name != PAPER.name
+        if with_paper:
+            calls.append((setting_summary, (7.7, PAPER), {}))
+        calls.append((save_animation_profiles, (out_dir, ANIMATION_ASPECT, setting), {}))
+        results = runner.call_all(calls, desc="dynamics")
+        other = results[len(DYNAMICS_ASPECTS)] if with_paper else None
+        rows = []
+        for aspect, sub, d in zip(DYNAMICS_ASPECTS, subs, results):
             meta = {"aspect": aspect, "grain_files": [os.path.abspath(p) for p in sub["path"]],
                     "grain_t_inf": GRAIN_T_INF,
                     "mu": 0.45, "mu_fit": cal["mu"], "cells": setting.cells,
@@ -163,17 +174,13 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
             paper = ({"runout": (SHALLOW_A77["runout"], GRAINS_A77["runout"]),
                       "duration": (SHALLOW_A77["duration"], GRAINS_A77["duration"])}
                      if np.isclose(aspect, 7.7) else {})
-            # the paper's own setting, once, as a row beside ours
-            other = (setting_summary(aspect, PAPER)
-                     if np.isclose(aspect, 7.7) and setting.name != PAPER.name else None)
-            rows.extend(comparison_rows(d, paper, setting.name, other))
+            rows.extend(comparison_rows(d, paper, setting.name,
+                                        other if np.isclose(aspect, 7.7) else None))
         comparison = pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS))
         write_csv(os.path.join(out_dir, "comparison.csv"), comparison)
-        worst = comparison["shallow_water_error_relative"].max()
-        st["done"] = f"largest estimated error {100 * worst:.2f} %"
-
-    with stages.stage("animation", "shallow-water h(x, t) every 0.1 t0 at a = 7.7"):
-        save_animation_profiles(out_dir, ANIMATION_ASPECT, setting)
+        ours = comparison[comparison["shallow_water_setting"] == setting.name]
+        st["done"] = (f"largest estimated error of the {setting.name} setting "
+                      f"{100 * ours['shallow_water_error_relative'].max():.2f} %")
 
     with stages.stage("widths", "box-width study at the measured aspects"):
         def shallow_water(aspects):
@@ -203,22 +210,20 @@ def ensure_out_dir(out_dir) -> None:
         raise ValueError(f"out: cannot write in {out_dir} ({exc.strerror or exc})") from None
 
 
-def draw(out_dir, progress=True, stages=None) -> list:
-    """Stage 2: every figure from the saved results; returns the PNG paths."""
+def draw(out_dir, progress=True, stages=None, workers=1) -> list:
+    """Stage 2: every figure from the saved results (on ``workers`` processes); the PNG paths."""
     if not os.path.exists(os.path.join(out_dir, "sweep_main.csv")):
         raise ValueError(f"out: {out_dir} holds no report results (run python -m compare report)")
+    from .animate import STRIP_NAME, write_strip
     stages = stages or Stages(quiet=not progress)
-    paths = []
-    with stages.stage("figures", f"{len(FIGURES) + 1} PNG files from the saved results") as st:
-        bar = stages.bar(len(FIGURES) + 1, "figures")
-        for name, plot in FIGURES.items():
-            paths.append(plot(out_dir, os.path.join(out_dir, name)))
-            if bar is not None:
-                bar.update()
-        from .animate import STRIP_NAME, write_strip
-        paths.append(write_strip(out_dir, os.path.join(out_dir, STRIP_NAME), ANIMATION_ASPECT))
-        if bar is not None:
-            bar.close()
+    calls = [(plot, (out_dir, os.path.join(out_dir, name)), {}) for name, plot in FIGURES.items()]
+    calls.append((write_strip, (out_dir, os.path.join(out_dir, STRIP_NAME), ANIMATION_ASPECT), {}))
+    with stages.stage("figures", f"{len(calls)} PNG files from the saved results") as st:
+        runner = Runner(None, None, workers, stages)
+        try:
+            paths = runner.call_all(calls, desc="figures")
+        finally:
+            runner.close()
         st["done"] = f"{len(paths)} figures"
     return paths
 
@@ -237,7 +242,7 @@ def build_report(out_dir, quick=False, setting="accurate", workers=1, grains_dir
     stages = Stages(quiet=not progress)
     info = compute(out_dir, quick, setting, workers, grains_dir, cache_dir, n_boot,
                    stages=stages)
-    figures = draw(out_dir, stages=stages)
+    figures = draw(out_dir, stages=stages, workers=workers)
     report = write_report(out_dir, wall_s=stages.elapsed(), timings=dict(stages.timings),
                           quick=quick, setting=info["setting"])
     stages.say(f"wrote {report} ({stages.elapsed():.1f} s in all)")

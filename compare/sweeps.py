@@ -81,14 +81,7 @@ class Runner:
         tasks = [(p, self.numerics, self.cache_dir) for p in points]
         bar = self.stages.bar(len(tasks), desc) if self.stages is not None else None
         if self.workers > 1 and len(tasks) > 1:
-            if self._pool is None:
-                import multiprocessing
-                from concurrent.futures import ProcessPoolExecutor
-                # fork: the workers inherit the loaded kernels instead of loading them again
-                methods = multiprocessing.get_all_start_methods()
-                ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
-                self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
-            it = self._pool.map(run_point, tasks)
+            it = self._ensure_pool().map(run_point, tasks)
         else:
             it = map(run_point, tasks)
         out = []
@@ -96,6 +89,40 @@ class Runner:
             out.append(r)
             if bar is not None:
                 bar.update()
+        if bar is not None:
+            bar.close()
+        return out
+
+    def _ensure_pool(self):
+        if self._pool is None:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+            # fork: the workers inherit the loaded kernels instead of loading them again
+            methods = multiprocessing.get_all_start_methods()
+            ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return self._pool
+
+    def call_all(self, calls, desc="tasks"):
+        """Results of ``[(function, args, kwargs)]``, in order, on the pool (workers > 1).
+
+        The functions and arguments must pickle (top-level functions, plain data).
+        """
+        bar = self.stages.bar(len(calls), desc) if self.stages is not None else None
+        if self.workers > 1 and len(calls) > 1:
+            pool = self._ensure_pool()
+            futures = [pool.submit(_call, f, a, k) for f, a, k in calls]
+            out = []
+            for fut in futures:
+                out.append(fut.result())
+                if bar is not None:
+                    bar.update()
+        else:
+            out = []
+            for f, a, k in calls:
+                out.append(f(*a, **k))
+                if bar is not None:
+                    bar.update()
         if bar is not None:
             bar.close()
         return out
@@ -109,6 +136,10 @@ class Runner:
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
+
+
+def _call(function, args, kwargs):
+    return function(*args, **kwargs)
 
 
 def run_sweeps(specs: dict, results_dir, runner: Runner) -> dict:

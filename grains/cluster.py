@@ -110,11 +110,14 @@ def run_tasks_dask(tasks, csv_path, scheduler=None, workers=None, label_names=()
     retries : int
         Resubmissions of a task that raised.
     """
+    dist = _cluster.distributed("the Dask ensemble")       # before anything is written
     ledger = Ledger(tasks, csv_path, label_names, resume)
-    ledger.flush()
-    if ledger.pending:
-        dist = _cluster.distributed("the Dask ensemble")
+    if not ledger.pending:
+        ledger.flush()
+    else:
+        # connect first: an unreachable scheduler is bad input, and nothing is written
         with _cluster.cluster_client(scheduler, workers, what="the Dask ensemble") as client:
+            ledger.flush()
             futures = [client.submit(execute, task, pure=False, retries=retries)
                        for task in ledger.pending]
             bar = _cluster.progress_bar(len(ledger.tasks), len(ledger.done), progress)

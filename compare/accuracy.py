@@ -8,6 +8,8 @@ Settings (:data:`SETTINGS`, chosen with ``--setting``)
         (a = 7.7, 9.1: runout, t_inf, h_inf, figures 3, 5, 6) run on
         ``cells`` = 3200; the sweeps, the calibration and the box-width study
         on ``sweep_cells`` = 1600 (2 cores, the report's time budget).
+    ``fine``  the same scheme on twice the cells (6400 / 3200), for sweeps whose
+        error must also stay within 0.5 % at the largest aspects (4 times the time).
     ``paper``  first-order Roe, 1000 cells, fixed dt = 1e-3 t0 (the paper's own
         setting, 8.7 % short of the converged runout at a = 7.7); the report
         always shows it once, as a row at a = 7.7.
@@ -83,10 +85,13 @@ def scheme_name(numerics: Numerics) -> str:
 
 
 ACCURATE = Setting("accurate", Numerics(order=2, limiter="mc"), cells=3200, sweep_cells=1600,
-                   description="MUSCL-Hancock MC, CFL 0.45; dynamics 3200 cells, sweeps 1600")
+                   description="dynamics on 3200 cells, sweeps on 1600")
+FINE = Setting("fine", Numerics(order=2, limiter="mc"), cells=6400, sweep_cells=3200,
+               description="dynamics on 6400 cells, sweeps on 3200 (about 4 times the "
+                           "accurate setting's time)")
 PAPER = Setting("paper", Numerics(dt=1e-3), cells=1000, sweep_cells=1000,
-                description="the paper's: first-order Roe, 1000 cells, dt = 1e-3 t0")
-SETTINGS = {s.name: s for s in (ACCURATE, PAPER)}
+                description="the paper's own: 1000 cells, fixed dt = 1e-3 t0")
+SETTINGS = {s.name: s for s in (ACCURATE, FINE, PAPER)}
 
 
 def get_setting(name) -> Setting:

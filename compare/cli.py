@@ -52,7 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quick", action="store_true", help="fewer aspect ratios and h_i values")
     r.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
                    help="shallow-water numerics: 'accurate' (MUSCL-Hancock MC, 3200/1600 cells, "
-                        "default) or 'paper' (first-order Roe, 1000 cells, dt = 1e-3)")
+                        "default), 'fine' (the same on 6400/3200 cells, 4 times slower) or "
+                        "'paper' (first-order Roe, 1000 cells, dt = 1e-3)")
     r.add_argument("--workers", type=_positive_int, default=2,
                    help="processes for the shallow-water runs (default 2)")
     r.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")

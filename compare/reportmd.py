@@ -121,8 +121,12 @@ def accuracy_section(out_dir, comp, setting) -> str:
              f"setting: {setting.get('description')} ({setting.get('scheme')}, CFL "
              f"{_f(setting.get('cfl'))}). Each headline number carries its estimated "
              "discretisation error: the same run on half the cells, error = |Q_N − Q_N/2| "
-             "(Richardson with order p = 1, conservative: the observed order of the runout is "
-             "1.9–2.4 at these grids, `benchmarks/results/work_precision.txt`).", ""]
+             "(Richardson with order p = 1)."
+             + (" Checked against 6400 cells (`docs/compare.md`, measured once, not by this "
+                "run): for the runout (observed order ≈ 2) this overestimates the error 3 "
+                "times; t∞ converges at order 0.75–1.4, where it can understate by up to 1.5 "
+                "times (a = 9.1: 0.25 % estimated, ≈ 0.38 % from 1600/3200/6400 cells)."
+                if setting.get("setting") == "accurate" else ""), ""]
     head = comp[comp["quantity"].isin(["runout", "duration", "final_height"])]
     rows = []
     for _, r in head.iterrows():

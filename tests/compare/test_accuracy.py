@@ -16,7 +16,7 @@ def test_richardson_error_is_the_difference_at_order_one_and_less_above():
 
 
 def test_the_settings():
-    assert get_setting("accurate") is ACCURATE and set(SETTINGS) == {"accurate", "paper"}
+    assert get_setting("accurate") is ACCURATE and set(SETTINGS) == {"accurate", "fine", "paper"}
     assert ACCURATE.numerics.order == 2 and ACCURATE.numerics.limiter == "mc"
     assert ACCURATE.cells == 2 * ACCURATE.sweep_cells
     # the paper's own setting: first-order Roe, 1000 cells, dt = 1e-3

@@ -25,6 +25,7 @@ VARIANTS = {
     "rolling_resistance": lambda p: dataclasses.replace(
         p, rolling_resistance=ROLLING_RESISTANCE_VARIANT),
     "sleeping": lambda p: dataclasses.replace(p, sleeping=True),
+    "layers": lambda p: dataclasses.replace(p, preparation="layers"),
 }
 
 

@@ -18,6 +18,8 @@ MAX_GRAINS = 200_000
 #: Solid fraction assumed to size N before the column is measured (notes: 0.80-0.81).
 PACKING_GUESS = 0.805
 VELOCITY_DTYPES = ("float32", "float16")
+#: Column preparations (see :mod:`grains.prepare`).
+PREPARATIONS = ("cloud", "layers")
 
 
 def _finite(value) -> bool:
@@ -79,6 +81,12 @@ class RunParams:
         spin of every grain is reduced by ``2 mu_r g dt / r``.
     sleeping : bool
         Optional effect: pymunk sleeping of idle bodies during the collapse.
+    preparation : str
+        ``"cloud"`` (the reference: the whole rain cloud falls at once, so
+        the top grains fall from about twice the column's height) or
+        ``"layers"`` (rained in batches released a fixed small height above
+        the current top of the pile, so every grain lands at about the same
+        speed whatever the column's height); see :mod:`grains.prepare`.
     """
 
     aspect: float
@@ -101,6 +109,7 @@ class RunParams:
     rough_floor: bool = False
     rolling_resistance: float = 0.0
     sleeping: bool = False
+    preparation: str = "cloud"
 
     def __post_init__(self):
         def bad(name, what):
@@ -144,6 +153,8 @@ class RunParams:
             bad("rest_hold", "must be >= 0")
         if self.rolling_resistance < 0:
             bad("rolling_resistance", "must be >= 0")
+        if self.preparation not in PREPARATIONS:
+            bad("preparation", f"must be one of {PREPARATIONS}")
         if self.velocity_dtype not in VELOCITY_DTYPES:
             bad("velocity_dtype", f"must be one of {VELOCITY_DTYPES}")
         if self.monitor_interval > self.max_time:

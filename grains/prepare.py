@@ -7,9 +7,21 @@ Rain: the disks start on a loose jittered lattice (pitch ``RAIN_PITCH``, solid
 fraction about 0.35) filling the box upwards in random order, each with a random
 velocity, and fall under gravity into the box of width ``2 r0``.
 
-Settled: once the top of the rain has had time to land (``sqrt(2 H / g)``), the
-mean kinetic energy per grain is checked every ``SETTLE_CHECK_TIME``; the column
-is settled when it is below ``settle_energy * m_mean * g * d``.
+Layered rain (``preparation="layers"``, a numerics variant): the same grains
+on the same lattice, released ``LAYER_ROWS`` rows at a time, each batch
+placed with its lowest row ``LAYER_DROP`` above the current top of the pile
+(the mean of the highest grain tops over 1 d bins across the box) once the
+previous batch has had time to land (the fall time of its top row plus
+``LAYER_PAUSE``). Every grain then falls at most ``LAYER_DROP + 1.5
+(LAYER_ROWS - 1)`` d (25.5 d) whatever the column's height, where in the cloud
+the top grains fall about twice the column's height (hundreds of d in the
+wide boxes), so the packing no longer depends on the height through the
+impact speed. It costs more (the batches land one after the other).
+
+Settled: once the top of the rain has had time to land (``sqrt(2 H / g)``, for
+layers after the last batch), the mean kinetic energy per grain is checked
+every ``SETTLE_CHECK_TIME``; the column is settled when it is below
+``settle_energy * m_mean * g * d``.
 
 Measured column: ``h0`` is the mean over 1 d wide bins across the box of the
 highest grain top (y + r) in each bin; ``r0`` is the box half-width;
@@ -42,6 +54,12 @@ BOX_ESCAPE_MARGIN = 2.0
 #: Walls reach WALL_HEIGHT_FACTOR x the top of the rain + WALL_HEIGHT_MARGIN [d].
 WALL_HEIGHT_FACTOR = 2.0
 WALL_HEIGHT_MARGIN = 10.0
+#: Lattice rows per batch of the layered rain.
+LAYER_ROWS = 16
+#: Height of a batch's lowest row above the top of the pile [d].
+LAYER_DROP = 3.0
+#: Extra time after a batch's top row has had time to land [sqrt(d/g)].
+LAYER_PAUSE = 2.0
 
 
 @dataclass(frozen=True)
@@ -73,12 +91,19 @@ class Column:
 
 @dataclass
 class PrepareState:
-    """Progress of the preparation (picklable)."""
+    """Progress of the preparation (picklable).
+
+    ``fall_time`` is when the last grain has had time to land; layered rain
+    keeps its grains still to come in ``pending`` (x, y, vx, vy, radius of the
+    rest of the lattice, rows from the bottom) until ``next_batch``.
+    """
 
     fall_time: float
     initial_energy: float
     settled: bool = False
     mean_kinetic: float = math.inf
+    pending: tuple = None
+    next_batch: float = 0.0
 
 
 def grain_radii(params: RunParams, rng: np.random.Generator) -> np.ndarray:
@@ -115,7 +140,7 @@ def rain_positions(radius: np.ndarray, width: float, rng: np.random.Generator):
 
 
 def start_preparation(params: RunParams):
-    """Build the box scene with the rain cloud; return (scene, PrepareState)."""
+    """Build the box scene with the rain cloud (or its first layer); return (scene, PrepareState)."""
     rng = np.random.default_rng(params.seed)
     radius = grain_radii(params, rng)
     x, y, vx, vy = rain_positions(radius, params.width, rng)
@@ -125,16 +150,51 @@ def start_preparation(params: RunParams):
         y = y + ROUGH_FLOOR_LEVEL
     top = float(y.max())
     scene.add_walls(params.r0, WALL_HEIGHT_FACTOR * top + WALL_HEIGHT_MARGIN)
+    if params.preparation == "layers":
+        state = PrepareState(fall_time=0.0, initial_energy=0.0,
+                             pending=(x, y, vx, vy, radius))
+        _release_batch(scene, state, 0.0, float(y.min()))
+        return scene, state
     scene.add_grains(x, y, radius, vx, vy)
     kinetic, potential = scene.energies()
     state = PrepareState(fall_time=math.sqrt(2.0 * top), initial_energy=kinetic + potential)
     return scene, state
 
 
+def _release_batch(scene: Scene, state: PrepareState, ground: float, lowest: float) -> None:
+    """Add the next LAYER_ROWS rows of the pending lattice, the lowest row at
+    height ``lowest``, to fall onto ``ground`` [d]."""
+    x, y, vx, vy, radius = state.pending
+    rows = np.round((y - y.min()) / RAIN_PITCH)
+    take = rows < LAYER_ROWS
+    shift = lowest - float(y[take].min())
+    before = scene.energies()
+    scene.add_grains(x[take], y[take] + shift, radius[take], vx[take], vy[take])
+    after = scene.energies()
+    # the energy the batch brings in counts as initial (for the stability check)
+    state.initial_energy += sum(after) - sum(before)
+    batch_top = float(y[take].max()) + shift
+    state.pending = None if take.all() else tuple(a[~take] for a in (x, y, vx, vy, radius))
+    state.next_batch = scene.time + math.sqrt(2.0 * (batch_top - ground)) + LAYER_PAUSE
+    if state.pending is None:
+        state.fall_time = state.next_batch
+
+
+def pile_top(scene: Scene, width: float) -> float:
+    """Mean over 1 d bins across the box of the highest grain top [d]."""
+    x, y, _, _, _ = scene.state_arrays()
+    r0 = 0.5 * width
+    edges = np.linspace(-r0, r0, int(round(width / H0_BIN_WIDTH)) + 1)
+    return float(height_profile(x, y, scene.radius, edges).mean())
+
+
 def advance_preparation(scene: Scene, state: PrepareState, params: RunParams) -> None:
     """Step one settle check interval, check stability and update ``state.settled``."""
     n = max(1, round(SETTLE_CHECK_TIME / params.dt))
     scene.step(params.dt, n)
+    if state.pending is not None and scene.time >= state.next_batch:
+        top = pile_top(scene, params.width)
+        _release_batch(scene, state, top, top + LAYER_DROP)
     arrays = scene.state_arrays()
     kinetic, potential = scene.energies(arrays)
     x, y, vx, vy, _ = arrays
@@ -142,9 +202,10 @@ def advance_preparation(scene: Scene, state: PrepareState, params: RunParams) ->
                     params.r0 + BOX_ESCAPE_MARGIN)
     state.mean_kinetic = kinetic / len(scene.bodies)
     mean_mass = float(scene.mass.mean())
-    if scene.time >= state.fall_time and state.mean_kinetic < params.settle_energy * mean_mass:
+    if (state.pending is None and scene.time >= state.fall_time
+            and state.mean_kinetic < params.settle_energy * mean_mass):
         state.settled = True
-    elif scene.time > MAX_SETTLE_FALL_TIMES * state.fall_time:
+    elif scene.time > MAX_SETTLE_FALL_TIMES * state.fall_time and state.pending is None:
         raise InstabilityError(
             f"column did not settle within {scene.time:.0f} sqrt(d/g) "
             f"(mean kinetic energy per grain {state.mean_kinetic:.3g})")

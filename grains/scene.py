@@ -175,6 +175,8 @@ class Scene:
         (sleeping moves bodies), so each record is placed by its body id; the
         static body, which the batch may include, is dropped.
         """
+        if not self.bodies:
+            return tuple(np.zeros(0) for _ in range(_STATE_STRIDE))
         if self._batch is None:
             ids = np.array([b.id for b in self.bodies], dtype=np.uintp)
             by_id = np.argsort(ids)

@@ -47,3 +47,22 @@ def test_tiny_column_settles_and_is_measured(tiny_params):
     assert np.all(np.abs(x) + scene.radius <= 5.0 + 0.05)
     assert 0.7 < col.packing_fraction < 0.85
     assert col.aspect == pytest.approx(2.0, rel=0.2)
+
+
+def test_layered_rain_builds_the_same_grains_into_a_column(tiny_params):
+    import dataclasses
+
+    params = dataclasses.replace(tiny_params, preparation="layers")
+    columns = []
+    for _ in range(2):
+        scene, state = start_preparation(params)
+        assert len(scene.bodies) < params.expected_grains  # only the first batch
+        while not state.settled:
+            advance_preparation(scene, state, params)
+        x, y, vx, vy, _ = scene.state_arrays()
+        columns.append((x, y))
+        assert len(x) == params.expected_grains and state.pending is None
+        assert np.all(np.abs(x) <= params.r0)  # inside the box
+    assert np.array_equal(columns[0][0], columns[1][0])  # a function of the seed
+    cloud, cstate = start_preparation(tiny_params)
+    assert np.array_equal(np.sort(cloud.radius), np.sort(scene.radius))

@@ -47,6 +47,9 @@ def _add_physics(p):
     p.add_argument("--rolling-resistance", type=float, default=0.0,
                    help="optional effect: rolling-resistance coefficient (default 0 = off)")
     p.add_argument("--sleeping", action="store_true", help="optional effect: pymunk sleeping")
+    p.add_argument("--preparation", choices=("cloud", "layers"), default="cloud",
+                   help="column preparation: the whole rain cloud at once (default, the "
+                        "reference) or layers released just above the pile (numerics variant)")
 
 
 def _physics_kw(args) -> dict:
@@ -54,7 +57,7 @@ def _physics_kw(args) -> dict:
             "monitor_interval": args.monitor_interval, "snapshot_interval": args.snapshot_interval, "velocity_dtype": args.velocity_dtype,
             "snapshots": not args.no_snapshots, "max_time": args.max_time,
             "rough_floor": args.rough_floor, "rolling_resistance": args.rolling_resistance,
-            "sleeping": args.sleeping}
+            "sleeping": args.sleeping, "preparation": args.preparation}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -110,7 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--seeds", type=int, default=3)
     n.add_argument("--variants", default="baseline,half_dt,triple_iterations",
                    help="comma list from: baseline,half_dt,triple_iterations,rough_floor,"
-                        "rolling_resistance,sleeping")
+                        "rolling_resistance,sleeping,layers")
     n.add_argument("--workers", type=int, default=1)
     n.add_argument("--out", required=True, help="output CSV (run files go to CSV_runs/)")
     n.add_argument("--keep-runs", action="store_true", help="keep the run files")

@@ -115,13 +115,21 @@ def fit_power_law(a, y, a_min=-np.inf, a_max=np.inf, confidence=CONFIDENCE) -> P
     from scipy import stats  # here, not at import: it costs a third of a second, and grain runs never fit
 
     res = stats.linregress(x, z)
+    slope_se, intercept_se = res.stderr, res.intercept_stderr
+    if not np.isfinite(slope_se):
+        # a constant y: linregress's correlation is 0/0, but the standard errors
+        # (from the residuals, as linregress defines them) are simply 0
+        sxx = np.sum((x - x.mean()) ** 2)
+        slope_se = float(np.sqrt(np.sum((z - res.intercept - res.slope * x) ** 2)
+                                 / (a.size - 2) / sxx))
+        intercept_se = slope_se * float(np.sqrt(np.mean(x ** 2)))
     dof = a.size - 2
     tq = stats.t.ppf(0.5 + confidence / 2, dof)
     resid = z - (res.intercept + res.slope * x)
     return PowerLaw(
         prefactor=float(np.exp(res.intercept)), exponent=float(res.slope),
-        prefactor_ci=(float(np.exp(res.intercept - tq * res.intercept_stderr)),
-                      float(np.exp(res.intercept + tq * res.intercept_stderr))),
-        exponent_ci=(float(res.slope - tq * res.stderr), float(res.slope + tq * res.stderr)),
+        prefactor_ci=(float(np.exp(res.intercept - tq * intercept_se)),
+                      float(np.exp(res.intercept + tq * intercept_se))),
+        exponent_ci=(float(res.slope - tq * slope_se), float(res.slope + tq * slope_se)),
         n=int(a.size), a_min=float(a.min()), a_max=float(a.max()),
-        residual_std=float(np.std(resid, ddof=2)) if dof > 0 else float("nan"))
+        residual_std=float(np.std(resid, ddof=2)))

@@ -1,6 +1,8 @@
 """One power-law fit for the whole project, with one rule for bad points."""
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from infra.fits import MIN_POINTS, fit_power_law
 
@@ -49,3 +51,20 @@ def test_both_dict_forms():
     assert d["exponent_ci"][0] < fit.exponent < d["exponent_ci"][1]
     flat = fit.as_dict("runout_")
     assert flat["runout_exponent_lo"] == fit.exponent_ci[0] and flat["runout_n"] == 4
+
+
+@settings(max_examples=60, deadline=None)
+@given(prefactor=st.floats(0.01, 100), exponent=st.floats(-2, 2),
+       a=st.lists(st.floats(0.1, 100), min_size=3, max_size=20, unique=True).filter(
+           lambda v: max(v) / min(v) > 1.01))
+def test_exact_power_laws_are_recovered(prefactor, exponent, a):
+    """Any exact power law on >= 3 distinct positive a: the fit returns it, its
+    interval contains it, and a NaN added anywhere changes nothing."""
+    a = np.array(a)
+    y = prefactor * a ** exponent
+    fit = fit_power_law(a, y)
+    assert fit.exponent == pytest.approx(exponent, abs=1e-8)
+    assert fit.prefactor == pytest.approx(prefactor, rel=1e-8)
+    assert fit.exponent_ci[0] - 1e-8 <= fit.exponent <= fit.exponent_ci[1] + 1e-8
+    again = fit_power_law(np.append(a, 5.0), np.append(y, np.nan))
+    assert (again.prefactor, again.exponent, again.n) == (fit.prefactor, fit.exponent, fit.n)

@@ -134,7 +134,7 @@ def _calibrate(args):
         raise ValueError(f"grains: no grain runs found in {data}"
                          + (f" for aspects {args.aspects}" if args.aspects else ""))
     stages = Stages(quiet=args.quiet)
-    stages.compiling_notice()
+    stages.warm_up([setting.numerics])
     runner = Runner(setting.numerics, args.cache, args.workers, stages)
     try:
         with stages.stage("calibration", f"{len(runs)} grain runs at their measured aspects"):
@@ -195,7 +195,7 @@ def _animate(args):
     setting = get_setting(args.setting)
     if not os.path.exists(animation_path(results, args.aspect)):
         ensure_out_dir(results)
-        stages.compiling_notice()
+        stages.warm_up([setting.numerics])
         with stages.stage("shallow water", f"h(x, t) at a = {args.aspect:g} saved to {results}"):
             save_animation_profiles(results, args.aspect, setting)
     run, sw = load_inputs(results, args.aspect, args.seed, args.width, args.grains)

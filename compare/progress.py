@@ -70,3 +70,18 @@ class Stages:
         if not kernels_cached():
             self.say("compiling the shallow-water kernels (first run after install or an edit "
                      "of the solver: about 45 s, cached afterwards)")
+
+    def warm_up(self, numerics_list) -> None:
+        """Compile (or load from the cache) the kernels in this process, before any fork.
+
+        Worker processes forked afterwards inherit them instead of each
+        compiling or loading its own copy.
+        """
+        from shallow.problems.column import solve_column
+        compiling = not kernels_cached()
+        if compiling:
+            self.compiling_notice()
+        with self.stage("kernels", "compiling" if compiling else "loading") as st:
+            for numerics in numerics_list:
+                solve_column(dict(aspect=2.0, cells=50), numerics)
+            st["done"] = "ready"

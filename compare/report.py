@@ -97,7 +97,7 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
     cache_dir = cache_dir or os.path.join(out_dir, "cache")
     grains_dir = default_data_dir() if grains_dir is None else grains_dir
     stages = stages or Stages(quiet=not progress)
-    stages.compiling_notice()
+    stages.warm_up([setting.numerics, PAPER.numerics])
     runner = Runner(setting.numerics, cache_dir, int(workers), stages)
     try:
         info = _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner)

@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -132,6 +132,16 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("directory", help="data directory (e.g. data/grains)")
     s.add_argument("--json", action="store_true")
 
+    c = sub.add_parser("continuum", help="the many-grain limit W -> inf per aspect",
+                       description="Fit runout, t_inf (99 %), h_inf and the measured aspect "
+                                   "against d/W per aspect (linear, power, quadratic forms; "
+                                   "chosen by leave-one-width-out error) and extrapolate to "
+                                   "W -> inf with a bootstrap interval over seeds.")
+    c.add_argument("directory", nargs="?", default="data/grains",
+                   help="data directory (default data/grains)")
+    c.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
+    c.add_argument("--json", action="store_true")
+
     m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
     m.add_argument("directory")
     m.add_argument("--verify", action="store_true", help="verify instead of writing")
@@ -211,6 +221,16 @@ def _cmd_summary(args) -> int:
     return 0
 
 
+def _cmd_continuum(args) -> int:
+    from .continuum import continuum, to_markdown, width_runs
+
+    if args.bootstrap < 10:
+        raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
+    result = continuum(width_runs(args.directory), bootstrap=args.bootstrap)
+    print(json.dumps(result, indent=1) if args.json else to_markdown(result))
+    return 0
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -224,7 +244,8 @@ def _cmd_manifest(args) -> int:
 
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
-            "fit": _cmd_fit, "summary": _cmd_summary, "manifest": _cmd_manifest}
+            "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
+            "manifest": _cmd_manifest}
 
 
 def main(argv=None) -> int:

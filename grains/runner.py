@@ -37,7 +37,7 @@ class CheckpointPolicy:
     ----------
     every_s : float
         Wall-clock seconds of running between checkpoints, at least (>= 0;
-        0 checkpoints at every monitor time, for tests).
+        0 checkpoints at every monitor time, whatever it costs: for tests).
     max_fraction : float
         Upper bound on the share of wall time spent checkpointing: after a
         checkpoint that took c seconds the next one waits at least
@@ -77,7 +77,8 @@ class _Checkpointer:
         save_checkpoint(os.path.join(work_dir(self.out), CHECKPOINT_NAME), state)
         state.wall_s = wall
         done = time.perf_counter()
-        self.due = done + max(self.policy.every_s, (done - now) / self.policy.max_fraction)
+        if self.policy.every_s > 0:  # 0: at every monitor time, whatever it costs (tests)
+            self.due = done + max(self.policy.every_s, (done - now) / self.policy.max_fraction)
 
 
 @dataclass

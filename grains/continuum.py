@@ -1,0 +1,254 @@
+"""The many-grain limit: grain results against the grain size d/W, extrapolated to W -> inf.
+
+At a fixed aspect ratio a column of width W = 2 r0 grain diameters holds
+N ~ a W^2 grains; a continuum description such as shallow water knows no W.
+For each aspect with runs at three widths or more, each quantity Q (runout,
+t_inf = ``duration_99``, h_inf = ``final_height``, the measured aspect) is
+fitted against x = d/W = 1/W (W in d) with candidate forms
+
+``linear``
+    Q = Q_inf + b x
+``power``
+    Q = Q_inf + b x^p, p in [``P_MIN``, ``P_MAX``] (least squares over a grid
+    of p, the two linear coefficients exact at each p)
+``quadratic``
+    Q = Q_inf + b x + c x^2
+
+on every run (one point per seed). A form needs at least one more width than
+it has coefficients. The forms are compared by the root-mean-square residual
+and by leave-one-width-out prediction: fit without a width, predict that
+width's seed mean, root-mean-square error over the widths (``lowo``). The
+chosen form is the one with the smallest ``lowo`` (of forms tied to round-off,
+the one with fewer coefficients).
+
+The interval of the limit is a bootstrap over seeds: the runs of every width
+are resampled with replacement, the form is chosen again on every resample
+by the same rule, and the limit of the chosen form is kept, so the interval
+carries both the seed scatter and the choice of form. It is the central
+``CONFIDENCE`` range of ``BOOTSTRAP`` resamples from a fixed seed
+(reproducible).
+
+Nothing here is tuned to the paper or to shallow water: the forms, the rule
+and the bootstrap are fixed before looking at the limit. Where the data do not
+fix the limit, the interval says so.
+"""
+from __future__ import annotations
+
+import glob
+import os
+
+import numpy as np
+import pandas as pd
+
+#: Quantities extrapolated (CSV columns of an ensemble).
+QUANTITIES = ("runout", "duration_99", "final_height", "aspect_measured")
+#: Range and step of the exponent grid of the power form.
+P_MIN, P_MAX, P_STEP = 0.25, 4.0, 0.05
+#: Bootstrap resamples and the central confidence of the interval.
+BOOTSTRAP = 400
+CONFIDENCE = 0.95
+#: Seed of the bootstrap's generator.
+BOOTSTRAP_SEED = 20061215
+#: Leave-one-width-out errors this close (relative to the data's scale) tie.
+TIE = 1e-9
+#: Directories of stored runs that hold width-series runs (``compare`` reads the same).
+RUN_DIRECTORIES = ("sweep_w*", "ensemble_*_w*", "width_a*_w*", "extra_a*_w*")
+_P_GRID = np.arange(P_MIN, P_MAX + 0.5 * P_STEP, P_STEP)
+
+
+def width_runs(data_dir) -> pd.DataFrame:
+    """Every stored run with its width: one row per run (columns of ``ensemble.csv``).
+
+    Reads ``ensemble.csv`` of every directory matching :data:`RUN_DIRECTORIES`
+    in ``data_dir``; a run listed twice (same aspect, width, seed) is kept once.
+    """
+    frames = []
+    for pattern in RUN_DIRECTORIES:
+        for path in sorted(glob.glob(os.path.join(os.fspath(data_dir), pattern))):
+            csv = os.path.join(path, "ensemble.csv")
+            if os.path.isfile(csv):
+                df = pd.read_csv(csv)
+                df["directory"] = os.path.basename(path)
+                frames.append(df)
+    if not frames:
+        raise ValueError(f"no ensemble.csv under {data_dir}")
+    runs = pd.concat(frames, ignore_index=True)
+    return runs.drop_duplicates(["aspect", "width", "seed"]).reset_index(drop=True)
+
+
+def _design(form: str, x: np.ndarray, p: float = 1.0) -> np.ndarray:
+    if form == "linear":
+        return np.column_stack([np.ones_like(x), x])
+    if form == "power":
+        return np.column_stack([np.ones_like(x), x ** p])
+    if form == "quadratic":
+        return np.column_stack([np.ones_like(x), x, x * x])
+    raise ValueError(f"unknown form {form!r}")
+
+
+#: Coefficients of each form (the power form's exponent counts as one).
+FORMS = {"linear": 2, "power": 3, "quadratic": 3}
+
+
+def fit_form(form: str, x, y) -> dict:
+    """Least-squares fit of one form; returns ``limit``, ``coef``, ``p``, ``rms``."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    p = None
+    if form == "power":
+        # Two-coefficient regression on z = x^p for every p of the grid at once.
+        z = x[None, :] ** _P_GRID[:, None]
+        zc = z - z.mean(axis=1, keepdims=True)
+        yc = y - y.mean()
+        szz = np.sum(zc * zc, axis=1)
+        szy = zc @ yc
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sse = np.where(szz > 0, np.sum(yc * yc) - szy ** 2 / szz, np.inf)
+        k = int(np.argmin(sse))
+        p = float(_P_GRID[k])
+        slope = szy[k] / szz[k]
+        coef = np.array([y.mean() - slope * z[k].mean(), slope])
+    else:
+        coef, *_ = np.linalg.lstsq(_design(form, x), y, rcond=None)
+    resid = _design(form, x, p or 1.0) @ coef - y
+    return {"form": form, "limit": float(coef[0]), "coef": [float(c) for c in coef],
+            "p": p, "rms": float(np.sqrt(np.mean(resid ** 2)))}
+
+
+def predict(fit: dict, x) -> np.ndarray:
+    """Value of a fitted form at ``x`` = d/W."""
+    x = np.asarray(x, float)
+    return _design(fit["form"], x, fit["p"] or 1.0) @ np.asarray(fit["coef"])
+
+
+def usable_forms(n_widths: int) -> list:
+    """Forms with fewer coefficients than widths (so that one width can be left out)."""
+    return [f for f, k in FORMS.items() if n_widths >= k + 1]
+
+
+def leave_one_width_out(form: str, x, y) -> float:
+    """RMS error predicting each width's mean from a fit without that width."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    errors = []
+    for w in np.unique(x):
+        out = x == w
+        if len(np.unique(x[~out])) < FORMS[form]:
+            return float("nan")
+        fit = fit_form(form, x[~out], y[~out])
+        errors.append(float(predict(fit, [w])[0] - y[out].mean()))
+    return float(np.sqrt(np.mean(np.square(errors))))
+
+
+def choose(x, y) -> tuple:
+    """Return (chosen form's fit, {form: {fit, lowo}}) by the smallest leave-one-width-out error."""
+    n_widths = len(np.unique(x))
+    forms = usable_forms(n_widths)
+    if not forms:
+        raise ValueError(f"need runs at three widths or more, got {n_widths}")
+    scored = {}
+    for form in forms:
+        scored[form] = {"fit": fit_form(form, x, y), "lowo": leave_one_width_out(form, x, y)}
+    lowo = {f: np.nan_to_num(scored[f]["lowo"], nan=np.inf) for f in forms}
+    best = min(lowo.values())
+    # forms that tie to round-off (the power form at p = 1 is the line): the simpler one
+    tied = [f for f in forms if lowo[f] <= best + TIE * (1.0 + float(np.max(np.abs(y))))]
+    chosen = min(tied, key=lambda f: FORMS[f])
+    return scored[chosen]["fit"], scored
+
+
+def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED) -> dict:
+    """The W -> inf limit of y(x) with its bootstrap interval over seeds.
+
+    Parameters
+    ----------
+    x, y : array_like
+        d/W and the quantity, one point per run.
+    groups : array_like
+        Width label of each run (runs are resampled within their width).
+    """
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    groups = np.asarray(groups)
+    fit, scored = choose(x, y)
+    rng = np.random.default_rng(seed)
+    members = [np.nonzero(groups == g)[0] for g in np.unique(groups)]
+    limits, picks = [], []
+    for _ in range(bootstrap):
+        take = np.concatenate([rng.choice(m, size=len(m), replace=True) for m in members])
+        f, _ = choose(x[take], y[take])
+        limits.append(f["limit"])
+        picks.append(f["form"])
+    tail = 0.5 * (1.0 - CONFIDENCE)
+    lo, hi = np.quantile(limits, [tail, 1.0 - tail])
+    return {"form": fit["form"], "limit": fit["limit"], "p": fit["p"],
+            "interval": [float(lo), float(hi)],
+            "half_width_relative": float(0.5 * (hi - lo) / abs(fit["limit"]))
+            if fit["limit"] else float("nan"),
+            "forms": {f: {"limit": s["fit"]["limit"], "rms": s["fit"]["rms"], "lowo": s["lowo"],
+                          "p": s["fit"]["p"], "coef": s["fit"]["coef"]}
+                      for f, s in scored.items()},
+            "bootstrap_form_share": {f: picks.count(f) / len(picks) for f in sorted(set(picks))}}
+
+
+def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTSTRAP) -> dict:
+    """Per aspect (with three widths or more): per-width statistics and each quantity's limit.
+
+    Returns
+    -------
+    dict
+        ``{aspect: {"widths": [...], "per_width": {W: {q: {mean, std, n}}},
+        "limits": {q: limit(...)}}}``; aspects with fewer widths are listed
+        under ``"too_few_widths"``.
+    """
+    out, skipped = {}, {}
+    for aspect, at in runs.groupby("aspect"):
+        widths = sorted(float(w) for w in at["width"].unique())
+        if len(widths) < 3:
+            skipped[float(aspect)] = widths
+            continue
+        per_width = {}
+        for w, g in at.groupby("width"):
+            per_width[float(w)] = {"seeds": int(len(g)), "grains": float(g["grains"].mean())}
+            for q in quantities:
+                v = g[q].to_numpy(float)
+                per_width[float(w)][q] = {"mean": float(v.mean()),
+                                          "std": float(v.std(ddof=1)) if len(v) > 1 else None}
+        x = 1.0 / at["width"].to_numpy(float)
+        limits = {q: limit(x, at[q].to_numpy(float), at["width"].to_numpy(), bootstrap)
+                  for q in quantities}
+        out[float(aspect)] = {"widths": widths, "per_width": per_width, "limits": limits}
+    return {"aspects": out, "too_few_widths": skipped,
+            "rule": "form with the smallest leave-one-width-out error; interval: bootstrap "
+                    f"over seeds within widths ({bootstrap} resamples, {CONFIDENCE:.0%}), "
+                    "form re-chosen on every resample"}
+
+
+def to_markdown(result: dict) -> str:
+    """Tables of :func:`continuum` (lengths r0, times t0)."""
+    lines = []
+    for aspect, res in result["aspects"].items():
+        lines += [f"### a = {aspect:g}", "",
+                  "| W [d] | seeds | N | runout | t_inf (99 %) | h_inf | measured a |",
+                  "|---|---|---|---|---|---|---|"]
+        for w, s in res["per_width"].items():
+            def ms(q):
+                v = s[q]
+                return f"{v['mean']:.3f}" + (f" ± {v['std']:.3f}" if v["std"] is not None else "")
+            lines.append(f"| {w:g} | {s['seeds']} | {s['grains']:.0f} | {ms('runout')} | "
+                         f"{ms('duration_99')} | {ms('final_height')} | {ms('aspect_measured')} |")
+        lines += ["", "| quantity | chosen form | limit W → ∞ | 95 % interval | ± % | "
+                      "other forms: limit (LOWO error) |", "|---|---|---|---|---|---|"]
+        for q, lim in res["limits"].items():
+            others = "; ".join(f"{f} {v['limit']:.3f} ({v['lowo']:.3f})"
+                               for f, v in lim["forms"].items())
+            form = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "")
+            lines.append(f"| {q} | {form} | {lim['limit']:.3f} | [{lim['interval'][0]:.3f}, "
+                         f"{lim['interval'][1]:.3f}] | {100 * lim['half_width_relative']:.1f} | "
+                         f"{others} |")
+        lines.append("")
+    if result["too_few_widths"]:
+        lines.append("Aspects with fewer than three widths (no limit): " + ", ".join(
+            f"{a:g} ({', '.join(f'{w:g}' for w in ws)} d)"
+            for a, ws in result["too_few_widths"].items()))
+    return "\n".join(lines)

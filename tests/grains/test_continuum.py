@@ -1,0 +1,106 @@
+"""The many-grain limit: fit forms, the choice rule, the bootstrap interval, the CLI."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from grains import continuum as gc
+
+from .conftest import run_cli
+
+WIDTHS = np.array([30.0, 40.0, 60.0, 90.0, 120.0])
+
+
+def _runs(law, seeds=3, noise=0.05, seed=0):
+    rng = np.random.default_rng(seed)
+    w = np.repeat(WIDTHS, seeds)
+    return w, 1.0 / w, law(1.0 / w) + rng.normal(0.0, noise, len(w))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(5, 20), st.floats(-500, 500), st.floats(0.5, 3.0))
+def test_each_form_recovers_its_own_exact_law(q_inf, b, p):
+    x = 1.0 / WIDTHS
+    assert gc.fit_form("linear", x, q_inf + b * x)["limit"] == pytest.approx(q_inf, abs=1e-9)
+    fit = gc.fit_form("power", x, q_inf + b * x ** p)
+    # the exponent grid has step 0.05: exact at grid points, close between them
+    if abs(b) > 1:
+        assert fit["rms"] <= 1e-6 * abs(b) + gc.fit_form("linear", x, q_inf + b * x ** p)["rms"]
+    quad = gc.fit_form("quadratic", x, q_inf + b * x + 7 * b * x ** 2)
+    assert quad["limit"] == pytest.approx(q_inf, abs=1e-7 * (1 + abs(b)))
+
+
+def _near_truth(res, truth):
+    # one noisy draw: the truth within the interval's width of the estimate
+    # (a 95 % interval misses it 1 time in 20 by construction)
+    lo, hi = res["interval"]
+    assert lo <= res["limit"] <= hi
+    assert abs(res["limit"] - truth) <= hi - lo
+
+
+def test_noise_free_data_give_the_limit_exactly():
+    w, x, y = _runs(lambda x: 17.0 - 120.0 * x, noise=0.0)
+    res = gc.limit(x, y, w, bootstrap=50)
+    assert res["form"] == "linear" and res["limit"] == pytest.approx(17.0, abs=1e-9)
+    assert res["interval"] == pytest.approx([17.0, 17.0], abs=1e-9)
+
+
+def test_linear_data_choose_a_form_whose_interval_holds_the_truth():
+    w, x, y = _runs(lambda x: 17.0 - 120.0 * x)
+    res = gc.limit(x, y, w, bootstrap=200)
+    _near_truth(res, 17.0)
+    assert res["half_width_relative"] < 0.05
+    assert sum(res["bootstrap_form_share"].values()) == pytest.approx(1.0)
+
+
+def test_curved_data_are_not_taken_as_linear():
+    # Q = 17 - 3000 x^2: a straight line through 30..120 d misses the limit
+    w, x, y = _runs(lambda x: 17.0 - 3000.0 * x ** 2, noise=0.02)
+    res = gc.limit(x, y, w, bootstrap=200)
+    assert res["form"] in ("power", "quadratic")
+    assert res["forms"]["linear"]["lowo"] > res["forms"][res["form"]]["lowo"]
+    _near_truth(res, 17.0)
+
+
+def test_leave_one_width_out_needs_enough_widths():
+    assert gc.usable_forms(2) == []
+    assert gc.usable_forms(3) == ["linear"]
+    assert set(gc.usable_forms(4)) == {"linear", "power", "quadratic"}
+    with pytest.raises(ValueError, match="three widths"):
+        gc.choose(np.array([0.1, 0.1, 0.2]), np.array([1.0, 1.1, 2.0]))
+
+
+def test_the_interval_is_a_function_of_the_data():
+    w, x, y = _runs(lambda x: 10.0 + 30.0 * x)
+    assert gc.limit(x, y, w, bootstrap=50) == gc.limit(x, y, w, bootstrap=50)
+
+
+def test_continuum_skips_aspects_with_few_widths():
+    rows = [{"aspect": a, "width": w, "seed": s, "grains": 100 * w, "runout": 10 - 30 / w + s * 0.01,
+             "duration_99": 8.0 + s * 0.01, "final_height": 1.0, "aspect_measured": a}
+            for a, widths in ((4.0, WIDTHS[:3]), (2.0, WIDTHS[:1])) for w in widths
+            for s in range(3)]
+    res = gc.continuum(pd.DataFrame(rows), bootstrap=20)
+    assert list(res["aspects"]) == [4.0] and res["too_few_widths"] == {2.0: [30.0]}
+    assert res["aspects"][4.0]["limits"]["runout"]["limit"] == pytest.approx(10.0, abs=0.05)
+
+
+def test_cli_on_the_stored_data():
+    res = run_cli("continuum", "--bootstrap", "20", "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    for aspect in ("4.0", "7.7"):
+        lim = out["aspects"][aspect]["limits"]["runout"]
+        assert lim["interval"][0] <= lim["limit"] <= lim["interval"][1]
+        assert len(out["aspects"][aspect]["widths"]) >= 3
+
+
+def test_cli_bad_input_is_one_line():
+    res = run_cli("continuum", "/nonexistent-dir")
+    assert res.returncode == 2 and res.stderr.count("\n") == 1
+    res = run_cli("continuum", "--bootstrap", "1")
+    assert res.returncode == 2 and "bootstrap" in res.stderr

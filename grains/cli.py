@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,thresholds,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -142,6 +142,15 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
     c.add_argument("--json", action="store_true")
 
+    t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
+                       description="Re-apply the gap rule, the thick-front threshold and the "
+                                   "rest speed, over ranges in grain units and fixed in r0, to "
+                                   "the stored width-series runs (nothing is run again).")
+    t.add_argument("directory", nargs="?", default="data/grains",
+                   help="data directory (default data/grains)")
+    t.add_argument("--aspects", type=_float_list, default=None, help="only these aspects")
+    t.add_argument("--json", action="store_true")
+
     m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
     m.add_argument("directory")
     m.add_argument("--verify", action="store_true", help="verify instead of writing")
@@ -231,6 +240,20 @@ def _cmd_continuum(args) -> int:
     return 0
 
 
+def _cmd_thresholds(args) -> int:
+    from .continuum import width_runs
+    from .thresholds import sensitivity, to_markdown
+
+    runs = width_runs(args.directory)
+    if args.aspects:
+        runs = runs[runs["aspect"].isin(args.aspects)]
+        if len(runs) == 0:
+            raise ValueError(f"no stored runs at aspects {args.aspects}")
+    table = sensitivity(runs, args.directory)
+    print(table.to_json(orient="records") if args.json else to_markdown(table))
+    return 0
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -245,7 +268,7 @@ def _cmd_manifest(args) -> int:
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
-            "manifest": _cmd_manifest}
+            "thresholds": _cmd_thresholds, "manifest": _cmd_manifest}
 
 
 def main(argv=None) -> int:

@@ -8,12 +8,16 @@ Modules
 ``dynamics``     the comparison at one aspect ratio (figures 3, 5, 6; ``comparison.csv``)
 ``misfit``       relative differences and L1 distances
 ``calibrate``    fitting mu to the grain runouts, with a bootstrap interval
-``sweeps``       the shallow-water sweeps the report needs
+``accuracy``     the named numerical settings and the discretisation error estimates
+``sweeps``       the shallow-water sweeps the report needs, on one process pool
+``widths``       the box-width study
+``progress``     stage lines with elapsed time and progress bars on stderr
+``animate``      the film: grain snapshots with shallow water's h(x, t) over them
 ``laws``         our fits beside the paper's laws (``laws.csv``)
 ``extrafits``    runout law against mu and h_i, no-rain runout, fitted-mu law
 ``figures``      every figure, drawn from saved results only
 ``report``       the main job; ``reportmd`` writes ``report.md``
-``cli``          ``python -m compare report|calibrate|figures``
+``cli``          ``python -m compare report|calibrate|figures|animate``
 
 Units: lengths r0, times t0 = sqrt(2 r0/g) (g = 2 in shallow water), velocities
 sqrt(g r0). Grain arrays (d = 1, g = 1) are converted in ``grainruns``.

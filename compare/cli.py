@@ -225,6 +225,9 @@ def main(argv=None) -> int:
     except ValueError as exc:
         sys.stderr.write(f"python -m compare {args.command}: error: {_one_line(exc)}\n")
         return EXIT_BAD_INPUT
+    except RuntimeError as exc:     # shallow.UnstableRunError: a solver failure, not bad input
+        sys.stderr.write(f"python -m compare {args.command}: failed: {_one_line(exc)}\n")
+        return 1
     except OSError as exc:      # a disk that fills, a directory removed under us
         sys.stderr.write(f"python -m compare {args.command}: error: {exc.filename or ''}: "
                          f"{exc.strerror or exc}\n")

@@ -82,6 +82,9 @@ class Stages:
         if compiling:
             self.compiling_notice()
         with self.stage("kernels", "compiling" if compiling else "loading") as st:
+            t = time.perf_counter()
             for numerics in numerics_list:
                 solve_column(dict(aspect=2.0, cells=50), numerics)
-            st["done"] = "ready"
+            # the cache can hold some kernels and not others (an older run of one scheme)
+            st["done"] = ("ready" if compiling or time.perf_counter() - t < 5.0
+                          else "compiled (the cache did not hold them all)")

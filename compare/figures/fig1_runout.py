@@ -1,8 +1,9 @@
 """Figure 1: runout (r_inf - r0)/r0 and final height h_inf/r0 against a, log-log.
 
 Reads ``sweep_main.csv``, ``sweep_norain.csv``, ``laws.csv``, ``extra_fits.csv``
-and, if present, ``grains_runs.csv`` (planar grain runouts and their fit: the
-reference box width filled, the width studies' wider boxes open).
+and, if present, ``grains_runs.csv`` (planar grain runouts at their measured
+aspect ratios and their fit: the reference box width filled, the width
+studies' wider boxes open).
 """
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import os
 
 import numpy as np
 
-from ..grainruns import reference_width
+from ..grainruns import column_aspect, reference_width
 from .saved import law_row, read_csv
 from .style import aspect_ticks, figure, save_png
 
@@ -58,10 +59,11 @@ def plot(results_dir, out) -> str:
         if geometry == "planar" and grains is not None and len(grains):
             reference = reference_width(grains)
             wider = grains.drop(reference.index)
-            ax.loglog(reference["aspect"], reference["runout"], "^", color="tab:red", ms=5,
+            # at each column's measured aspect, as in the fit (compare.grainruns.column_aspect)
+            ax.loglog(column_aspect(reference), reference["runout"], "^", color="tab:red", ms=5,
                       label=f"grains (pymunk), runout, every seed, {_width(reference)} box")
             if len(wider):
-                ax.loglog(wider["aspect"], wider["runout"], "^", mfc="none", color="tab:red",
+                ax.loglog(column_aspect(wider), wider["runout"], "^", mfc="none", color="tab:red",
                           ms=5, label="grains, wider boxes (width study)")
             fit = extra[extra["kind"] == "grains"]
             if len(fit) and np.isfinite(fit["prefactor"].iloc[0]):

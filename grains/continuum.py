@@ -6,6 +6,12 @@ For each aspect with runs at three widths or more, each quantity Q (runout,
 t_inf = ``duration_99``, h_inf = ``final_height``, the measured aspect) is
 fitted against x = d/W = 1/W (W in d) with candidate forms
 
+``runout_thick_r0`` is the front of the contiguous mass where it is thicker
+than ``THICK_R0`` r0, re-measured on every run's final frame: the gap-rule
+runout counts a front layer of a few grains, a thickness that shrinks in r0
+as W grows, so this is the definition that stays the same in the paper's
+units (and the one a depth-averaged model can be held to).
+
 ``linear``
     Q = Q_inf + b x
 ``power``
@@ -40,8 +46,14 @@ import os
 import numpy as np
 import pandas as pd
 
-#: Quantities extrapolated (CSV columns of an ensemble).
-QUANTITIES = ("runout", "duration_99", "final_height", "aspect_measured")
+from .deposit import DepositMeasure
+from .snapshots import load_run
+
+#: Quantities extrapolated (CSV columns of an ensemble, and ``runout_thick_r0``).
+QUANTITIES = ("runout", "runout_thick_r0", "duration_99", "final_height", "aspect_measured")
+#: Thickness of the front fixed in the paper's unit [r0]: 1.5 d (the runs'
+#: ``thick_threshold``) in a 30 d box, 6 d in a 120 d one.
+THICK_R0 = 0.1
 #: Range and step of the exponent grid of the power form.
 P_MIN, P_MAX, P_STEP = 0.25, 4.0, 0.05
 #: Bootstrap resamples and the central confidence of the interval.
@@ -73,7 +85,21 @@ def width_runs(data_dir) -> pd.DataFrame:
     if not frames:
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
-    return runs.drop_duplicates(["aspect", "width", "seed"]).reset_index(drop=True)
+    runs = runs.drop_duplicates(["aspect", "width", "seed"]).reset_index(drop=True)
+    runs["runout_thick_r0"] = [
+        thick_front_r0(os.path.join(os.fspath(data_dir), d, f))
+        for d, f in zip(runs["directory"], runs["file"])]
+    return runs
+
+
+def thick_front_r0(path, thickness_r0: float = THICK_R0) -> float:
+    """Runout [r0] of the final deposit's front thicker than ``thickness_r0`` r0."""
+    run = load_run(path)
+    r0 = run.meta["r0_d"]
+    params = run.meta["params"]
+    m = DepositMeasure(run.x[-1].astype(float), run.y[-1].astype(float),
+                       run.radius.astype(float), params["front_gap"], thickness_r0 * r0)
+    return (m.thick_front - r0) / r0
 
 
 def _design(form: str, x: np.ndarray, p: float = 1.0) -> np.ndarray:
@@ -229,14 +255,16 @@ def to_markdown(result: dict) -> str:
     lines = []
     for aspect, res in result["aspects"].items():
         lines += [f"### a = {aspect:g}", "",
-                  "| W [d] | seeds | N | runout | t_inf (99 %) | h_inf | measured a |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| W [d] | seeds | N | runout | runout (front > 0.1 r0) | t_inf (99 %) | h_inf "
+                  "| measured a |",
+                  "|---|---|---|---|---|---|---|---|"]
         for w, s in res["per_width"].items():
             def ms(q):
                 v = s[q]
                 return f"{v['mean']:.3f}" + (f" ± {v['std']:.3f}" if v["std"] is not None else "")
             lines.append(f"| {w:g} | {s['seeds']} | {s['grains']:.0f} | {ms('runout')} | "
-                         f"{ms('duration_99')} | {ms('final_height')} | {ms('aspect_measured')} |")
+                         f"{ms('runout_thick_r0')} | {ms('duration_99')} | {ms('final_height')} | "
+                         f"{ms('aspect_measured')} |")
         lines += ["", "| quantity | chosen form | limit W → ∞ | 95 % interval | ± % | "
                       "other forms: limit (LOWO error) |", "|---|---|---|---|---|---|"]
         for q, lim in res["limits"].items():

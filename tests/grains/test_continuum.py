@@ -81,7 +81,8 @@ def test_the_interval_is_a_function_of_the_data():
 
 def test_continuum_skips_aspects_with_few_widths():
     rows = [{"aspect": a, "width": w, "seed": s, "grains": 100 * w, "runout": 10 - 30 / w + s * 0.01,
-             "duration_99": 8.0 + s * 0.01, "final_height": 1.0, "aspect_measured": a}
+             "duration_99": 8.0 + s * 0.01, "final_height": 1.0, "aspect_measured": a,
+             "runout_thick_r0": 9 - 30 / w}
             for a, widths in ((4.0, WIDTHS[:3]), (2.0, WIDTHS[:1])) for w in widths
             for s in range(3)]
     res = gc.continuum(pd.DataFrame(rows), bootstrap=20)

@@ -77,3 +77,11 @@ def test_mp4_without_ffmpeg_is_a_clear_error(saved, tmp_path, monkeypatch):
 def test_strip_without_grain_runs_says_so(saved, tmp_path):
     path = write_strip(str(saved / "res"), str(tmp_path / "s.png"), grains_dir=str(tmp_path))
     assert open(path, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_acceptance_gif_from_the_real_grain_data(tmp_path):
+    out = tmp_path / "a.gif"
+    assert main(["animate", "--aspect", "7.7", "--out", str(out), "--results",
+                 str(tmp_path / "res"), "--quiet"]) == 0
+    assert Image.open(out).n_frames >= 20

@@ -157,3 +157,22 @@ def test_report_without_grain_data_says_so(tmp_path):
     assert np.all(np.isfinite(c.loc[c["quantity"] == "runout", "shallow_water"]))
     for name in FIGURES:
         assert os.path.getsize(out / name) > 10_000
+
+
+def test_first_run_says_it_is_compiling(monkeypatch, capsys):
+    import compare.progress as progress
+    monkeypatch.setattr(progress, "kernels_cached", lambda: False)
+    progress.Stages().warm_up([ACCURATE.numerics])
+    err = capsys.readouterr().err.splitlines()
+    assert "compiling the shallow-water kernels" in err[0]
+    assert err[-1].split("] ", 1)[1].startswith("kernels: ready")
+
+
+@pytest.mark.slow
+def test_cli_report_quick_on_the_real_data_is_quiet_with_quiet(tmp_path, capsys):
+    from compare.cli import main
+    assert main(["report", "--quick", "--quiet", "--out", str(tmp_path / "r")]) == 0
+    assert capsys.readouterr().err == ""
+    c = pd.read_csv(tmp_path / "r" / "comparison.csv")
+    head = c[c["quantity"].isin(["runout", "duration"])]
+    assert np.all(head["shallow_water_error_relative"] <= 0.005)

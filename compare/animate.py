@@ -93,7 +93,7 @@ def pick_run(runs, aspect, seed=None, width=None):
     return sub.sort_values(["width", "seed"]).iloc[0]
 
 
-class Scene:
+class FrameDrawer:
     """One matplotlib figure redrawn per frame (grains, shallow water, time)."""
 
     def __init__(self, run, sw, dpi=80, width_in=8.0):
@@ -178,7 +178,7 @@ def load_inputs(results_dir, aspect, seed=None, width=None, grains_dir=None):
 
 def frames(run, sw, every=1, dpi=80):
     """RGB frames of every ``every``-th valid snapshot (a generator)."""
-    scene = Scene(run, sw, dpi=dpi)
+    scene = FrameDrawer(run, sw, dpi=dpi)
     try:
         for k in scene.frames[::max(int(every), 1)]:
             yield scene.draw(k)
@@ -256,7 +256,7 @@ def write_strip(results_dir, out, aspect=ANIMATION_ASPECT, grains_dir=None,
         ax.axis("off")
         ax.text(0.5, 0.5, f"no animation: {exc}", ha="center", va="center", fontsize=9)
         return save_png(fig, out)
-    scene = Scene(run, sw, dpi=70, width_in=8.0)
+    scene = FrameDrawer(run, sw, dpi=70, width_in=8.0)
     try:
         picks = [int(scene.frames[np.argmin(np.abs(scene.times[scene.frames] - t))])
                  for t in times]

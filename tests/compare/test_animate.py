@@ -6,7 +6,7 @@ import pytest
 from PIL import Image
 
 from compare.accuracy import ACCURATE, Setting
-from compare.animate import (Scene, animation_path, load_inputs, read_animation_profiles,
+from compare.animate import (FrameDrawer, animation_path, load_inputs, read_animation_profiles,
                              save_animation_profiles, write_movie, write_strip)
 from compare.cli import main
 
@@ -38,7 +38,7 @@ def test_profiles_are_saved_every_tenth_of_t0_and_read_back(saved):
 def test_a_frame_shows_the_grains_and_the_profile(saved):
     run, sw = load_inputs(str(saved / "res"), 7.7, seed=1, grains_dir=str(saved / "grains"))
     assert run.meta["seed"] == 1
-    scene = Scene(run, sw)
+    scene = FrameDrawer(run, sw)
     try:
         image = scene.draw(scene.frames[5])
         # the shallow-water line is the one red thing in the frame

@@ -15,7 +15,7 @@ ASPECT = 7.7
 
 
 def misfit_text(comparison, aspect, quantities=("runout", "duration_99", "duration")) -> str:
-    """Lines 'quantity SW=.. grains=..±.. rel=..' for the scalar misfits."""
+    """Lines 'quantity SW ..±err grains ..±sd: rel' for the scalar misfits (err: discretisation)."""
     rows = comparison[np.isclose(comparison["aspect"], aspect)]
     lines = []
     for q in quantities:
@@ -24,13 +24,15 @@ def misfit_text(comparison, aspect, quantities=("runout", "duration_99", "durati
             continue
         r = r.iloc[0]
         unit = "r0" if q == "runout" else "t0"
+        err = r.get("shallow_water_error", np.nan)
+        sw = f"{r['shallow_water']:.2f}" + (f"±{err:.2f}" if np.isfinite(err) else "")
         if np.isfinite(r["grains_mean"]):
             spread = f"±{r['grains_std']:.2f}" if np.isfinite(r["grains_std"]) else ""
-            lines.append(f"{q:11s} SW {r['shallow_water']:.2f} {unit}, grains "
+            lines.append(f"{q:11s} SW {sw} {unit}, grains "
                          f"{r['grains_mean']:.2f}{spread} (n={int(r['seeds'])}): "
                          f"{100 * r['relative_difference']:+.1f}%")
         else:
-            lines.append(f"{q:11s} SW {r['shallow_water']:.2f} {unit}; no grain data")
+            lines.append(f"{q:11s} SW {sw} {unit}; no grain data")
     return "\n".join(lines)
 
 

@@ -33,7 +33,8 @@ def test_matrix_covers_the_axes():
         cells = [c for c in CELLS if c.geometry == geometry]
         p = [c.column_params() for c in cells]
         assert {0.5, 2.0, 30.0, 50.0} <= {x["aspect"] for x in p}
-        assert {0.0, 1e-12, 1e-7, 1e-3} <= {x["eps"] for x in p}
+        # eps above 1e-5 h_i is rejected by column_scene (tests/shallow/test_eps_bound.py)
+        assert {0.0, 1e-12, 1e-7, 1e-6} <= {x["eps"] for x in p}
         assert {50, 16000} <= {x["cells"] for x in p}
         assert {0.0, 0.05, 0.45, 2.0} <= {x["mu"] for x in p}
         assert {0.5, 1.0, 2.0} <= {x["K"] for x in p}

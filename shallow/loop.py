@@ -26,14 +26,14 @@ from numba import njit
 
 from .kernel import first_order_step
 from .muscl import muscl_step
-from .passes import cell_states, front_position, largest_speed_ratio, workspace
+from .passes import cell_states, front_position, largest_speed_ratio, muscl_workspace, workspace
 from .records import (AT_REST, CONTINUE, DT_REDUCTIONS, FIRST_ORDER, FRONT, FRONT_AT_BOUNDARY,
                       FRONT_CELL, FRONT_MOVED_AT, MAX_STEPS, N_SAMPLES, NEXT_SAMPLE, NON_FINITE,
                       REACHED_T_STOP, REST_TIME, SAMPLES_FULL, STEPS)
-from .riemann.states import JIT
+from .riemann.states import JIT, PASS
 
 
-@njit(**JIT)
+@njit(**PASS)
 def proposed_step(ratio, ctl, t, t_stop, counters):
     """dt = cfl / ratio, or the fixed step if smaller (else counted as a
     reduction), cut so that the step ends at t_stop at the latest."""
@@ -48,7 +48,7 @@ def proposed_step(ratio, ctl, t, t_stop, counters):
     return dt
 
 
-@njit(**JIT)
+@njit(**PASS)
 def after_step(h, geom, ctl, track, span, outcome):
     """Bookkeeping after an accepted step over ``span`` = (t_start, t).
 
@@ -106,7 +106,8 @@ def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
     -------
     status : int (shallow.records: REACHED_T_STOP, AT_REST, ...), t : float
     """
-    work = workspace(h.size, ledger.size, ctl.order)
+    work = workspace(h.size)
+    mw = muscl_workspace(h.size, ledger.size, ctl.order)
     cell_states(h, hu, phys, work.u, work.sq)
     ratio = largest_speed_ratio(work.u, work.sq, geom.inv_width, phys.sqrt_gK)
     counters = track.counters
@@ -128,7 +129,7 @@ def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
                 h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt)
         else:
             dt, active, finite, i_front, ratio = muscl_step(
-                h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt)
+                h, hu, geom, phys, ctl, eff, work, mw, ledger, counters, t, dt)
         t_start = t
         t = t + dt
         taken += 1

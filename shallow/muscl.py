@@ -35,10 +35,10 @@ copy of the state); any clipping that remains is ledgered, as in first order.
 from numba import njit
 
 from . import ledger as L
-from .passes import cell_states, face_rule, outflow
+from .passes import cell_states, copy_into, face_rule, fill, outflow
 from .records import RETAKES
 from .riemann.faces import face_fluxes, largest
-from .riemann.states import JIT, cell_state
+from .riemann.states import JIT, PASS, cell_state
 from .sources import clip, friction_and_states, rain, rained_depth, settle, source_volume
 
 CFL_MAX = 0.5
@@ -58,14 +58,13 @@ def limited_slope(d_minus, d_plus, limiter):
     return s * slope if d_minus * d_plus > 0.0 else 0.0
 
 
-@njit(**JIT)
-def predicted_faces(h, hu, geom, phys, ctl, work, dt):
-    """Face states at t + dt/2 of every cell: minus (left) side ``work.minus`` =
-    (hm, hum, um, sqm) and plus (right) side ``work.plus``; ``work.h_half``: the
+@njit(**PASS)
+def predicted_faces(h, hu, u, geom, phys, ctl, mw, dt):
+    """Face states at t + dt/2 of every cell: minus (left) side ``mw.minus`` =
+    (hm, hum, um, sqm) and plus (right) side ``mw.plus``; ``mw.h_half``: the
     predicted cell average depth (written as selections so the loop vectorises).
-    Uses the cell velocities ``work.u`` and the limiter ``ctl.limiter``."""
+    Uses the cell velocities ``u`` and the limiter ``ctl.limiter``."""
     n = h.size
-    u = work.u
     area = geom.area
     inv_volume = geom.inv_volume
     gK = phys.gK
@@ -74,9 +73,9 @@ def predicted_faces(h, hu, geom, phys, ctl, work, dt):
     limiter = ctl.limiter
     left_open = ctl.left_open
     right_open = ctl.right_open
-    hm, hum, um, sqm = work.minus
-    hp, hup, up, sqp = work.plus
-    h_half = work.h_half
+    hm, hum, um, sqm = mw.minus
+    hp, hup, up, sqp = mw.plus
+    h_half = mw.h_half
     for i in range(n):
         hi = h[i]
         ui = u[i]
@@ -121,19 +120,18 @@ def predicted_faces(h, hu, geom, phys, ctl, work, dt):
         sqp[i] = sq_p
 
 
-@njit(**JIT)
-def conservative_update(h, hu, geom, phys, work, dt):
-    """h, hu += the flux divergence of ``work.faces``, hoop pressure at the half
-    step (``work.h_half``); returns (changed, negative)."""
+@njit(**PASS)
+def conservative_update(h, hu, geom, phys, faces, h_half, dt):
+    """h, hu += the flux divergence of ``faces``, hoop pressure at the half
+    step (depth ``h_half``); returns (changed, negative)."""
     changed = False
     negative = False
     area = geom.area
     inv_volume = geom.inv_volume
     gK = phys.gK
-    h_half = work.h_half
-    Fh = work.faces.Fh
-    Fhu = work.faces.Fhu
-    held = work.faces.held
+    Fh = faces.Fh
+    Fhu = faces.Fhu
+    held = faces.held
     for i in range(h.size):
         hi = h[i]
         lam = dt * inv_volume[i]
@@ -151,7 +149,7 @@ def conservative_update(h, hu, geom, phys, work, dt):
     return changed, negative
 
 
-@njit(**JIT)
+@njit(**PASS)
 def half_sources(h, hu, geom, phys, eff, work, span, stays, front_threshold, ledger):
     """Rain over ``span`` = (t0, t1), dry rule, Coulomb projection over t1 - t0
     (given as ``span[2]``); refresh the cell states (``stays``: the static cells,
@@ -168,10 +166,11 @@ def half_sources(h, hu, geom, phys, eff, work, span, stays, front_threshold, led
     return moving or changed, finite, i_front, largest(work.speed)
 
 
-@njit(**JIT)
-def muscl_step(h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt):
+@njit(**PASS)
+def muscl_step(h, hu, geom, phys, ctl, eff, work, mw, ledger, counters, t, dt):
     """One MUSCL-Hancock step from t, of length dt or shorter; contract and returns
-    as :func:`shallow.kernel.first_order_step`.
+    as :func:`shallow.kernel.first_order_step`, plus its own scratch ``mw``
+    (a :class:`~shallow.records.MusclWork`).
 
     A step whose predicted face Courant number exceeds CFL_MAX is retaken
     from a copy of the state, shorter (counted in ``counters[RETAKES]``). An
@@ -182,21 +181,21 @@ def muscl_step(h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt):
     faces = work.faces
     rule = face_rule(phys, ctl, eff)
     front_threshold = ctl.front_threshold
-    work.h_old[:] = h
-    work.hu_old[:] = hu
-    work.ledger_old[:] = ledger
+    copy_into(mw.h_old, h)
+    copy_into(mw.hu_old, hu)
+    copy_into(mw.ledger_old, ledger)
     while True:
         half = 0.5 * dt
         moving_a, finite, _, _ = half_sources(h, hu, geom, phys, eff, work, (t, t + half, half),
-                                              work.none_stay, front_threshold, ledger)
-        predicted_faces(h, hu, geom, phys, ctl, work, dt)
-        ratio, fb = face_fluxes((h, hu), work.plus, work.minus, geom.inv_face_width, rule, faces)
+                                              mw.none_stay, front_threshold, ledger)
+        predicted_faces(h, hu, work.u, geom, phys, ctl, mw, dt)
+        ratio, fb = face_fluxes((h, hu), mw.plus, mw.minus, geom.inv_face_width, rule, faces)
         courant = ratio * dt
         if courant <= CFL_MAX * (1.0 + 1e-12) or not (courant == courant):
             break
-        h[:] = work.h_old
-        hu[:] = work.hu_old
-        ledger[:] = work.ledger_old
+        copy_into(h, mw.h_old)
+        copy_into(hu, mw.hu_old)
+        copy_into(ledger, mw.ledger_old)
         cell_states(h, hu, phys, work.u, work.sq)
         dt = dt * min(ctl.cfl, CFL_MAX) / courant
         counters[RETAKES] += 1
@@ -205,8 +204,8 @@ def muscl_step(h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt):
     if eff.friction and not eff.external:
         settle(h, hu, geom, phys, eff, faces, stays, (dt, half), 0.0, False)
     else:
-        stays[:] = False
-    changed, negative = conservative_update(h, hu, geom, phys, work, dt)
+        fill(stays, False)
+    changed, negative = conservative_update(h, hu, geom, phys, faces, mw.h_half, dt)
     if eff.external:
         src_h = eff.src_h
         src_hu = eff.src_hu

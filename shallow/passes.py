@@ -9,18 +9,19 @@ Each is a branch-free loop over cells (so the compiler vectorises it):
 * :func:`outflow` -- mass and energy through open ends (ledgered),
 * :func:`front_position` -- the front, interpolated between cell centres,
 * :func:`face_inverse_widths` -- 1/w at the faces (w: the narrower cell),
-* :func:`face_rule`, :func:`workspace` -- the face rule and the scratch of a run.
+* :func:`face_rule`, :func:`workspace`, :func:`muscl_workspace` -- the face rule
+  and the scratch of a run.
 """
 import numpy as np
 from numba import njit
 
 from . import ledger as L
-from .records import MUSCL_HANCOCK, Work
+from .records import MUSCL_HANCOCK, MusclWork, Work
 from .riemann.faces import FaceArrays, FaceRule
-from .riemann.states import JIT, cell_state
+from .riemann.states import JIT, PASS, cell_state
 
 
-@njit(**JIT)
+@njit(**PASS)
 def cell_states(h, hu, phys, u, sq):
     """Fill u and sqrt(h) of every cell (see shallow.riemann.states.cell_state)."""
     h_dry = phys.h_dry
@@ -31,7 +32,21 @@ def cell_states(h, hu, phys, u, sq):
         sq[i] = sqi
 
 
-@njit(**JIT)
+@njit(**PASS)
+def copy_into(target, source):
+    """target[:] = source, as a loop (slice assignment needs reference counting)."""
+    for i in range(target.size):
+        target[i] = source[i]
+
+
+@njit(**PASS)
+def fill(target, value):
+    """target[:] = value, as a loop."""
+    for i in range(target.size):
+        target[i] = value
+
+
+@njit(**PASS)
 def total(values):
     """Sum with four interleaved accumulators (so the loop vectorises)."""
     n = values.size
@@ -50,7 +65,7 @@ def total(values):
     return (s0 + s1) + (s2 + s3)
 
 
-@njit(**JIT)
+@njit(**PASS)
 def largest_speed_ratio(u, sq, inv_width, sqrt_gK):
     """max_i (|u_i| + c_i) / w_i (0 if everything is still and dry)."""
     ratio = 0.0
@@ -73,7 +88,7 @@ def face_inverse_widths(cfl_width):
     return out
 
 
-@njit(**JIT)
+@njit(**PASS)
 def front_position(h, centres, dx, i_front, threshold):
     """Outermost point where h exceeds ``threshold``, linearly interpolated.
 
@@ -90,7 +105,7 @@ def front_position(h, centres, dx, i_front, threshold):
     return centres[i_front] + dx * (hi - threshold) / (hi - hn)
 
 
-@njit(**JIT)
+@njit(**PASS)
 def outflow(h, hu, geom, phys, ctl, dt, Fh, ledger):
     """Ledger the mass and energy crossing open boundaries (out counted positive).
 
@@ -115,7 +130,7 @@ def outflow(h, hu, geom, phys, ctl, dt, Fh, ledger):
             ledger[L.ENERGY_OUT] += dt * area[n] * Fh[n] * (0.5 * ub * ub + gK * hb)
 
 
-@njit(**JIT)
+@njit(**PASS)
 def face_rule(phys, ctl, eff):
     """The :class:`~shallow.riemann.faces.FaceRule` of a run's records."""
     return FaceRule(ctl.solver_id, phys.gK, phys.sqrt_gK, phys.h_dry, eff.hold_slope,
@@ -123,14 +138,20 @@ def face_rule(phys, ctl, eff):
 
 
 @njit(**JIT)
-def workspace(n, ledger_size, order):
-    """A :class:`~shallow.records.Work` for N = ``n`` cells (the MUSCL-Hancock
-    arrays only at order 2)."""
+def workspace(n):
+    """A :class:`~shallow.records.Work` for N = ``n`` cells."""
     faces = FaceArrays(np.empty(n + 1), np.empty(n + 1), np.empty(n + 1, dtype=np.bool_),
                        np.empty(n + 1), np.empty(n + 1, dtype=np.bool_))
+    return Work(np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_),
+                faces)
+
+
+@njit(**JIT)
+def muscl_workspace(n, ledger_size, order):
+    """A :class:`~shallow.records.MusclWork` for N = ``n`` cells (empty arrays
+    unless ``order`` is MUSCL_HANCOCK)."""
     m = n if order == MUSCL_HANCOCK else 0
     minus = (np.empty(m), np.empty(m), np.empty(m), np.empty(m))
     plus = (np.empty(m), np.empty(m), np.empty(m), np.empty(m))
-    return Work(np.empty(n), np.empty(n), faces, np.empty(n), np.empty(n),
-                np.empty(n, dtype=np.bool_), minus, plus, np.empty(m), np.empty(m),
-                np.empty(m), np.empty(ledger_size if m else 0), np.zeros(m, dtype=np.bool_))
+    return MusclWork(minus, plus, np.empty(m), np.empty(m), np.empty(m),
+                     np.empty(ledger_size if m else 0), np.zeros(m, dtype=np.bool_))

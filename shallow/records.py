@@ -91,16 +91,19 @@ Track.__doc__ = """Bookkeeping carried across calls: counters (N_COUNTERS,) int6
 front (N_FRONT,) float64, by the named indices of this module; sample_t,
 sample_front (capacity,) the recorded front series."""
 
-Work = namedtuple("Work", "u sq faces energy speed stays minus plus h_half h_old hu_old "
-                          "ledger_old none_stay")
-Work.__doc__ = """Scratch of one call of the loop (allocated by shallow.passes.workspace).
+Work = namedtuple("Work", "u sq energy speed stays faces")
+Work.__doc__ = """Per-step scratch of the loop (allocated by shallow.passes.workspace).
 
-u, sq (N,) cell velocity and sqrt(h); faces a shallow.riemann.faces.FaceArrays;
-energy, speed (N,) per-cell friction work and (|u| + c)/w; stays (N,) bool
-cells friction holds at rest; MUSCL-Hancock only (size 0 at first order):
-minus, plus tuples (h, hu, u, sq) of (N,) face states, h_half (N,) predicted
-depth, h_old, hu_old (N,) and ledger_old the state a retaken step restarts
-from, none_stay (N,) all False."""
+u, sq (N,) cell velocity and sqrt(h); energy, speed (N,) per-cell friction
+work and (|u| + c)/w; stays (N,) bool cells friction holds at rest; faces a
+shallow.riemann.faces.FaceArrays. Kept small: it is passed to every pass of
+a step."""
+
+MusclWork = namedtuple("MusclWork", "minus plus h_half h_old hu_old ledger_old none_stay")
+MusclWork.__doc__ = """The extra scratch of MUSCL-Hancock (size 0 at first order):
+minus, plus tuples (h, hu, u, sq) of (N,) face states; h_half (N,) predicted
+depth; h_old, hu_old (N,) and ledger_old the state a retaken step restarts
+from; none_stay (N,) all False."""
 
 
 # -- building the records (Python side) -------------------------------------------

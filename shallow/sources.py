@@ -32,7 +32,7 @@ from numba import njit
 
 from . import ledger as L
 from .passes import total
-from .riemann.states import JIT
+from .riemann.states import JIT, PASS
 
 
 @njit(inline="always", **JIT)
@@ -55,7 +55,7 @@ def stays_at_rest(hu, increment, h, rained, mu_g, dt_cap):
     return (hu == 0.0) & (abs(increment) <= mu_g * (h + rained) * dt_cap)
 
 
-@njit(**JIT)
+@njit(**PASS)
 def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_momentum):
     """With friction: no mass crosses a face whose two cells are at rest and stay so.
 
@@ -104,7 +104,7 @@ def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_moment
         Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
 
 
-@njit(**JIT)
+@njit(**PASS)
 def clip(h, volume):
     """Raise negative depths to 0; returns the volume added (ledgered)."""
     added = 0.0
@@ -115,7 +115,7 @@ def clip(h, volume):
     return added
 
 
-@njit(**JIT)
+@njit(**PASS)
 def rained_depth(eff, g, t0, t1):
     """Depth per unit area rained over [t0, t1]: g (b^2 - t0^2)/2 with b = min(t1, t_f)."""
     if eff.rain_on and t0 < eff.rain_t_end:
@@ -124,7 +124,7 @@ def rained_depth(eff, g, t0, t1):
     return 0.0
 
 
-@njit(**JIT)
+@njit(**PASS)
 def rain(h, hu, geom, phys, eff, depth, ledger):
     """Add the rained ``depth`` with zero momentum on cells rain_lo..rain_hi-1;
     book E_q, D_q and the rained volume. Returns True if any depth changed."""
@@ -152,7 +152,7 @@ def rain(h, hu, geom, phys, eff, depth, ledger):
     return rain_volume > 0.0
 
 
-@njit(**JIT)
+@njit(**PASS)
 def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold, ledger):
     """Dry cells lose their momentum, the Coulomb projection over dt (if
     ``eff.friction``), then the cell states ``work.u``, ``work.sq`` for the next step.
@@ -209,7 +209,7 @@ def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold
     return moving, finite, i_front
 
 
-@njit(**JIT)
+@njit(**PASS)
 def source_volume(geom, eff, dt, scratch, ledger):
     """Book the volume the external source adds over dt (rates ``eff.src_h``)."""
     volume = geom.volume

@@ -25,7 +25,7 @@ from numba import njit
 
 from .hlle import hlle_flux_cells
 from .roe import is_dry_face, roe_dry, roe_flux_cells, roe_regular, roe_wet
-from .states import JIT
+from .states import JIT, PASS
 
 ABS_BITS = 0x7FFFFFFFFFFFFFFF
 WET, DRY, ANY = 0, 1, 2   # kinds of face blocks (see _roe_faces)
@@ -53,26 +53,21 @@ def face_flux(solver_id, L, R, gK, h_dry):
 
 
 @njit(inline="always", **JIT)
-def _side(arrays, i, sqrt_gK):
-    """The cell-state tuple (h, hu, u, sqrt h, c) of entry i of (h, hu, u, sq) arrays."""
-    return (arrays[0][i], arrays[1][i], arrays[2][i], arrays[3][i], sqrt_gK * arrays[3][i])
-
-
-@njit(inline="always", **JIT)
-def _store(j, flux, averages_l, averages_r, hold_slope, inv_face_width, out):
+def _store(j, flux, averages_l, averages_r, hold_slope, inv_face_width, Fh, Fhu, held, ratio):
     """Face j's flux (Fh, Fhu, smax), held if both cell averages (h, hu) are at rest
-    and differ by at most ``hold_slope`` in depth."""
+    and differ by at most ``hold_slope`` in depth. Plain arrays (not the
+    FaceArrays record), so that the loops calling it vectorise."""
     f_h, f_hu, smax = flux
     hL, huL = averages_l
     hR, huR = averages_r
     hold = (huL == 0.0) & (huR == 0.0) & (abs(hR - hL) <= hold_slope)
-    out.Fh[j] = 0.0 if hold else f_h
-    out.Fhu[j] = f_hu
-    out.held[j] = hold
-    out.ratio[j] = smax * inv_face_width[j]
+    Fh[j] = 0.0 if hold else f_h
+    Fhu[j] = f_hu
+    held[j] = hold
+    ratio[j] = smax * inv_face_width[j]
 
 
-@njit(**JIT)
+@njit(**PASS)
 def dry_extent(hp, hm, h_dry):
     """(first, last, count) of the interior faces j = 1..n-1 with a dry side.
 
@@ -90,7 +85,7 @@ def dry_extent(hp, hm, h_dry):
     return first, last, count
 
 
-@njit(**JIT)
+@njit(**PASS)
 def _roe_faces(block, cells, plus, minus, inv_face_width, rule, out):
     """Roe at faces lo..hi-1 of ``block = (lo, hi, kind)``, branch-free. ``kind``:
     WET (both sides wet: :func:`roe_wet`, no HLLE computed), DRY (a side dry at
@@ -98,12 +93,14 @@ def _roe_faces(block, cells, plus, minus, inv_face_width, rule, out):
     selected per face). All three give roe_regular's flux bit for bit."""
     lo, hi, kind = block
     h, hu = cells
+    hp, hup, up, sqp = plus
+    hm, hum, um, sqm = minus
+    Fh, Fhu, held, ratio, irregular = out
     gK = rule.gK
     sqrt_gK = rule.sqrt_gK
     h_dry = rule.h_dry
     hold_slope = rule.hold_slope
     efix = rule.solver_id == 0
-    irregular = out.irregular
     # j = lo + k with k from 0 and lo >= 1: the compiler then knows j - 1 >= 0
     # (no negative-index wraparound test), so each loop vectorises
     lo = max(lo, 1)
@@ -111,29 +108,32 @@ def _roe_faces(block, cells, plus, minus, inv_face_width, rule, out):
     if kind == WET:
         for k in range(hi - lo):
             j = lo + k
-            f_h, f_hu, smax, regular = roe_wet(_side(plus, j - 1, sqrt_gK),
-                                               _side(minus, j, sqrt_gK), gK, efix)
+            f_h, f_hu, smax, regular = roe_wet(
+                (hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1], sqrt_gK * sqp[j - 1]),
+                (hm[j], hum[j], um[j], sqm[j], sqrt_gK * sqm[j]), gK, efix)
             _store(j, (f_h, f_hu, smax), (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope,
-                   inv_face_width, out)
+                   inv_face_width, Fh, Fhu, held, ratio)
             irregular[j] = not regular
     elif kind == DRY:
         for k in range(hi - lo):
             j = lo + k
-            flux = roe_dry(_side(plus, j - 1, sqrt_gK), _side(minus, j, sqrt_gK), gK, h_dry)
+            flux = roe_dry((hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1], sqrt_gK * sqp[j - 1]),
+                           (hm[j], hum[j], um[j], sqm[j], sqrt_gK * sqm[j]), gK, h_dry)
             _store(j, flux, (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope,
-                   inv_face_width, out)
+                   inv_face_width, Fh, Fhu, held, ratio)
             irregular[j] = False
     else:
         for k in range(hi - lo):
             j = lo + k
-            f_h, f_hu, smax, regular = roe_regular(_side(plus, j - 1, sqrt_gK),
-                                                   _side(minus, j, sqrt_gK), gK, h_dry, efix)
+            f_h, f_hu, smax, regular = roe_regular(
+                (hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1], sqrt_gK * sqp[j - 1]),
+                (hm[j], hum[j], um[j], sqm[j], sqrt_gK * sqm[j]), gK, h_dry, efix)
             _store(j, (f_h, f_hu, smax), (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope,
-                   inv_face_width, out)
+                   inv_face_width, Fh, Fhu, held, ratio)
             irregular[j] = not regular
 
 
-@njit(**JIT)
+@njit(**PASS)
 def _interior(cells, plus, minus, inv_face_width, rule, out):
     """All interior faces through the branch-free formulas.
 
@@ -145,13 +145,20 @@ def _interior(cells, plus, minus, inv_face_width, rule, out):
     h, hu = cells
     n = h.size
     if rule.solver_id == 2:
+        hp, hup, up, sqp = plus
+        hm, hum, um, sqm = minus
+        Fh, Fhu, held, ratio, irregular = out
         sqrt_gK = rule.sqrt_gK
+        gK = rule.gK
+        h_dry = rule.h_dry
+        hold_slope = rule.hold_slope
         for j in range(1, n):
-            flux = hlle_flux_cells(_side(plus, j - 1, sqrt_gK), _side(minus, j, sqrt_gK),
-                                   rule.gK, rule.h_dry)
-            _store(j, flux, (h[j - 1], hu[j - 1]), (h[j], hu[j]), rule.hold_slope,
-                   inv_face_width, out)
-            out.irregular[j] = False
+            flux = hlle_flux_cells(
+                (hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1], sqrt_gK * sqp[j - 1]),
+                (hm[j], hum[j], um[j], sqm[j], sqrt_gK * sqm[j]), gK, h_dry)
+            _store(j, flux, (h[j - 1], hu[j - 1]), (h[j], hu[j]), hold_slope, inv_face_width,
+                   Fh, Fhu, held, ratio)
+            irregular[j] = False
         return
     first, last, count = dry_extent(plus[0], minus[0], rule.h_dry)
     if count == 0:
@@ -168,24 +175,27 @@ def _face(j, L, R, averages_l, averages_r, inv_face_width, rule, out):
     sees the cell averages ``averages_l``, ``averages_r`` = (h, hu). Returns the
     fallback count."""
     f_h, f_hu, smax, fb = face_flux(rule.solver_id, L, R, rule.gK, rule.h_dry)
-    _store(j, (f_h, f_hu, smax), averages_l, averages_r, rule.hold_slope, inv_face_width, out)
+    _store(j, (f_h, f_hu, smax), averages_l, averages_r, rule.hold_slope, inv_face_width,
+           out.Fh, out.Fhu, out.held, out.ratio)
     return fb
 
 
-@njit(**JIT)
+@njit(**PASS)
 def largest(values):
-    """max(|values|), NaN if any is NaN: on the bits, so the loop vectorises."""
+    """max(|values|), NaN if any is NaN: compared on the bits (|x| orders as its
+    bits with the sign cleared, NaN above inf), so the loop vectorises; no
+    allocation, so it runs without reference counting."""
     bits = values.view(np.int64)
     top = 0
+    at = -1
     for j in range(bits.size):
         b = bits[j] & ABS_BITS
+        at = j if b > top else at
         top = b if b > top else top
-    out = np.empty(1, dtype=np.int64)
-    out[0] = top
-    return out.view(np.float64)[0]
+    return abs(values[at]) if at >= 0 else 0.0
 
 
-@njit(**JIT)
+@njit(**PASS)
 def fluxes(states, inv_face_width, rule, out):
     """Numerical fluxes at all N+1 faces, from the cell states (first order).
 
@@ -213,7 +223,7 @@ def fluxes(states, inv_face_width, rule, out):
     return face_fluxes((states[0], states[1]), states, states, inv_face_width, rule, out)
 
 
-@njit(**JIT)
+@njit(**PASS)
 def face_fluxes(cells, plus, minus, inv_face_width, rule, out):
     """Fluxes between reconstructed face states (as :func:`fluxes` otherwise).
 
@@ -229,19 +239,21 @@ def face_fluxes(cells, plus, minus, inv_face_width, rule, out):
     _interior(cells, plus, minus, inv_face_width, rule, out)
     fallbacks = 0
     irregular = out.irregular
+    hp, hup, up, sqp = plus
+    hm, hum, um, sqm = minus
     for j in range(1, n):
         if irregular[j]:
-            fallbacks += _face(j, _side(plus, j - 1, sqrt_gK), _side(minus, j, sqrt_gK),
+            fallbacks += _face(j, (hp[j - 1], hup[j - 1], up[j - 1], sqp[j - 1],
+                                   sqrt_gK * sqp[j - 1]),
+                               (hm[j], hum[j], um[j], sqm[j], sqrt_gK * sqm[j]),
                                (h[j - 1], hu[j - 1]), (h[j], hu[j]), inv_face_width, rule, out)
     s = 1.0 if rule.left_open else -1.0
-    hm, hum, um, sqm = minus
     inner = (hm[0], hum[0], um[0], sqm[0], sqrt_gK * sqm[0])
     ghost = (hm[0], s * hum[0], s * um[0], sqm[0], sqrt_gK * sqm[0])
     fallbacks += _face(0, ghost, inner, (h[0], s * hu[0]), (h[0], hu[0]), inv_face_width,
                        rule, out)
     s = 1.0 if rule.right_open else -1.0
     m = n - 1
-    hp, hup, up, sqp = plus
     inner = (hp[m], hup[m], up[m], sqp[m], sqrt_gK * sqp[m])
     ghost = (hp[m], s * hup[m], s * up[m], sqp[m], sqrt_gK * sqp[m])
     fallbacks += _face(n, inner, ghost, (h[m], hu[m]), (h[m], s * hu[m]), inv_face_width,

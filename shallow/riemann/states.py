@@ -10,6 +10,10 @@ from math import sqrt
 from numba import njit
 
 JIT = dict(cache=True, error_model="numpy")
+# The passes of a step allocate nothing and only read or write arrays their caller
+# owns (the loop's records): compiled without reference counting, they skip an
+# atomic incref/decref pair per array taken from a record, about 1 us a step.
+PASS = dict(JIT, _nrt=False)
 
 
 @njit(inline="always", **JIT)

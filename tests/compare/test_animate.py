@@ -85,3 +85,20 @@ def test_acceptance_gif_from_the_real_grain_data(tmp_path):
     assert main(["animate", "--aspect", "7.7", "--out", str(out), "--results",
                  str(tmp_path / "res"), "--quiet"]) == 0
     assert Image.open(out).n_frames >= 20
+
+
+def test_pick_run_by_seed_and_width_and_a_missing_one(saved, capsys):
+    import pandas as pd
+
+    from compare.animate import pick_run
+    runs = pd.DataFrame({"aspect": [7.7, 7.7, 7.7, 9.1], "seed": [0, 1, 0, 0],
+                         "width": [30.0, 30.0, 60.0, 30.0], "snapshots": [True, True, False, True],
+                         "path": ["a", "b", "c", "d"]})
+    assert pick_run(runs, 7.7)["path"] == "a"
+    assert pick_run(runs, 7.7, seed=1)["path"] == "b"
+    with pytest.raises(ValueError, match="width 60 d"):      # that one has no snapshots
+        pick_run(runs, 7.7, width=60)
+    code = main(["animate", "--aspect", "7.7", "--seed", "99", "--out", "x.gif", "--results",
+                 str(saved / "res"), "--grains", str(saved / "grains"), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "seed 99" in err[0]

@@ -8,7 +8,11 @@ The equations solved are, with metric exponent :math:`k` (0 planar,
     \partial_t h + r^{-k}\partial_r (r^k h u) = q,
 
     \partial_t (hu) + r^{-k}\partial_r (r^k h u^2)
-        = -\tfrac12 K g\, \partial_r h^2 - \mu g h\, \mathrm{sgn}(u),
+        = -\tfrac12 K g_n\, \partial_r h^2 - \mu g_n h\, \mathrm{sgn}(u) + g_t h,
+
+with :math:`g_n = g\cos\theta`, :math:`g_t = g\sin\theta` on a bed
+inclined at :math:`\theta` (:math:`g_n = g`, :math:`g_t = 0` without a
+:class:`Slope`) and :math:`\mu` constant or :math:`\mu(I)`.
 
 Each term beyond the transport is an *effect*:
 
@@ -16,6 +20,12 @@ Each term beyond the transport is an *effect*:
   it is what makes the system hyperbolic),
 * :class:`CoulombFriction` -- basal friction :math:`\mu g h`, applied as the
   exact stopping projection,
+* :class:`InertialFriction` -- the :math:`\mu(I)` rheology's basal friction
+  :math:`\mu(I)\, g h` with the depth-averaged inertial number
+  :math:`I = \tfrac52 d |u| / (h \sqrt{g h})`, implicit in the speed,
+* :class:`Slope` -- a bed inclined at :math:`\theta`: :math:`g\cos\theta`
+  in the pressure and the friction, :math:`g \sin\theta\, h` driving the
+  flow along +r (down the slope),
 * :class:`Rain` -- the paper's volume flux :math:`q = g t` on
   :math:`r \le r_0` for :math:`t \le t_f`, with zero horizontal momentum,
 * :class:`ExternalSource` -- a prescribed source (manufactured solutions).
@@ -51,6 +61,91 @@ class CoulombFriction:
 
     def __post_init__(self):
         object.__setattr__(self, "mu", require_finite("mu", self.mu, nonnegative=True))
+
+
+@dataclass(frozen=True)
+class InertialFriction:
+    r"""Basal friction of the :math:`\mu(I)` rheology (grain size d in r0).
+
+    .. math::
+
+        \mu(I) = \mu_s + \frac{\mu_2 - \mu_s}{1 + I_0/I},\qquad
+        I = \frac{5}{2}\,\frac{d\,|u|}{h\sqrt{g_n h}},
+
+    with :math:`g_n = g\cos\theta` (g on a flat bed). The inertial number is
+    the depth-averaged one of a Bagnold velocity profile, for which the mean
+    velocity of a layer of depth h flowing at inertial number I is
+    :math:`\bar u = \tfrac25 I \sqrt{g_n}\, h^{3/2}/d` (GDR MiDi 2004;
+    Forterre & Pouliquen 2003, 2008; the volume fraction is taken into g's
+    scale, as in Pouliquen & Forterre 2002). A layer at rest stays at rest
+    while its push is below :math:`\mu_s g_n h` (the held-face and settle
+    rules use mu_s). The friction is implicit in the speed: over dt the new
+    momentum q solves :math:`q + \mu(I(q/h))\, g_n h\,\Delta t = |q^*|`, a
+    strictly increasing function of q with a root between
+    :math:`|q^*| - \mu_2 g_n h \Delta t` and :math:`|q^*| - \mu_s g_n h \Delta t`
+    (safeguarded Newton), so |u| decreases monotonically and never reverses.
+    With :math:`\mu_2 = \mu_s` it is Coulomb friction at mu_s.
+
+    Parameters
+    ----------
+    mu_s : float   friction at I -> 0 (>= 0)
+    mu_2 : float   friction at I -> infinity (>= mu_s)
+    I0 : float     inertial number where mu is halfway (> 0)
+    grain_size : float   d in r0, 0 < d < 1 (a box of W diameters: d = 2/W)
+    """
+
+    mu_s: float
+    mu_2: float
+    I0: float
+    grain_size: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "mu_s", require_finite("mu_s", self.mu_s, nonnegative=True))
+        object.__setattr__(self, "mu_2", require_finite("mu_2", self.mu_2, nonnegative=True))
+        if self.mu_2 < self.mu_s:
+            raise ParameterError("mu_2", f"must be >= mu_s = {self.mu_s}, got {self.mu_2}")
+        object.__setattr__(self, "I0", require_finite("I0", self.I0, positive=True))
+        d = require_finite("grain_size", self.grain_size, positive=True)
+        if d >= 1.0:
+            raise ParameterError("grain_size", f"must be < 1 (in r0), got {d}")
+        object.__setattr__(self, "grain_size", d)
+
+    def mu(self, inertial_number):
+        """mu(I), elementwise (I >= 0)."""
+        i = np.asarray(inertial_number, dtype=float)
+        return self.mu_s + (self.mu_2 - self.mu_s) * i / (i + self.I0)
+
+    def inertial_number(self, h, u, g_n):
+        """I = (5/2) d |u| / (h sqrt(g_n h)), elementwise (h > 0)."""
+        h = np.asarray(h, dtype=float)
+        return 2.5 * self.grain_size * np.abs(u) / (h * np.sqrt(g_n * h))
+
+
+@dataclass(frozen=True)
+class Slope:
+    """A bed inclined at ``angle`` degrees (0 <= angle < 90), r pointing down the slope.
+
+    Gravity splits into g cos(angle) normal to the bed (in the earth pressure,
+    the friction and the inertial number) and g sin(angle) along it, a source
+    g sin(angle) h in the momentum. The energy ledger does not book the work
+    of the along-slope gravity: with a slope the energy residual is not a
+    dissipation.
+    """
+
+    angle: float
+
+    def __post_init__(self):
+        a = require_finite("angle", self.angle, nonnegative=True)
+        if a >= 90.0:
+            raise ParameterError("angle", f"must be below 90 degrees, got {a}")
+        object.__setattr__(self, "angle", a)
+
+    def components(self, g: float):
+        """(g cos(angle), g sin(angle)); exactly (g, 0) on a flat bed."""
+        if self.angle == 0.0:
+            return float(g), 0.0
+        rad = np.deg2rad(self.angle)
+        return float(g * np.cos(rad)), float(g * np.sin(rad))
 
 
 @dataclass(frozen=True)
@@ -104,4 +199,5 @@ class ExternalSource:
             raise ParameterError("func", "ExternalSource needs a callable func(r, t)")
 
 
-EFFECT_TYPES = (EarthPressure, CoulombFriction, Rain, ExternalSource)
+EFFECT_TYPES = (EarthPressure, CoulombFriction, InertialFriction, Slope, Rain, ExternalSource)
+FRICTION_LAWS = (CoulombFriction, InertialFriction)

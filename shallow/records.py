@@ -47,6 +47,10 @@ MAX_STEPS = 4
 SAMPLES_FULL = 5
 CONTINUE = -1        # internal: the bookkeeping found nothing to stop for
 
+# -- EffectParams.law ---------------------------------------------------------------
+COULOMB = 1          # mu constant (shallow.effects.CoulombFriction)
+INERTIAL = 2         # mu(I) (shallow.effects.InertialFriction)
+
 # -- Controls.order -------------------------------------------------------------
 FIRST_ORDER = 1
 MUSCL_HANCOCK = 2
@@ -59,9 +63,10 @@ area (N+1,) face areas r^k; volume, inv_volume (N,) cell volumes and 1/V;
 cfl_width, inv_width (N,) V / max(A-, A+) and its reciprocal;
 inv_face_width (N+1,) 1 / (narrower adjacent cfl_width); centres (N,); dx float."""
 
-Physics = namedtuple("Physics", "g gK sqrt_gK h_dry")
-Physics.__doc__ = """g, K g, sqrt(K g) (floats) and the dry tolerance h_dry: cells with
-h <= h_dry carry no velocity."""
+Physics = namedtuple("Physics", "g g_n gK sqrt_gK h_dry")
+Physics.__doc__ = """g (the rain falls with it), g_n = g cos(slope) (normal to the bed: in the
+pressure and the friction; g on a flat bed), K g_n, sqrt(K g_n) (floats) and
+the dry tolerance h_dry: cells with h <= h_dry carry no velocity."""
 
 Controls = namedtuple("Controls", "order solver_id limiter cfl dt_fixed left_open right_open "
                                   "front_threshold check_front stop_at_rest max_steps "
@@ -76,7 +81,8 @@ nears the outer end; stop_at_rest bool; max_steps int steps this call may take;
 sample_every float interval of the front samples."""
 
 EffectParams = namedtuple("EffectParams", "friction mu hold_slope rain_on rain_weight "
-                                          "rain_t_end rain_lo rain_hi external src_h src_hu")
+                                          "rain_t_end rain_lo rain_hi external src_h src_hu "
+                                          "law mu_2 I0 grain_size drive")
 EffectParams.__doc__ = """The scene's effects, as compiled code sees them.
 
 friction bool, mu float (Coulomb), hold_slope float (mu dx / K; < 0 without
@@ -84,7 +90,9 @@ friction: the largest depth difference a face between cells at rest may hold);
 rain_on bool, rain_weight (N,) fraction of each cell under the rain, rain_t_end
 float (rain falls while t < rain_t_end), rain_lo, rain_hi int (cells lo..hi-1
 span the raining ones); external bool, src_h, src_hu (N,) rates of the external
-source (filled by the caller before each step)."""
+source (filled by the caller before each step); law int (0 none, COULOMB,
+INERTIAL), mu_2, I0, grain_size float (mu(I); with Coulomb mu_2 = mu), drive
+float g sin(slope) (0 on a flat bed)."""
 
 Track = namedtuple("Track", "counters front sample_t sample_front")
 Track.__doc__ = """Bookkeeping carried across calls: counters (N_COUNTERS,) int64 and
@@ -120,29 +128,41 @@ def geometry(grid):
                     np.ascontiguousarray(grid.centres, dtype=np.float64), float(grid.dx))
 
 
-def physics(g, gK, h_dry):
-    """The :class:`Physics` record: g, K g, sqrt(K g), h_dry."""
-    return Physics(float(g), float(gK), float(np.sqrt(gK)), float(h_dry))
+def physics(g, gK, h_dry, g_n=None):
+    """The :class:`Physics` record: g, g_n (default g), K g_n, sqrt(K g_n), h_dry."""
+    g_n = g if g_n is None else g_n
+    return Physics(float(g), float(g_n), float(gK), float(np.sqrt(gK)), float(h_dry))
 
 
-def effect_params(grid, phys, mu=None, rain=None, source=None):
+def effect_params(grid, phys, mu=None, rain=None, source=None, inertial=None, drive=0.0):
     """The :class:`EffectParams` of a scene's effects.
 
-    mu : float or None       Coulomb friction (None: off)
+    mu : float or None       Coulomb friction, or mu_s of mu(I) (None: no friction)
     rain : (weight (N,), t_end) or None
     source : (src_h (N,), src_hu (N,)) or None   arrays the caller refills each step
+    inertial : (mu_2, I0, grain_size) or None     mu(I) instead of Coulomb
+    drive : float            g sin(slope), along +r
     """
     n = grid.cells
     friction = mu is not None
     mu = float(mu) if friction else 0.0
-    hold_slope = mu * grid.dx / (phys.gK / phys.g) if friction else -1.0
+    # a face between cells at rest is held if friction can hold its surface slope
+    # whichever way the bed tilts it: K |dh|/dx + tan(slope) <= mu
+    holdable = mu - drive / phys.g_n if drive else mu
+    if friction and holdable >= 0.0:
+        hold_slope = holdable * grid.dx / (phys.gK / phys.g_n)
+    else:
+        hold_slope = -1.0
+    law = (INERTIAL if inertial is not None else COULOMB) if friction else 0
+    mu_2, I0, grain_size = inertial if inertial is not None else (mu, 1.0, 0.0)
     weight, t_end = rain if rain is not None else (np.zeros(n), 0.0)
     weight = np.ascontiguousarray(weight, dtype=np.float64)
     raining = np.flatnonzero(weight > 0.0)
     lo, hi = (int(raining[0]), int(raining[-1]) + 1) if raining.size else (0, 0)
     src_h, src_hu = source if source is not None else (np.zeros(n), np.zeros(n))
     return EffectParams(friction, mu, float(hold_slope), rain is not None, weight,
-                        float(t_end), lo, hi, source is not None, src_h, src_hu)
+                        float(t_end), lo, hi, source is not None, src_h, src_hu, int(law),
+                        float(mu_2), float(I0), float(grain_size), float(drive))
 
 
 def track(front0, capacity):

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from .effects import EFFECT_TYPES, CoulombFriction, EarthPressure, ExternalSource, Rain
+from .effects import (EFFECT_TYPES, FRICTION_LAWS, CoulombFriction, EarthPressure, ExternalSource,
+                      Rain, Slope)
 from .errors import ParameterError, require_finite
 from .grid import Grid
 from .initial import INITIAL_TYPES
@@ -80,6 +81,9 @@ class Scene:
                 raise ParameterError("effects", f"unknown effect {e!r}")
         if len(set(kinds)) != len(kinds):
             raise ParameterError("effects", "each kind of effect may appear once")
+        if sum(k in FRICTION_LAWS for k in kinds) > 1:
+            raise ParameterError("effects", "at most one friction law (CoulombFriction or "
+                                 "InertialFriction)")
         if EarthPressure not in kinds:
             raise ParameterError("effects", "EarthPressure(K) is required: it makes the system hyperbolic")
         object.__setattr__(self, "t_end", require_finite("t_end", self.t_end, positive=True))
@@ -112,6 +116,18 @@ class Scene:
     @property
     def friction(self) -> CoulombFriction | None:
         return self.effect(CoulombFriction)
+
+    @property
+    def basal_friction(self):
+        """The friction law (CoulombFriction or InertialFriction) or None."""
+        for e in self.effects:
+            if isinstance(e, FRICTION_LAWS):
+                return e
+        return None
+
+    @property
+    def slope(self) -> Slope | None:
+        return self.effect(Slope)
 
     @property
     def rain(self) -> Rain | None:

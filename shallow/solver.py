@@ -10,6 +10,7 @@ from . import ledger as L
 from . import muscl
 from . import records as R
 from .diagnostics import energy, mass
+from .effects import InertialFriction
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
 from .loop import advance
 from .numerics import Numerics
@@ -62,10 +63,12 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
     grid = scene.grid
     times = _validate_times(times, scene.t_end)
     g = scene.g
-    gK = scene.K * g
+    g_n, g_t = scene.slope.components(g) if scene.slope is not None else (g, 0.0)
+    gK = scene.K * g_n
     h_dry = numerics.dry_depth(scene.eps)
     threshold = scene.eps + scene.front_threshold
-    friction = scene.friction
+    friction = scene.basal_friction
+    inertial = friction if isinstance(friction, InertialFriction) else None
     rain = scene.rain
     source = scene.source
 
@@ -74,14 +77,17 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
     hu = np.ascontiguousarray(hu, dtype=np.float64)
     hu[h <= h_dry] = 0.0
     geom = R.geometry(grid)
-    phys = R.physics(g, gK, h_dry)
+    phys = R.physics(g, gK, h_dry, g_n=g_n)
     rain_end = rain.fall_time(g) if rain is not None else 0.0
     src_h = np.zeros(grid.cells)
     src_hu = np.zeros(grid.cells)
+    mu = None if friction is None else (inertial.mu_s if inertial is not None else friction.mu)
     eff = R.effect_params(
-        grid, phys, mu=friction.mu if friction is not None else None,
+        grid, phys, mu=mu,
         rain=(grid.overlap_fraction(-rain.radius, rain.radius), rain_end) if rain is not None else None,
-        source=(src_h, src_hu) if source is not None else None)
+        source=(src_h, src_hu) if source is not None else None,
+        inertial=(inertial.mu_2, inertial.I0, inertial.grain_size) if inertial is not None else None,
+        drive=g_t)
     ctl = R.Controls(
         order=int(numerics.order), solver_id=int(SOLVERS[numerics.solver].id),
         limiter=int(muscl.LIMITERS[numerics.limiter]), cfl=float(numerics.cfl),

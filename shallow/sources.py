@@ -14,9 +14,14 @@ is off).
   books :math:`E_q` (potential energy brought) and :math:`D_q` (kinetic
   energy lost mixing still rain into the flow).
 * Coulomb friction, :func:`friction_and_states`: the exact stopping
-  projection over dt: if :math:`|hu| \le \mu g h\,\Delta t` then
-  :math:`hu = 0`, else :math:`hu` moves toward 0 by :math:`\mu g h \Delta t`;
+  projection over dt: if :math:`|hu| \le \mu g_n h\,\Delta t` then
+  :math:`hu = 0`, else :math:`hu` moves toward 0 by :math:`\mu g_n h \Delta t`;
   books :math:`D_\mu`. Dry cells (h <= h_dry) lose their momentum.
+* :math:`\mu(I)` friction and the slope, :func:`inertial_and_states`: the
+  slope's pull :math:`g_t h \Delta t` first, then the same static cap at
+  :math:`\mu_s`, above it the implicit solve of
+  :math:`|q| + \mu(I(|q|/h))\, g_n h \Delta t = |q^*|`
+  (:func:`inertial_momentum`).
 * Static deposits, :func:`settle`: a cell at rest whose explicit momentum
   increment is within the friction it can mobilise stays at rest, and no
   mass crosses a face between two such cells (see the held faces of
@@ -32,6 +37,7 @@ from numba import njit
 
 from . import ledger as L
 from .passes import total
+from .records import INERTIAL
 from .riemann.states import JIT, PASS
 
 
@@ -79,7 +85,8 @@ def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_moment
     inv_volume = geom.inv_volume
     rain_weight = eff.rain_weight
     gK = phys.gK
-    mu_g = eff.mu * phys.g
+    mu_g = eff.mu * phys.g_n
+    drive_dt = eff.drive * dt      # the slope's pull over dt, per unit depth (0 if flat)
     Fh = faces.Fh
     Fhu = faces.Fhu
     held = faces.held
@@ -90,16 +97,16 @@ def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_moment
             hui = hu[i]
             increment = momentum_increment(hi, dt * inv_volume[i], gK, (area[i], area[i + 1]),
                                            (Fhu[i], Fhu[i + 1]), (held[i], held[i + 1]))
-            stays[i] = stays_at_rest(hui, increment, hi, rain_weight[i] * rain_depth, mu_g,
-                                     dt_cap)
+            stays[i] = stays_at_rest(hui, increment - drive_dt * hi, hi,
+                                     rain_weight[i] * rain_depth, mu_g, dt_cap)
             hu[i] = hui - increment
     else:
         for i in range(n):
             hi = h[i]
             increment = momentum_increment(hi, dt * inv_volume[i], gK, (area[i], area[i + 1]),
                                            (Fhu[i], Fhu[i + 1]), (held[i], held[i + 1]))
-            stays[i] = stays_at_rest(hu[i], increment, hi, rain_weight[i] * rain_depth, mu_g,
-                                     dt_cap)
+            stays[i] = stays_at_rest(hu[i], increment - drive_dt * hi, hi,
+                                     rain_weight[i] * rain_depth, mu_g, dt_cap)
     for j in range(1, n):
         Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
 
@@ -164,12 +171,15 @@ def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold
     moved: static friction does no work, so nothing is booked for it. The
     energy removed is booked as D_mu. Returns (moving, finite, i_front).
     """
+    if eff.law == INERTIAL or eff.drive != 0.0:
+        return inertial_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold,
+                                   ledger)
     n = h.size
     moving = False
     finite = True
     i_front = -1
     friction = eff.friction
-    mu_g = eff.mu * phys.g
+    mu_g = eff.mu * phys.g_n
     h_dry = phys.h_dry
     sqrt_gK = phys.sqrt_gK
     volume = geom.volume
@@ -188,6 +198,99 @@ def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold
         if friction:
             cap = mu_g * hn * dt
             slowed = hun - cap if hun > 0.0 else hun + cap
+            slowed = 0.0 if abs(hun) <= cap else slowed
+            lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
+            static = stays[i] & (Fh[i] == 0.0) & (Fh[i + 1] == 0.0)
+            lost = 0.0 if (static & (slowed == 0.0)) else lost
+            hun = slowed
+        hun = hun if wet else 0.0
+        energy[i] = volume[i] * lost if wet else 0.0
+        ui = hun * inv_h if wet else 0.0
+        sqi = np.sqrt(hn)
+        speed[i] = (abs(ui) + sqrt_gK * sqi) * inv_width[i]
+        moving |= hun != 0.0
+        finite &= (hn < np.inf) & (abs(hun) < np.inf)
+        i_front = i if hn > front_threshold else i_front
+        hu[i] = hun
+        u[i] = ui
+        sq[i] = sqi
+    if friction:
+        ledger[L.D_FRICTION] += total(energy)
+    return moving, finite, i_front
+
+
+@njit(inline="always", **JIT)
+def inertial_momentum(q_star, h, dt, g_n, eff):
+    """|q| after mu(I) friction over dt, from |q*| = ``q_star`` above the static cap.
+
+    Solves F(q) = q + mu(I(q/h)) g_n h dt - q* = 0, F strictly increasing
+    (mu(I) increases with I, I = k q with k = (5/2) d / (h^2 sqrt(g_n h))),
+    by Newton from the Coulomb-at-mu_s value, kept inside the bracket
+    [q* - mu_2 g_n h dt, q* - mu_s g_n h dt] (and >= 0) by bisection. The
+    root lies in the bracket, so |u| only decreases and never reverses.
+    """
+    mu_s = eff.mu
+    d_mu = eff.mu_2 - mu_s
+    I0 = eff.I0
+    a = g_n * h * dt
+    hi = q_star - (mu_s * g_n) * h * dt          # the Coulomb value at mu_s, as projected there
+    lo = max(q_star - eff.mu_2 * a, 0.0)
+    k = 2.5 * eff.grain_size / (h * h * np.sqrt(g_n * h))
+    q = hi
+    tol = 4e-16 * q_star
+    for _ in range(100):
+        i_num = k * q
+        f = q + a * (mu_s + d_mu * i_num / (i_num + I0)) - q_star
+        if abs(f) <= tol:
+            return q
+        if f > 0.0:
+            hi = q
+        else:
+            lo = q
+        slope = 1.0 + a * d_mu * I0 * k / ((i_num + I0) * (i_num + I0))
+        step = q - f / slope
+        q = step if (step > lo) & (step < hi) else 0.5 * (lo + hi)
+        if hi - lo <= tol:
+            return q
+    return q
+
+
+@njit(**PASS)
+def inertial_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold, ledger):
+    """As :func:`friction_and_states`, with the slope's drive (g sin(slope) h dt added
+    before the friction) and either friction law: Coulomb as there, or mu(I)
+    (:func:`inertial_momentum`) above the static cap mu_s g_n h dt. Separate
+    from the Coulomb pass so that the paper's scenes keep a branch-free loop."""
+    n = h.size
+    moving = False
+    finite = True
+    i_front = -1
+    friction = eff.friction
+    inertial = eff.law == INERTIAL
+    g_n = phys.g_n
+    mu_g = eff.mu * g_n
+    drive_dt = eff.drive * dt
+    h_dry = phys.h_dry
+    sqrt_gK = phys.sqrt_gK
+    volume = geom.volume
+    inv_width = geom.inv_width
+    energy = work.energy
+    speed = work.speed
+    u = work.u
+    sq = work.sq
+    Fh = work.faces.Fh
+    for i in range(n):
+        hn = h[i]
+        hun = hu[i] + drive_dt * hn
+        wet = hn > h_dry
+        inv_h = 1.0 / hn
+        lost = 0.0
+        if friction:
+            cap = mu_g * hn * dt
+            slowed = hun - cap if hun > 0.0 else hun + cap
+            if inertial and wet and abs(hun) > cap:
+                q = inertial_momentum(abs(hun), hn, dt, g_n, eff)
+                slowed = q if hun > 0.0 else -q
             slowed = 0.0 if abs(hun) <= cap else slowed
             lost = 0.5 * (hun * hun - slowed * slowed) * inv_h
             static = stays[i] & (Fh[i] == 0.0) & (Fh[i + 1] == 0.0)

@@ -95,6 +95,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--h-left", dest="h_left", type=_float, help="dam break: upstream depth (default 1)")
     r.add_argument("--h-right", dest="h_right", type=_float, help="dam break: downstream depth (default 0)")
     r.add_argument("--dam-at", dest="dam_at", type=_float, help="dam break: dam position (default 20)")
+    r.add_argument("--friction", choices=["coulomb", "inertial"], default="coulomb",
+                   help="basal friction law: coulomb (the paper's, --mu) or inertial mu(I) "
+                        "(--mu-s, --mu-2, --I0, --grain-size)")
+    r.add_argument("--mu-s", dest="mu_s", type=_float, help="mu(I): friction at I -> 0")
+    r.add_argument("--mu-2", dest="mu_2", type=_float, help="mu(I): friction at I -> inf (>= mu_s)")
+    r.add_argument("--I0", dest="I0", type=_float, help="mu(I): I where mu is halfway (> 0)")
+    r.add_argument("--grain-size", dest="grain_size", type=_float,
+                   help="mu(I): grain diameter d in r0, 0 < d < 1 (a box of W grains: 2/W)")
+    r.add_argument("--slope", type=_float,
+                   help="dam break: bed inclined at this angle in degrees, x pointing down")
     r.add_argument("--times", type=_floats, default=[], help="comma-separated profile times in t0")
     r.add_argument("--save", metavar="FILE.npz", help="save r, h, hu, t_front, front, profiles")
     r.add_argument("--history", metavar="DIR",
@@ -133,6 +143,27 @@ def _check_output_path(path):
         raise ParameterError("save", f"cannot write to {path!r}: directory missing or not writable")
 
 
+INERTIAL_ONLY = ("mu_s", "mu_2", "I0", "grain_size")
+
+
+def _friction_law(args):
+    """(mu for the scene builder, an InertialFriction to put in its place or None)."""
+    from .effects import InertialFriction
+    if args.friction == "coulomb":
+        for name in INERTIAL_ONLY:
+            if getattr(args, name) is not None:
+                raise ParameterError(name.replace("_", "-"), "applies to --friction inertial only")
+        return args.mu, None
+    if args.mu is not None:
+        raise ParameterError("mu", "with --friction inertial give --mu-s (and --mu-2, --I0, "
+                             "--grain-size)")
+    missing = [n for n in INERTIAL_ONLY if getattr(args, n) is None]
+    if missing:
+        raise ParameterError(missing[0].replace("_", "-"), "is required with --friction inertial")
+    law = InertialFriction(args.mu_s, args.mu_2, args.I0, args.grain_size)
+    return law.mu_s, law
+
+
 def _run(args):
     from .problems import column_scene, dambreak_scene
     from .problems.column import solve_column
@@ -143,15 +174,18 @@ def _run(args):
         _check_output_path(args.save)
     if args.history:
         _check_output_path(args.history)
+    mu, law = _friction_law(args)
     if args.scene == "column":
-        for name in DAMBREAK_ONLY:
+        for name in DAMBREAK_ONLY + ("slope",):
             if getattr(args, name) is not None:
                 raise ParameterError(name.replace("_", "-"), "applies to --scene dambreak only")
         params = dict(aspect=7.7 if args.aspect is None else args.aspect,
-                      geometry=args.geometry, mu=0.45 if args.mu is None else args.mu,
+                      geometry=args.geometry, mu=0.45 if mu is None else mu,
                       K=args.K, h_i=0.1 if args.h_i is None else args.h_i, eps=args.eps,
                       cells=1000 if args.cells is None else args.cells, length=args.length,
                       rain=not args.no_rain, t_end=args.t_end)
+        if law is not None:
+            params["friction"] = law
         result = solve_column(params, numerics, times=args.times, progress=_progress_bar(),
                               history=args.history)
     else:
@@ -165,7 +199,14 @@ def _run(args):
                                length=40.0 if args.length is None else args.length,
                                cells=2000 if args.cells is None else args.cells,
                                geometry=args.geometry, t_end=1.0 if args.t_end is None else args.t_end,
-                               mu=0.0 if args.mu is None else args.mu, K=args.K, eps=args.eps)
+                               mu=0.0 if mu is None or law is not None else mu, K=args.K,
+                               eps=args.eps)
+        extra = (law,) if law is not None else ()
+        if args.slope is not None:
+            from .effects import Slope
+            extra += (Slope(args.slope),)
+        if extra:
+            scene = scene.replace(effects=scene.effects + extra)
         result = run(scene, numerics, times=args.times, progress=_progress_bar(),
                      history=args.history)
     if args.save:

@@ -114,15 +114,22 @@ def solve_column(params: dict, numerics=None, times=(), progress=None, max_retri
     """Build and run a column; with an automatic length, grow the domain
     (keeping the cell size) until the front stays inside.
 
-    ``params`` are the keyword arguments of :func:`column_scene`. Returns the
-    :class:`~shallow.result.Result`; its scene records the length used.
+    ``params`` are the keyword arguments of :func:`column_scene`, and optionally
+    ``friction``: a friction effect (e.g. :class:`~shallow.effects.InertialFriction`)
+    that takes the place of Coulomb's (give ``mu`` its static coefficient, which
+    sets the automatic length). Returns the :class:`~shallow.result.Result`; its
+    scene records the length used.
     """
     from ..errors import DomainTooShortError
     from ..solver import run
 
     params = dict(params)
+    law = params.pop("friction", None)
     auto = params.get("length") is None
     scene = column_scene(**params)
+    if law is not None:
+        scene = scene.replace(effects=tuple(e for e in scene.effects
+                                            if not isinstance(e, CoulombFriction)) + (law,))
     for _ in range(max_retries + 1):
         try:
             return run(scene, numerics, times=times, progress=progress, history=history)

@@ -122,3 +122,17 @@ def test_checkpoint_with_other_parameters_is_refused(tmp_path):
     save_checkpoint(os.path.join(state_dir, CHECKPOINT_NAME), state)
     with pytest.raises(CheckpointError, match="different parameters"):
         run(dataclasses.replace(params, seed=5), out=out, resume=True)
+
+
+def test_linear_pickling_is_byte_identical_to_pymunks(tiny_params):
+    import pickle
+
+    from grains.checkpoint import dumps
+    from grains.prepare import advance_preparation, start_preparation
+
+    scene, state = start_preparation(tiny_params)
+    for _ in range(5):  # grains in contact: arbiters to serialise
+        advance_preparation(scene, state, tiny_params)
+    assert dumps(scene) == pickle.dumps(scene, protocol=pickle.HIGHEST_PROTOCOL)
+    again = pickle.loads(dumps(scene))
+    assert np.array_equal(np.array(again.state_arrays()), np.array(scene.state_arrays()))

@@ -3,7 +3,9 @@
 A column of height 2 and half-width (radius) 1 collapsing on a 1000-cell
 grid of length 20, planar and axisymmetric, fixed dt = 1e-3, for
 ``--steps`` steps; effects: none (earth pressure only), Coulomb friction
-(mu = 0.45), rain (on r <= 1, falling throughout the run), both. Medians of
+(mu = 0.45), rain (on r <= 1, falling throughout the run), both, mu(I)
+friction (mu_s = 0.45, mu_2 = 0.6, I0 = 0.4, d = 0.05: an implicit solve per
+moving cell), mu(I) with rain, and Coulomb friction on a 10 degree slope. Medians of
 ``--repeats`` runs, all in one session, interleaved; the ratio is to the same geometry
 with no effects.
 
@@ -20,15 +22,21 @@ from _common import machine_load, table, timed_interleaved  # noqa: E402
 
 from shallow import (Column, CoulombFriction, EarthPressure, Grid, Numerics, Rain,  # noqa: E402
                      Scene, run)
+from shallow.effects import InertialFriction, Slope  # noqa: E402
 
 CELLS, LENGTH, DT = 1000, 20.0, 1e-3
-EFFECTS = ("none", "friction", "rain", "friction+rain")
+EFFECTS = ("none", "friction", "rain", "friction+rain", "mu(I)", "mu(I)+rain",
+           "slope+friction")
 
 
 def scene(geometry, effects, steps):
     extra = []
     if "friction" in effects:
         extra.append(CoulombFriction(0.45))
+    if "mu(I)" in effects:
+        extra.append(InertialFriction(0.45, 0.6, 0.4, 0.05))
+    if "slope" in effects:
+        extra.append(Slope(10.0))
     if "rain" in effects:
         extra.append(Rain(radius=1.0, fall_height=(steps * DT) ** 2))   # t_f = steps * dt
     return Scene(grid=Grid(geometry, LENGTH, CELLS), initial=Column(1.0, 2.0),

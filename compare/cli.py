@@ -77,6 +77,11 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--bootstrap", type=_positive_int, default=400, help="bootstrap resamples")
     c.add_argument("--seed", type=int, default=0, help="random seed of the bootstrap")
     c.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    c.add_argument("--width", default="reference",
+                   help="which grain runs: 'reference' (default: the reference box of each "
+                        "aspect), a box width in d (e.g. 60), or 'limit' (the W -> inf limits "
+                        "of grains.continuum at the aspects with three widths or more; the "
+                        "interval carries the extrapolation), which also prints mu per width")
     c.add_argument("--json", action="store_true",
                    help="print JSON (keys mu, interval, numerics, aspect_used, ...)")
 
@@ -117,8 +122,64 @@ def _finite(text):
     return value
 
 
+def _calibrate_width(args):
+    from .accuracy import get_setting
+    from .continuum import compare_continuum
+    from .grainruns import default_data_dir
+
+    data = args.grains or default_data_dir()
+    res = compare_continuum(data, get_setting(args.setting), bootstrap=args.bootstrap,
+                            seed=args.seed)
+    mu = res["mu"]
+    if args.width == "limit":
+        pick = mu[mu["width"] == float("inf")]
+    else:
+        try:
+            width = float(args.width)
+        except ValueError:
+            raise ValueError(f"width: 'reference', 'limit' or a box width in d, "
+                             f"got {args.width!r}") from None
+        pick = mu[mu["width"] == width]
+        if len(pick) == 0:
+            raise ValueError(f"width: no grain runs at {width:g} d at the aspects with three "
+                             f"widths or more (widths: {sorted(set(mu['width']) - {float('inf')})})")
+    row = pick.iloc[0]
+    limits = {a: {"runout": r["limits"]["runout"]["limit"],
+                  "runout_interval": r["limits"]["runout"]["interval"],
+                  "form": r["limits"]["runout"]["form"],
+                  "aspect_measured": r["limits"]["aspect_measured"]["limit"],
+                  "widths": r["widths"]}
+              for a, r in res["grains"]["aspects"].items()}
+    out = {"width": args.width, "mu": float(row["mu"]), "interval": [float(row["low"]),
+                                                                      float(row["high"])],
+           "interval_includes": row["interval_includes"],
+           "interval_excludes": ["the misfit of one mu across aspects",
+                                 "the grains' own numerical error (time step, contact parameters)",
+                                 "the uncertainty of the measured aspect's limit (0.3-0.5 %)"],
+           "aspects": [float(a) for a in row["aspects"]], "aspect_used": "measured",
+           "limits": limits if args.width == "limit" else None,
+           "per_width": [{"width": "limit" if w == float("inf") else w, "mu": m, "interval": [lo, hi],
+                          "aspects": [float(a) for a in asp]}
+                         for w, m, lo, hi, asp in zip(mu["width"], mu["mu"], mu["low"], mu["high"],
+                                                      mu["aspects"])],
+           "numerics": res["numerics"], "paper_mu": res["paper_mu"]}
+    if args.json:
+        print(json.dumps(out, default=float))
+    else:
+        print(f"mu = {out['mu']:.4f}  95% interval [{out['interval'][0]:.4f}, "
+              f"{out['interval'][1]:.4f}] ({out['interval_includes']}); width {args.width}; "
+              f"aspects {out['aspects']}; {out['numerics']['scheme']}, "
+              f"{out['numerics']['calibration_cells']} cells; paper 0.45")
+        for p in out["per_width"]:
+            print(f"  width {p['width']}: mu = {p['mu']:.4f} [{p['interval'][0]:.4f}, "
+                  f"{p['interval'][1]:.4f}] over aspects {p['aspects']}")
+
+
 def _calibrate(args):
     import numpy as np
+
+    if args.width != "reference":
+        return _calibrate_width(args)
 
     from .accuracy import get_setting
     from .calibrate import calibrate

@@ -183,7 +183,8 @@ def choose(x, y) -> tuple:
     return scored[chosen]["fit"], scored
 
 
-def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED) -> dict:
+def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED,
+          keep_samples: bool = False) -> dict:
     """The W -> inf limit of y(x) with its bootstrap interval over seeds.
 
     Parameters
@@ -192,6 +193,9 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED) 
         d/W and the quantity, one point per run.
     groups : array_like
         Width label of each run (runs are resampled within their width).
+    keep_samples : bool
+        Also return the bootstrap limits (``samples``), e.g. to carry them
+        into a calibration.
     """
     x = np.asarray(x, float)
     y = np.asarray(y, float)
@@ -214,10 +218,12 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED) 
             "forms": {f: {"limit": s["fit"]["limit"], "rms": s["fit"]["rms"], "lowo": s["lowo"],
                           "p": s["fit"]["p"], "coef": s["fit"]["coef"]}
                       for f, s in scored.items()},
-            "bootstrap_form_share": {f: picks.count(f) / len(picks) for f in sorted(set(picks))}}
+            "bootstrap_form_share": {f: picks.count(f) / len(picks) for f in sorted(set(picks))},
+            **({"samples": [float(v) for v in limits]} if keep_samples else {})}
 
 
-def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTSTRAP) -> dict:
+def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTSTRAP,
+              keep_samples: bool = False) -> dict:
     """Per aspect (with three widths or more): per-width statistics and each quantity's limit.
 
     Returns
@@ -241,7 +247,8 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
                 per_width[float(w)][q] = {"mean": float(v.mean()),
                                           "std": float(v.std(ddof=1)) if len(v) > 1 else None}
         x = 1.0 / at["width"].to_numpy(float)
-        limits = {q: limit(x, at[q].to_numpy(float), at["width"].to_numpy(), bootstrap)
+        limits = {q: limit(x, at[q].to_numpy(float), at["width"].to_numpy(), bootstrap,
+                           keep_samples=keep_samples)
                   for q in quantities}
         out[float(aspect)] = {"widths": widths, "per_width": per_width, "limits": limits}
     return {"aspects": out, "too_few_widths": skipped,

@@ -77,7 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--bootstrap", type=_positive_int, default=400, help="bootstrap resamples")
     c.add_argument("--seed", type=int, default=0, help="random seed of the bootstrap")
     c.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    c.add_argument("--width", default="reference",
+    c.add_argument("--width", default="reference", type=_width_arg,
                    help="which grain runs: 'reference' (default: the reference box of each "
                         "aspect), a box width in d (e.g. 60), or 'limit' (the W -> inf limits "
                         "of grains.continuum at the aspects with three widths or more; the "
@@ -122,24 +122,59 @@ def _finite(text):
     return value
 
 
+def _mu_list(mu) -> list:
+    """Rows of compare.continuum's mu table as JSON records (the limit's width is 'limit')."""
+    return [{"width": "limit" if w == float("inf") else float(w), "mu": float(m),
+             "interval": [float(lo), float(hi)], "aspects": [float(a) for a in asp],
+             "degenerate": bool(d)}
+            for w, m, lo, hi, asp, d in zip(mu["width"], mu["mu"], mu["low"], mu["high"],
+                                            mu["aspects"], mu["degenerate"])]
+
+
+def _width_arg(text):
+    """'limit', 'reference' or a finite box width in d > 0."""
+    if text in ("limit", "reference"):
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'reference', 'limit' or a box width in d, "
+                                         f"got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"a box width must be a finite number > 0, got {text!r}")
+    return text
+
+
 def _calibrate_width(args):
     from .accuracy import get_setting
     from .continuum import compare_continuum
     from .grainruns import default_data_dir
 
+    from .progress import Stages
+    from .sweeps import Runner
+
     data = args.grains or default_data_dir()
-    res = compare_continuum(data, get_setting(args.setting), bootstrap=args.bootstrap,
-                            seed=args.seed)
+    setting = get_setting(args.setting)
+    stages = Stages(quiet=args.quiet)
+    stages.warm_up([setting.numerics])
+    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    try:
+        with stages.stage("continuum", f"grains extrapolated to W -> inf, mu per width, "
+                          f"{setting.name} setting"):
+            res = compare_continuum(data, setting, bootstrap=args.bootstrap, seed=args.seed,
+                                    runner=runner)
+    finally:
+        runner.close()
     mu = res["mu"]
     if args.width == "limit":
-        pick = mu[mu["width"] == float("inf")]
+        pick = mu[(mu["width"] == float("inf")) & (mu["scope"] == "joint")]
     else:
         try:
             width = float(args.width)
         except ValueError:
             raise ValueError(f"width: 'reference', 'limit' or a box width in d, "
                              f"got {args.width!r}") from None
-        pick = mu[mu["width"] == width]
+        pick = mu[(mu["width"] == width) & (mu["scope"] == "joint")]
         if len(pick) == 0:
             raise ValueError(f"width: no grain runs at {width:g} d at the aspects with three "
                              f"widths or more (widths: {sorted(set(mu['width']) - {float('inf')})})")
@@ -158,10 +193,9 @@ def _calibrate_width(args):
                                  "the uncertainty of the measured aspect's limit (0.3-0.5 %)"],
            "aspects": [float(a) for a in row["aspects"]], "aspect_used": "measured",
            "limits": limits if args.width == "limit" else None,
-           "per_width": [{"width": "limit" if w == float("inf") else w, "mu": m, "interval": [lo, hi],
-                          "aspects": [float(a) for a in asp]}
-                         for w, m, lo, hi, asp in zip(mu["width"], mu["mu"], mu["low"], mu["high"],
-                                                      mu["aspects"])],
+           "degenerate": bool(row["degenerate"]),
+           "per_width": _mu_list(mu[mu["scope"] == "joint"]),
+           "per_aspect": _mu_list(mu[mu["scope"] == "aspect"]),
            "numerics": res["numerics"], "paper_mu": res["paper_mu"]}
     if args.json:
         print(json.dumps(out, default=float))
@@ -170,9 +204,11 @@ def _calibrate_width(args):
               f"{out['interval'][1]:.4f}] ({out['interval_includes']}); width {args.width}; "
               f"aspects {out['aspects']}; {out['numerics']['scheme']}, "
               f"{out['numerics']['calibration_cells']} cells; paper 0.45")
-        for p in out["per_width"]:
+        for p in out["per_width"] + out["per_aspect"]:
             print(f"  width {p['width']}: mu = {p['mu']:.4f} [{p['interval'][0]:.4f}, "
-                  f"{p['interval'][1]:.4f}] over aspects {p['aspects']}")
+                  f"{p['interval'][1]:.4f}] over aspects {p['aspects']}"
+                  + ("  [one seed somewhere: the interval misses its scatter]"
+                     if p["degenerate"] else ""))
 
 
 def _calibrate(args):

@@ -29,6 +29,9 @@ h >= 0.1 r0).
 """
 from __future__ import annotations
 
+import json
+import os
+
 import numpy as np
 import pandas as pd
 from scipy.interpolate import CubicSpline
@@ -39,6 +42,7 @@ from shallow.problems.column import solve_column
 
 from .accuracy import ACCURATE, get_setting, richardson_error, scheme_name
 from .calibrate import MU_BOUNDS, MU_GRID, PAPER_MU, column_point
+from .figures.saved import CONTINUUM_FITS, CONTINUUM_MU, CONTINUUM_RUNS, CONTINUUM_TABLE
 
 #: Grain quantities set beside shallow water: grain column -> shallow-water key.
 PAIRS = {"runout": "runout", "runout_thick_r0": "runout_thick", "duration_99": "duration",
@@ -46,13 +50,29 @@ PAIRS = {"runout": "runout", "runout_thick_r0": "runout_thick", "duration_99": "
 #: Bootstrap resamples of the grain limits and of the per-width calibrations.
 BOOTSTRAP = 400
 CONFIDENCE = 0.95
+#: Columns of the mu table: ``scope`` is ``joint`` (one mu over the width's aspects) or
+#: ``aspect`` (one aspect alone, so the drift with W is not mixed with a change of aspects).
+MU_COLUMNS = ("width", "scope", "aspects", "mu", "low", "high", "interval_includes", "degenerate")
+#: Per-run columns kept for the figure (the seeds as points).
+RUN_COLUMNS = ("aspect", "width", "seed", "grains", "aspect_measured", "runout", "runout_thick_r0",
+               "duration_99", "final_height", "directory", "file")
 
 
 def thick_front(result, thickness=THICK_R0) -> float:
     """Shallow-water runout (r - r0)/r0 of the final layer's front thicker than ``thickness`` r0."""
-    x, h = result.r, result.h
-    thick = np.nonzero(h >= thickness)[0]
-    return float(x[thick[-1]] - 1.0) if len(thick) else float("nan")
+    return thick_front_of(result.r, result.h, thickness)
+
+
+def thick_front_of(r, h, thickness=THICK_R0) -> float:
+    """:func:`thick_front` from the final profile: cell centres ``r`` [r0], heights ``h`` [r0]."""
+    thick = np.nonzero(np.asarray(h) >= thickness)[0]
+    return float(r[thick[-1]] - 1.0) if len(thick) else float("nan")
+
+
+def _summary(summary, r, h) -> dict:
+    return {"runout": float(summary["runout"]), "runout_thick": thick_front_of(r, h),
+            "duration": float(summary["duration"]),
+            "final_height": float(summary["final_height"])}
 
 
 class ShallowWater:
@@ -62,22 +82,52 @@ class ShallowWater:
     ----------
     setting : str or compare.accuracy.Setting
         Numerical setting; the dynamics' ``cells`` are used.
+    runner : compare.sweeps.Runner, optional
+        Runs batches of points on its processes and cache (:meth:`prefetch`);
+        its numerics must be the setting's. Without it every point is solved
+        here, one at a time.
     """
 
-    def __init__(self, setting=ACCURATE):
+    def __init__(self, setting=ACCURATE, runner=None):
         self.setting = get_setting(setting)
+        self.runner = runner
+        if runner is not None and runner.numerics != self.setting.numerics:
+            raise ValueError("runner: its numerics are not the setting's")
         self._cache = {}
 
+    @staticmethod
+    def _key(aspect, mu, cells) -> tuple:
+        return (round(float(aspect), 12), round(float(mu), 12), int(cells))
+
+    def prefetch(self, triples) -> None:
+        """Solve every (aspect, mu, cells) not yet known in one batch on the runner."""
+        todo = sorted({self._key(*t) for t in triples} - set(self._cache))
+        if not todo:
+            return
+        if self.runner is None:
+            for key in todo:
+                self._solve(*key)
+            return
+        results = self.runner.results([column_point(a, m, n) for a, m, n in todo],
+                                      desc=f"continuum ({len(todo)} runs)")
+        for key, (row, r, h) in zip(todo, results):
+            self._cache[key] = _summary(row, r, h)
+
     def _solve(self, aspect, mu, cells) -> dict:
-        key = (round(float(aspect), 12), round(float(mu), 12), int(cells))
+        key = self._key(aspect, mu, cells)
         if key not in self._cache:
-            res = solve_column(column_point(aspect, mu, cells), self.setting.numerics)
-            summary = res.summary()
-            self._cache[key] = {"runout": float(summary["runout"]),
-                                "runout_thick": thick_front(res),
-                                "duration": float(summary["duration"]),
-                                "final_height": float(summary["final_height"])}
+            if self.runner is not None:
+                self.prefetch([key])
+            else:
+                res = solve_column(column_point(aspect, mu, cells), self.setting.numerics)
+                self._cache[key] = _summary(res.summary(), res.r, res.h)
         return self._cache[key]
+
+    def needs(self, aspects) -> list:
+        """The (aspect, mu, cells) that :meth:`values` and the calibration ask for at ``aspects``."""
+        cells, sweep = int(self.setting.cells), int(self.setting.sweep_cells)
+        return [t for a in aspects for t in
+                [(a, PAPER_MU, cells), (a, PAPER_MU, cells // 2)] + [(a, m, sweep) for m in MU_GRID]]
 
     def values(self, aspect, mu=PAPER_MU, cells=None) -> dict:
         """``{q: value}`` and ``{q_error: half-grid estimate}`` at (aspect, mu)."""
@@ -122,8 +172,12 @@ def _interval(values):
     return [float(lo), float(hi)]
 
 
-def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0) -> dict:
+def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
+                      runner=None) -> dict:
     """Grains per width and in the limit, shallow water beside them, mu per width and at the limit.
+
+    ``runner`` (a :class:`compare.sweeps.Runner` on the setting's numerics)
+    runs the shallow-water points in parallel and through its cache.
 
     Returns
     -------
@@ -132,12 +186,28 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0) -
         inf`` for the limit; grain mean / scatter or limit / interval and
         shallow water with its error for every quantity of :data:`PAIRS`),
         ``mu`` (DataFrame: mu fitted per width and at the limit, with
-        intervals), ``grains`` (the :func:`grains.continuum.continuum` result
-        without bootstrap samples), ``numerics``.
+        intervals; :data:`MU_COLUMNS`), ``runs`` (one row per grain run,
+        :data:`RUN_COLUMNS`), ``grains`` (the :func:`grains.continuum.continuum`
+        result without bootstrap samples), ``numerics``, ``paper_mu``.
+
+    Raises
+    ------
+    ValueError
+        No stored run, or no aspect with runs at three widths or more.
     """
     runs = width_runs(data_dir)
     result = continuum(runs, bootstrap=bootstrap, keep_samples=True)
-    model = ShallowWater(setting)
+    if not result["aspects"]:
+        raise ValueError(f"grains: no aspect ratio has runs at three box widths or more in "
+                         f"{data_dir} (widths per aspect: "
+                         + ", ".join(f"a = {a:g}: {w}" for a, w in result["too_few_widths"].items())
+                         + ")")
+    model = ShallowWater(setting, runner)
+    # every shallow-water point at once: parallel on the runner, cached with the sweeps
+    model.prefetch(model.needs(
+        [s["aspect_measured"]["mean"] for res in result["aspects"].values()
+         for s in res["per_width"].values()]
+        + [res["limits"]["aspect_measured"]["limit"] for res in result["aspects"].values()]))
     rows, limits = [], {}
     for aspect, res in result["aspects"].items():
         for width, s in res["per_width"].items():
@@ -166,38 +236,99 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0) -
     table = pd.DataFrame(rows)
     for q, swq in PAIRS.items():
         table["difference_" + q] = (table["sw_" + swq] - table[q]) / table[q]
-    mu_rows = []
     aspects = sorted(limits)
-    if aspects:
-        a_lim = [limits[a]["aspect_measured"]["limit"] for a in aspects]
-        mu, splines = fit_mu(a_lim, [limits[a]["runout"]["limit"] for a in aspects], model)
-        samples = []
-        for b in range(len(limits[aspects[0]]["runout"]["samples"])):
-            targets = [limits[a]["runout"]["samples"][b] for a in aspects]
-            # the aspect moves with each sample too, but by 0.3-0.5 %: kept at its limit
-            samples.append(fit_mu(a_lim, targets, model, splines)[0])
-        mu_rows.append({"width": float("inf"), "aspects": aspects, "mu": mu,
-                        "low": _interval(samples)[0], "high": _interval(samples)[1],
-                        "interval_includes": "seed scatter and the extrapolation to W -> inf "
-                                             "(form re-chosen per bootstrap sample)"})
+    mu_rows = _mu_limit(limits, aspects, model) + _mu_widths(runs, aspects, model, bootstrap, seed)
+    for lim in limits.values():
+        for q in lim.values():
+            q.pop("samples", None)
+    return {"table": table, "mu": pd.DataFrame(mu_rows, columns=list(MU_COLUMNS)),
+            "runs": runs[[c for c in RUN_COLUMNS if c in runs]].copy(), "grains": result,
+            "numerics": model.describe(), "paper_mu": PAPER_MU}
+
+
+def _mu_row(width, aspects, scope, mu, samples, includes, degenerate=False) -> dict:
+    lo, hi = _interval(samples)
+    return {"width": float(width), "scope": scope, "aspects": [float(a) for a in aspects],
+            "mu": mu, "low": lo, "high": hi, "interval_includes": includes,
+            "degenerate": bool(degenerate)}
+
+
+def _mu_limit(limits, aspects, model) -> list:
+    """mu at the limit: jointly over the aspects, then each aspect alone (the drift's own terms)."""
+    if not aspects:
+        return []
+    a_lim = [limits[a]["aspect_measured"]["limit"] for a in aspects]
+    samples = np.array([limits[a]["runout"]["samples"] for a in aspects])   # aspect x resample
+    mu, splines = fit_mu(a_lim, [limits[a]["runout"]["limit"] for a in aspects], model)
+    # the aspect moves with each sample too, but by 0.3-0.5 %: kept at its limit
+    joint = [fit_mu(a_lim, samples[:, b], model, splines)[0] for b in range(samples.shape[1])]
+    includes = ("seed scatter and the extrapolation to W -> inf (form re-chosen per bootstrap "
+                "sample)")
+    rows = [_mu_row(np.inf, aspects, "joint", mu, joint, includes)]
+    for i, a in enumerate(aspects):
+        alone = fit_mu([a_lim[i]], [limits[a]["runout"]["limit"]], model, [splines[i]])[0]
+        boot = [fit_mu([a_lim[i]], [t], model, [splines[i]])[0] for t in samples[i]]
+        rows.append(_mu_row(np.inf, [a], "aspect", alone, boot, includes))
+    return rows
+
+
+def _mu_widths(runs, aspects, model, bootstrap, seed) -> list:
+    """mu per box width (joint over the width's aspects, then per aspect), bootstrap over seeds."""
     rng = np.random.default_rng(seed)
+    rows = []
+    includes = "seed scatter (bootstrap over seeds)"
     for width, at in runs.groupby("width"):
         at = at[at["aspect"].isin(aspects)]
         if at["aspect"].nunique() < 1:
             continue
         groups = [g for _, g in at.groupby("aspect")]
+        names = [float(g["aspect"].iloc[0]) for g in groups]
         a_used = [float(g["aspect_measured"].mean()) for g in groups]
-        mu, splines = fit_mu(a_used, [float(g["runout"].mean()) for g in groups], model)
-        samples = []
-        for _ in range(bootstrap):
-            targets = [float(rng.choice(g["runout"].to_numpy(float), len(g)).mean()) for g in groups]
-            samples.append(fit_mu(a_used, targets, model, splines)[0])
-        lo, hi = _interval(samples)
-        mu_rows.append({"width": float(width), "aspects": [float(g["aspect"].iloc[0]) for g in groups],
-                        "mu": mu, "low": lo, "high": hi,
-                        "interval_includes": "seed scatter (bootstrap over seeds)"})
-    for lim in limits.values():
-        for q in lim.values():
-            q.pop("samples", None)
-    return {"table": table, "mu": pd.DataFrame(mu_rows), "grains": result,
-            "numerics": model.describe(), "paper_mu": PAPER_MU}
+        means = [float(g["runout"].mean()) for g in groups]
+        mu, splines = fit_mu(a_used, means, model)
+        draws = np.array([[float(rng.choice(g["runout"].to_numpy(float), len(g)).mean())
+                           for g in groups] for _ in range(bootstrap)])     # resample x aspect
+        # one seed at an aspect: nothing to resample there, its interval says nothing
+        single = [len(g) < 2 for g in groups]
+        rows.append(_mu_row(width, names, "joint", mu,
+                            [fit_mu(a_used, d, model, splines)[0] for d in draws], includes,
+                            any(single)))
+        if len(groups) > 1:
+            for i, a in enumerate(names):
+                alone = fit_mu([a_used[i]], [means[i]], model, [splines[i]])[0]
+                boot = [fit_mu([a_used[i]], [t], model, [splines[i]])[0] for t in draws[:, i]]
+                rows.append(_mu_row(width, [a], "aspect", alone, boot, includes, single[i]))
+    return rows
+
+
+def save_continuum(out_dir, res) -> None:
+    """Write :func:`compare_continuum`'s result as the report's continuum files.
+
+    ``continuum.csv`` (the table), ``continuum_mu.csv`` (aspects joined by
+    ``;``), ``continuum_runs.csv`` (one row per grain run) and
+    ``continuum_fits.json`` (per aspect: widths, per-width statistics, every
+    quantity's limit, interval, chosen form and every candidate form's
+    coefficients; the rule; the numerics). ``res = None`` (no aspect with
+    three widths) writes the files empty, with their columns.
+    """
+    from shallow.storage import atomic_write_bytes
+    res = res or {"table": pd.DataFrame(columns=["aspect", "width"]),
+                  "mu": pd.DataFrame(columns=list(MU_COLUMNS)),
+                  "runs": pd.DataFrame(columns=list(RUN_COLUMNS)),
+                  "grains": {"aspects": {}, "too_few_widths": {}, "rule": None},
+                  "numerics": None, "paper_mu": PAPER_MU}
+    mu = res["mu"].copy()
+    mu["aspects"] = [";".join(f"{a:g}" for a in asp) for asp in mu["aspects"]]
+    for name, table in ((CONTINUUM_TABLE, res["table"]), (CONTINUUM_MU, mu),
+                        (CONTINUUM_RUNS, res["runs"])):
+        atomic_write_bytes(os.path.join(out_dir, name), table.to_csv(index=False).encode())
+    grains = res["grains"]
+    fits = {"aspects": {f"{a:g}": {"widths": r["widths"],
+                                   "per_width": {f"{w:g}": s for w, s in r["per_width"].items()},
+                                   "limits": r["limits"]}
+                        for a, r in grains["aspects"].items()},
+            "too_few_widths": {f"{a:g}": w for a, w in grains["too_few_widths"].items()},
+            "rule": grains["rule"], "numerics": res["numerics"], "paper_mu": res["paper_mu"],
+            "thick_r0": THICK_R0}
+    atomic_write_bytes(os.path.join(out_dir, CONTINUUM_FITS),
+                       (json.dumps(fits, indent=1, default=float) + "\n").encode())

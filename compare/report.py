@@ -14,7 +14,10 @@ elapsed time on stderr (:mod:`compare.progress`; ``progress=False`` is quiet):
    and on half of them (``dynamics_a*.npz``) and compared
    (``comparison.csv``, with the error columns and one row of the paper's own
    setting); the shallow-water h(x, t) for the animation is saved
-   (``animation_a7.7.npz``); the box-width study (``width_study.csv``).
+   (``animation_a7.7.npz``); the box-width study (``width_study.csv``); the
+   grains' many-grain limit beside shallow water (``continuum.csv``,
+   ``continuum_mu.csv``, ``continuum_runs.csv``, ``continuum_fits.json``;
+   :mod:`compare.continuum`).
 2. draw (:func:`draw`): every figure is drawn from those files only, then
    ``report.md`` is written from them (:mod:`compare.reportmd`).
 
@@ -187,7 +190,24 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
             from .calibrate import column_point
             return runner.table([column_point(a, 0.45, cells) for a in aspects], desc="widths")
         write_csv(os.path.join(out_dir, "width_study.csv"), width_study(runs, shallow_water))
+
+    with stages.stage("continuum", "grains extrapolated to W -> inf, shallow water and mu beside "
+                      "them") as st:
+        st["done"] = save_continuum_results(out_dir, grains_dir, setting, n_boot, runner)
     return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict()}
+
+
+def save_continuum_results(out_dir, grains_dir, setting, n_boot, runner=None) -> str:
+    """The many-grain limit beside shallow water (:mod:`compare.continuum`); a one-line summary."""
+    from .continuum import compare_continuum, save_continuum
+    try:
+        res = compare_continuum(grains_dir, setting, bootstrap=n_boot, runner=runner)
+    except ValueError as exc:       # no width series: the files say so, empty
+        save_continuum(out_dir, None)
+        return f"none ({' '.join(str(exc).split())[:120]})"
+    save_continuum(out_dir, res)
+    return ", ".join(f"a = {a:g}: {len(r['widths'])} widths"
+                     for a, r in res["grains"]["aspects"].items())
 
 
 def ensure_out_dir(out_dir) -> None:

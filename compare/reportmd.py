@@ -282,6 +282,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
               "ensemble of one width; shallow water (μ = 0.45) runs at that width's mean measured "
               "aspect ratio. The comparison above "
               "uses the width with most seeds.", "", width_section(out_dir), ""]
+    lines += ["## The many-grain limit: shallow water against the grains as W → ∞ "
+              "(`continuum.csv`)", "", continuum_section(out_dir), ""]
     # Figure 7
     pl = p.sort_values("aspect")
     eq30 = pl[np.isclose(pl.aspect, 30.0)]
@@ -346,8 +348,206 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
         lines += ["Not done: " + cal.get("note", "no grain runs") + ".", ""]
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
-              "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `calibration.json`, "
+              "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `continuum*.csv`, "
+              "`continuum_fits.json`, `calibration.json`, "
               "`grains_runs.csv`, `animation_a7.7.npz`.", ""]
     path = os.path.join(out_dir, "report.md")
     atomic_write_bytes(path, "\n".join(lines).encode())
     return path
+
+
+#: Grain quantity -> (shallow-water column, name in the text) of the continuum section.
+CONTINUUM_QUANTITIES = {"runout": ("sw_runout", "gap-rule runout"),
+                        "runout_thick_r0": ("sw_runout_thick", "front thicker than 0.1 r0"),
+                        "duration_99": ("sw_duration", "t∞ (99 % at rest)"),
+                        "final_height": ("sw_final_height", "h∞")}
+#: Sentence openings of the verdict (the names above are lower case).
+_HEAD = {"runout": "Gap-rule runout", "runout_thick_r0": "Front thicker than 0.1 r0",
+         "duration_99": "t∞ (99 % at rest)", "final_height": "h∞"}
+#: An interval wider than this (half-width over the limit) does not fix the limit (issue 13).
+FIXED_HALF_WIDTH = 0.05
+
+
+def _grain_cell(r, q):
+    if np.isfinite(r["width"]):
+        return f"{_f(r[q], 4)} ± {_f(r[q + '_scatter'], 2)}"
+    return f"**{_f(r[q], 4)}** [{_f(r[q + '_low'], 4)}, {_f(r[q + '_high'], 4)}]"
+
+
+def continuum_status(r, q) -> dict:
+    """Shallow water against the grain limit of one row (width = inf) for quantity ``q``.
+
+    ``where`` is ``inside`` if SW ± its error meets the 95 % interval, else
+    ``above``/``below``; ``difference`` = (SW - limit)/limit; ``fixed`` says
+    whether the interval's half-width is within :data:`FIXED_HALF_WIDTH`.
+    """
+    sw_col = CONTINUUM_QUANTITIES[q][0]
+    s, e = float(r[sw_col]), float(r[sw_col + "_error"])
+    lim, lo, hi = float(r[q]), float(r[q + "_low"]), float(r[q + "_high"])
+    where = "inside" if (s + e >= lo and s - e <= hi) else ("above" if s > hi else "below")
+    half = 0.5 * (hi - lo) / abs(lim)
+    return {"where": where, "difference": (s - lim) / lim, "half_width": half,
+            "fixed": half <= FIXED_HALF_WIDTH, "sw": s, "sw_error": e, "limit": lim,
+            "interval": (lo, hi)}
+
+
+def continuum_verdict(table, mu, paper_mu=0.45) -> list:
+    """Sentences of the verdict, generated from the continuum tables (no number typed in)."""
+    lim = table[~np.isfinite(table["width"])].sort_values("aspect")
+    out, agree, disagree = [], [], []
+    for q in CONTINUUM_QUANTITIES:
+        parts = {"inside": [], "above": [], "below": []}
+        for _, r in lim.iterrows():
+            st = continuum_status(r, q)
+            (agree if st["where"] == "inside" else disagree).append(
+                (q, r["aspect"], st["difference"], st["fixed"]))
+            parts[st["where"]].append(
+                f"a = {r['aspect']:g} (SW {_pm(st['sw'], st['sw_error'])} vs limit "
+                f"{_f(st['limit'], 4)} [{_f(st['interval'][0], 4)}, {_f(st['interval'][1], 4)}], "
+                f"{_pct(st['difference'])}"
+                + ("" if st["fixed"] else f"; the interval, ± {100 * st['half_width']:.1f} %, is "
+                   f"wider than ± {100 * FIXED_HALF_WIDTH:g} %: the data do not fix the limit")
+                + ")")
+        said = []
+        if parts["inside"]:
+            said.append("inside the grains' 95 % interval at " + "; ".join(parts["inside"]))
+        for side in ("above", "below"):
+            if parts[side]:
+                said.append(f"{side} it at " + "; ".join(parts[side]))
+        out.append(f"**{_HEAD[q]}**: shallow water (μ = {paper_mu:g}, at the limit's measured "
+                   "aspect) lies " + ", and ".join(said) + ".")
+
+    def listing(items):
+        return "; ".join(f"{CONTINUUM_QUANTITIES[q][1]} at a = {a:g} ({_pct(d)}"
+                         + ("" if fixed else ", limit not fixed") + ")" for q, a, d, fixed in items)
+    summary = (f"**In sum**, shallow water with μ = {paper_mu:g} is within the grains' many-grain "
+               "limit (its 95 % interval) for: " + (listing(agree) or "nothing") + ". It is not "
+               "for: " + (listing(disagree) or "nothing") + ".")
+    if any(not fixed for *_, fixed in agree):
+        summary += (" An agreement where the limit is not fixed says only that the data cannot "
+                    "tell the two apart.")
+    out.insert(0, summary)
+    joint = mu[mu["scope"] == "joint"]
+    at_lim = joint[~np.isfinite(joint["width"])]
+    if len(at_lim):
+        r = at_lim.iloc[0]
+        inside = r["low"] <= paper_mu <= r["high"]
+        out.append(f"**μ fitted to the limits** (a = {str(r['aspects']).replace(';', ', ')}): "
+                   f"{_f(r['mu'], 3)} [{_f(r['low'], 3)}, {_f(r['high'], 3)}]; the paper's "
+                   f"{paper_mu:g} is {'inside' if inside else 'outside'} this interval.")
+        alone = mu[(mu["scope"] == "aspect") & ~np.isfinite(mu["width"])].copy()
+        if len(alone) > 1:
+            alone["a"] = alone["aspects"].astype(str).astype(float)
+            alone = alone.sort_values("a")
+            overlap = alone["low"].max() <= alone["high"].min()
+            out.append("Each aspect's limit alone asks for "
+                       + ", ".join(f"μ = {_f(m, 3)} [{_f(lo, 3)}, {_f(hi, 3)}] at a = {a:g}"
+                                   for m, lo, hi, a in zip(alone["mu"], alone["low"],
+                                                           alone["high"], alone["a"]))
+                       + (": the intervals overlap, one μ fits every aspect's limit."
+                          if overlap else
+                          ": the intervals do not overlap, so no single μ fits every aspect's "
+                          "limit; the joint μ is a compromise across aspects (its interval does "
+                          "not include that misfit)."))
+        widths = joint[np.isfinite(joint["width"])].sort_values("width")
+        full = widths[widths["aspects"] == r["aspects"]]
+        if len(full):
+            seq = list(full["mu"]) + [r["mu"]]
+            out.append("Per box width, over the same aspects: "
+                       + ", ".join(f"{w:g} d: {_f(m, 3)} [{_f(lo, 3)}, {_f(hi, 3)}]"
+                                   for w, m, lo, hi in zip(full["width"], full["mu"], full["low"],
+                                                           full["high"]))
+                       + f" → limit {_f(r['mu'], 3)}"
+                       + (" (falling monotonically with W towards the limit)."
+                          if np.all(np.diff(seq) < 0) else
+                          " (rising monotonically with W towards the limit)."
+                          if np.all(np.diff(seq) > 0) else " (not monotonic in W)."))
+        partial = widths[widths["aspects"] != r["aspects"]]
+        if len(partial):
+            out.append("Widths run at only some of the aspects (their joint μ is not comparable "
+                       "with the others'; see the per-aspect rows): " + ", ".join(
+                           f"{w:g} d (a = {str(a).replace(';', ', ')})"
+                           for w, a in zip(partial["width"], partial["aspects"])) + ".")
+    return out
+
+
+def continuum_section(out_dir) -> str:
+    """The many-grain limit: tables per aspect and width, μ per width and at the limit, verdict."""
+    from .figures.saved import CONTINUUM_TABLE, read_continuum
+    if not os.path.exists(os.path.join(out_dir, CONTINUUM_TABLE)):
+        return "The many-grain limit was not computed."
+    table, mu, _, fits = read_continuum(out_dir)
+    if not len(table):
+        return ("![](figure_continuum.png)\n\nNo aspect ratio has grain runs at three box widths or more, so there is no "
+                "many-grain limit to set shallow water against"
+                + (" (widths per aspect: " + "; ".join(f"a = {a}: {', '.join(f'{x:g}' for x in w)} d"
+                                                        for a, w in fits["too_few_widths"].items())
+                   + ")" if fits.get("too_few_widths") else "") + ".")
+    num = fits.get("numerics") or {}
+    lines = ["![](figure_continuum.png)", "",
+             "Per aspect with runs at three box widths W or more, every grain quantity is fitted "
+             "against d/W with the candidate forms of `grains.continuum` (linear, power, "
+             "quadratic), the form chosen by its leave-one-width-out error, and extrapolated to "
+             "W → ∞; the interval (95 %) is a bootstrap over seeds within widths with the form "
+             f"chosen again on every resample ({fits.get('rule')}). Shallow water (μ = 0.45, "
+             f"{num.get('scheme')}, {num.get('cells')} cells, ± the half-grid estimate) runs at "
+             "the aspect the grain columns actually have: per width the seed mean of the "
+             "measured aspect, for the limit the measured aspect's own limit. Grain cells give "
+             "mean ± sd over seeds per width, and **limit** [interval] at W = ∞. SW vs grains "
+             "is (SW − grains)/grains.", ""]
+    def rows(quantities):
+        out = []
+        for _, r in table.sort_values(["aspect", "width"]).iterrows():
+            row = {"a": f"{r['aspect']:g}", "W [d]": "∞" if not np.isfinite(r["width"]) else f"{r['width']:g}",
+                   "seeds": "—" if not np.isfinite(r["width"]) else f"{int(r['seeds'])}",
+                   "N": "—" if not np.isfinite(r["width"]) else f"{r['grains']:.0f}",
+                   "measured a": f"{r['aspect_used']:.3f}"}
+            for q in quantities:
+                sw_col, name = CONTINUUM_QUANTITIES[q]
+                row[f"grains {name}"] = _grain_cell(r, q)
+                row[f"SW {name}"] = _pm(r[sw_col], r[sw_col + "_error"])
+                row["SW vs grains" + " " * quantities.index(q)] = _pct(r["difference_" + q])
+            out.append(row)
+        return markdown_table(pd.DataFrame(out))
+    lines += ["Runouts [r0]: the gap rule, and the front thicker than 0.1 r0 (a thickness fixed "
+              "in the paper's units; shallow water's `sw_runout_thick` is the farthest point "
+              "with h ≥ 0.1 r0):", "", rows(["runout", "runout_thick_r0"]), "",
+              "t∞ [t0] and h∞ [r0]:", "", rows(["duration_99", "final_height"]), ""]
+    form_rows = []
+    for a, res in fits["aspects"].items():
+        for q in CONTINUUM_QUANTITIES:
+            lim = res["limits"][q]
+            form_rows.append({"a": a, "quantity": CONTINUUM_QUANTITIES[q][1],
+                              "chosen": lim["form"] + (f" (p = {lim['p']:.2f})" if lim["p"] else ""),
+                              "± % of limit": f"{100 * lim['half_width_relative']:.1f}",
+                              "other forms' limits": "; ".join(
+                                  f"{f} {_f(v['limit'], 4)}" for f, v in lim["forms"].items()
+                                  if f != lim["form"]) or "—",
+                              "form share in the bootstrap": ", ".join(
+                                  f"{f} {100 * v:.0f} %"
+                                  for f, v in lim["bootstrap_form_share"].items())})
+    lines += ["The fit forms (`continuum_fits.json`): the chosen one, the limits the others "
+              "give, and how often each was chosen in the bootstrap. Where they disagree and "
+              "share the resamples, the interval is wide: the data do not fix the limit.", "",
+              markdown_table(pd.DataFrame(form_rows)), ""]
+    mrows = []
+    order = mu.assign(_aspect_rows=mu["scope"] != "joint")
+    for _, r in order.sort_values(["width", "_aspect_rows"], kind="stable").iterrows():
+        mrows.append({"W [d]": "∞ (limit)" if not np.isfinite(r["width"]) else f"{r['width']:g}",
+                      "fitted to": ("all aspects: a = " if r["scope"] == "joint" else "a = ")
+                      + str(r["aspects"]).replace(";", ", "),
+                      "μ": _f(r["mu"], 4), "95 % interval": f"[{_f(r['low'], 4)}, {_f(r['high'], 4)}]",
+                      "holds 0.45": "yes" if r["low"] <= 0.45 <= r["high"] else "no",
+                      "interval includes": r["interval_includes"]
+                      + ("; **one seed at an aspect: its scatter is missing**" if r["degenerate"]
+                         else "")})
+    lines += ["μ calibrated to the grain runouts (least squares in log runout at the measured "
+              "aspects; `continuum_mu.csv`), at each width and at the limit, jointly over the "
+              "aspects and per aspect. The limit's interval carries the extrapolation (the fit "
+              "repeated on every bootstrap sample of the limits); it does not include the "
+              "grains' own numerical error (time step, solver iterations, the preparation), the "
+              "thresholds of the measurement (`python -m grains thresholds`), forms outside the "
+              "three candidates, or the misfit of one μ across aspects.", "",
+              markdown_table(pd.DataFrame(mrows)), "", "### Verdict", ""]
+    lines += [f"- {s}" for s in continuum_verdict(table, mu)]
+    return "\n".join(lines)

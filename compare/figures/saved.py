@@ -50,3 +50,26 @@ def law_row(laws: pd.DataFrame, quantity, geometry, a_min):
     sub = laws[(laws["quantity"] == quantity) & (laws["geometry"] == geometry)
                & np.isclose(laws["a_min"], a_min)]
     return None if sub.empty else sub.iloc[0]
+
+
+#: Files of the many-grain limit (written by ``compare.continuum.save_continuum``).
+CONTINUUM_TABLE = "continuum.csv"
+CONTINUUM_MU = "continuum_mu.csv"
+CONTINUUM_RUNS = "continuum_runs.csv"
+CONTINUUM_FITS = "continuum_fits.json"
+
+
+def read_continuum(results_dir):
+    """(table, mu, runs, fits) of the saved many-grain limit; empty tables if none was found."""
+    def table(name):
+        path = os.path.join(results_dir, name)
+        if not os.path.exists(path):
+            raise ValueError(f"results: {path} is missing (run the compute stage first)")
+        try:
+            return pd.read_csv(path)
+        except pd.errors.EmptyDataError:
+            return pd.DataFrame()
+    fits = read_json(results_dir, CONTINUUM_FITS)
+    if fits is None:
+        raise ValueError(f"results: {os.path.join(results_dir, CONTINUUM_FITS)} is missing")
+    return table(CONTINUUM_TABLE), table(CONTINUUM_MU), table(CONTINUUM_RUNS), fits

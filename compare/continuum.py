@@ -293,11 +293,11 @@ def _mu_widths(runs, aspects, model, bootstrap, seed) -> list:
         rows.append(_mu_row(width, names, "joint", mu,
                             [fit_mu(a_used, d, model, splines)[0] for d in draws], includes,
                             any(single)))
-        if len(groups) > 1:
-            for i, a in enumerate(names):
-                alone = fit_mu([a_used[i]], [means[i]], model, [splines[i]])[0]
-                boot = [fit_mu([a_used[i]], [t], model, [splines[i]])[0] for t in draws[:, i]]
-                rows.append(_mu_row(width, [a], "aspect", alone, boot, includes, single[i]))
+        # per aspect too (also where the width has one aspect): the drift of each aspect's mu
+        for i, a in enumerate(names):
+            alone = fit_mu([a_used[i]], [means[i]], model, [splines[i]])[0]
+            boot = [fit_mu([a_used[i]], [t], model, [splines[i]])[0] for t in draws[:, i]]
+            rows.append(_mu_row(width, [a], "aspect", alone, boot, includes, single[i]))
     return rows
 
 

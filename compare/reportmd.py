@@ -444,11 +444,20 @@ def continuum_verdict(table, mu, paper_mu=0.45) -> list:
                        + ", ".join(f"μ = {_f(m, 3)} [{_f(lo, 3)}, {_f(hi, 3)}] at a = {a:g}"
                                    for m, lo, hi, a in zip(alone["mu"], alone["low"],
                                                            alone["high"], alone["a"]))
-                       + (": the intervals overlap, one μ fits every aspect's limit."
+                       + (": some μ lies in every one of these intervals, so one μ can fit "
+                          "every aspect's limit."
                           if overlap else
-                          ": the intervals do not overlap, so no single μ fits every aspect's "
-                          "limit; the joint μ is a compromise across aspects (its interval does "
-                          "not include that misfit)."))
+                          ": no μ lies in all of these intervals, so no single μ fits every "
+                          "aspect's limit; the joint μ is a compromise across aspects (its "
+                          "interval does not include that misfit)."))
+        per = mu[mu["scope"] == "aspect"]
+        for a in alone["aspects"] if len(alone) > 1 else []:
+            seq = per[per["aspects"] == a].sort_values("width")
+            out.append(f"a = {a}: μ " + " → ".join(
+                (f"{w:g} d: " if np.isfinite(w) else "limit ") + f"{_f(m, 3)} [{_f(lo, 3)}, "
+                f"{_f(hi, 3)}]" + (" (one seed)" if d else "")
+                for w, m, lo, hi, d in zip(seq["width"], seq["mu"], seq["low"], seq["high"],
+                                           seq["degenerate"])) + ".")
         widths = joint[np.isfinite(joint["width"])].sort_values("width")
         full = widths[widths["aspects"] == r["aspects"]]
         if len(full):
@@ -526,10 +535,29 @@ def continuum_section(out_dir) -> str:
                               "form share in the bootstrap": ", ".join(
                                   f"{f} {100 * v:.0f} %"
                                   for f, v in lim["bootstrap_form_share"].items())})
+    single = [a for a, res in fits["aspects"].items()
+              if all(len(lim["forms"]) == 1 for lim in res["limits"].values())]
     lines += ["The fit forms (`continuum_fits.json`): the chosen one, the limits the others "
               "give, and how often each was chosen in the bootstrap. Where they disagree and "
-              "share the resamples, the interval is wide: the data do not fix the limit.", "",
+              "share the resamples, the interval is wide: the data do not fix the limit."
+              + (f" At a = {', '.join(single)} only "
+                 + " / ".join(sorted({str(len(fits['aspects'][a]['widths'])) for a in single}))
+                 + " widths exist, so only the linear form can be fitted and tested (a form needs "
+                 "one width more than it has coefficients): there the interval holds the seed "
+                 "scatter but not the uncertainty of the form, and a curvature in d/W would go "
+                 "unseen." if single else ""), "",
               markdown_table(pd.DataFrame(form_rows)), ""]
+    errs = []
+    for sw_col, name in CONTINUUM_QUANTITIES.values():
+        rel = (table[sw_col + "_error"] / table[sw_col].abs()).astype(float)
+        k = int(np.nanargmax(rel.to_numpy()))
+        errs.append((float(rel.iloc[k]), name, table["aspect"].iloc[k]))
+    worst = max(errs)
+    lines += ["Shallow water's estimated discretisation error (half-grid, as above) in these "
+              "tables is at most " + ", ".join(f"{_pct_abs(e)} for the {n}" for e, n, _ in errs)
+              + f" (largest: {worst[1]} at a = {worst[2]:g})"
+              + (": every value is within 0.5 %." if worst[0] <= 0.005 else
+                 ": **above 0.5 %**; the verdict must be read with that error.") + "", ""]
     mrows = []
     order = mu.assign(_aspect_rows=mu["scope"] != "joint")
     for _, r in order.sort_values(["width", "_aspect_rows"], kind="stable").iterrows():

@@ -66,7 +66,8 @@ def read_continuum(results_dir):
         if not os.path.exists(path):
             raise ValueError(f"results: {path} is missing (run the compute stage first)")
         try:
-            return pd.read_csv(path)
+            # "4;7.7" or "4": the aspects a mu was fitted to, kept as text
+            return pd.read_csv(path, dtype={"aspects": str})
         except pd.errors.EmptyDataError:
             return pd.DataFrame()
     fits = read_json(results_dir, CONTINUUM_FITS)

@@ -143,8 +143,10 @@ def test_one_seed_at_a_width_is_flagged_degenerate(tmp_path, stand_in):
     write_width_series(str(tmp_path), aspects=(2.0,), widths=(28.0,), seeds=(0,))
     mu = cc.compare_continuum(str(tmp_path), TINY, bootstrap=20)["mu"]
     at28 = mu[mu["width"] == 28.0]
-    assert len(at28) == 1 and bool(at28["degenerate"].iloc[0])
-    assert at28["low"].iloc[0] == at28["high"].iloc[0]
+    assert list(at28["scope"]) == ["joint", "aspect"] and at28["degenerate"].all()
+    assert np.all(at28["low"] == at28["high"])
+    assert at28["mu"].iloc[0] == pytest.approx(at28["mu"].iloc[1])
+    assert not mu[mu["width"] != 28.0]["degenerate"].any()
 
 
 def test_too_few_widths_is_one_clear_error(tmp_path, stand_in):

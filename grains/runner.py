@@ -4,9 +4,10 @@
 dimensionless (lengths in r0, times in t0 = sqrt(2 r0 / g)).
 
 Checkpoints are paced by wall-clock time (:class:`CheckpointPolicy`), not by
-simulated time: pickling the space costs about as much as a thousand steps
-(mostly its contact arbiters), so their share of a run is bounded whatever
-its size. They do not touch the simulation: a run's results do not depend on
+simulated time: pickling the space (mostly its contact arbiters) costs about
+a hundred steps' time (0.37 s at 3 237 grains, where a step takes about
+4 ms), so pacing them by wall clock bounds their share of a run whatever its
+size. They do not touch the simulation: a run's results do not depend on
 when, or whether, it was checkpointed.
 """
 

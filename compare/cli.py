@@ -82,8 +82,16 @@ def build_parser() -> argparse.ArgumentParser:
                         "aspect), a box width in d (e.g. 60), or 'limit' (the W -> inf limits "
                         "of grains.continuum at the aspects with three widths or more; the "
                         "interval carries the extrapolation), which also prints mu per width")
+    c.add_argument("--law", choices=("coulomb", "inertial"), default="coulomb",
+                   help="friction law: 'coulomb' (default, the paper's mu) or 'inertial' (mu(I): "
+                        "fits mu_s and mu_2 to the runs of every width and aspect at once, each "
+                        "run with its own grain size d = 2/W r0; compare.inertial)")
+    c.add_argument("--I0", type=_finite, default=None,
+                   help="with --law inertial: the fixed I0 (default 0.279, glass beads, Jop, "
+                        "Forterre & Pouliquen 2006); the I0 profile is printed beside it")
     c.add_argument("--json", action="store_true",
-                   help="print JSON (keys mu, interval, numerics, aspect_used, ...)")
+                   help="print JSON (keys mu, interval, numerics, aspect_used, ...; with --law "
+                        "inertial: mu_s, mu_2, I0, intervals, per_group, coulomb_single, ...)")
 
     f = sub.add_parser("figures", help="redraw every figure from the results in --out",
                        description="Redraw the figures from a report directory's saved results.")
@@ -211,9 +219,68 @@ def _calibrate_width(args):
                      if p["degenerate"] else ""))
 
 
+def _calibrate_inertial(args):
+    import numpy as np
+
+    from .accuracy import get_setting
+    from .grainruns import default_data_dir, find_runs
+    from .inertial import I0_DEFAULT, InertialRunout, calibrate_inertial
+    from .progress import Stages
+    from .sweeps import Runner
+    if args.width != "reference":
+        raise ValueError(f"width: --law inertial fits every width at once, got --width {args.width}")
+    setting = get_setting(args.setting)
+    data = args.grains or default_data_dir()
+    runs = find_runs(data)
+    if args.aspects:
+        runs = runs[np.isin(np.round(runs["aspect"], 6), np.round(args.aspects, 6))]
+    if len(runs) == 0:
+        raise ValueError(f"grains: no grain runs found in {data}"
+                         + (f" for aspects {args.aspects}" if args.aspects else ""))
+    stages = Stages(quiet=args.quiet)
+    stages.warm_up([setting.numerics])
+    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    try:
+        with stages.stage("calibration", f"mu(I) to {len(runs)} grain runs of every width"):
+            out = calibrate_inertial(runs, InertialRunout(args.cells or setting.sweep_cells,
+                                                          runner=runner),
+                                     I0=args.I0 or I0_DEFAULT, n_boot=args.bootstrap,
+                                     seed=args.seed)
+    finally:
+        runner.close()
+    out["setting"] = setting.name
+    out["law"] = "inertial"
+    if args.json:
+        print(json.dumps(out, default=float))
+        return
+    iv = out["intervals"]
+    c = out["coulomb_single"]
+    print(f"mu_s = {out['mu_s']:.4f} [{iv['mu_s'][0]:.4f}, {iv['mu_s'][1]:.4f}], mu_2 = "
+          f"{out['mu_2']:.4f} [{iv['mu_2'][0]:.4f}, {iv['mu_2'][1]:.4f}] (95 % bootstrap over "
+          f"seeds), I0 = {out['I0']:g} fixed; rms log misfit {out['rms_log_misfit']:.4f} "
+          f"(Coulomb single mu = {c['mu']:.4f}: {c['rms_log_misfit']:.4f}; per width: "
+          f"{out['coulomb_per_width_rms_log_misfit']:.4f}); {out['n_runs']} runs, widths "
+          f"{out['widths']}; {out['numerics']['scheme']}, {out['numerics']['cells']} cells")
+    print("I0 profile: " + ", ".join(f"{p['I0']:g}: J = {p['objective_surrogate']:.5f}"
+                                     for p in out["i0_profile"])
+          + f"; identified: {out['i0_identified']}")
+    print(f"{'a':>5} {'W':>4} {'runs':>4} {'grains':>7} {'mu(I)':>7} {'C single':>8} "
+          f"{'C width':>8}   (mean log misfit; * within 2 s.e.)")
+    for r in out["per_group"]:
+        cells = [f"{r[k + '_mean_log_misfit']:+.3f}{'*' if r[k + '_explained'] else ' '}"
+                 for k in ("inertial", "coulomb_single", "coulomb_per_width")]
+        print(f"{r['aspect']:5g} {r['width']:4g} {r['runs']:4d} {r['grains_mean']:7.2f} "
+              f"{cells[0]:>7} {cells[1]:>8} {cells[2]:>8}")
+    print(out["verdict"]["summary"])
+
+
 def _calibrate(args):
     import numpy as np
 
+    if args.law == "inertial":
+        return _calibrate_inertial(args)
+    if args.I0 is not None:
+        raise ValueError("I0: only with --law inertial")
     if args.width != "reference":
         return _calibrate_width(args)
 

@@ -259,3 +259,30 @@ def test_the_runner_gives_what_a_direct_solve_gives(tmp_path):
     assert batched.values(a) == direct.values(a)
     with pytest.raises(ValueError, match="numerics"):
         cc.ShallowWater(TINY, Runner(ACCURATE.numerics.__class__(), None, 1))
+
+
+def test_verdict_on_mu_drift_and_the_misfit_across_aspects():
+    from compare.reportmd import continuum_verdict
+    table = pd.DataFrame([_limit_row(sw=10.2, lo=9.8, hi=10.4, limit=10.0),
+                          dict(_limit_row(sw=10.2, lo=9.8, hi=10.4, limit=10.0), aspect=9.1)])
+
+    def row(width, scope, aspects, m, lo, hi, degenerate=False):
+        return {"width": width, "scope": scope, "aspects": aspects, "mu": m, "low": lo,
+                "high": hi, "interval_includes": "x", "degenerate": degenerate}
+    rows = [row(np.inf, "joint", "7.7;9.1", 0.45, 0.44, 0.46),
+            row(np.inf, "aspect", "7.7", 0.47, 0.46, 0.48),
+            row(np.inf, "aspect", "9.1", 0.43, 0.42, 0.44),
+            row(30.0, "joint", "7.7;9.1", 0.60, 0.59, 0.61),
+            row(30.0, "aspect", "7.7", 0.62, 0.61, 0.63),
+            row(30.0, "aspect", "9.1", 0.58, 0.57, 0.59),
+            row(60.0, "joint", "7.7;9.1", 0.52, 0.51, 0.53),
+            row(90.0, "joint", "7.7", 0.50, 0.50, 0.50, True)]
+    said = continuum_verdict(table, pd.DataFrame(rows))
+    text = " ".join(said)
+    assert "no μ lies in all of these intervals" in text
+    assert "30 d: 0.6 [0.59, 0.61], 60 d: 0.52 [0.51, 0.53] → limit 0.45" in text
+    assert "falling monotonically with W" in text
+    assert "a = 7.7: μ 30 d: 0.62 [0.61, 0.63] → limit 0.47 [0.46, 0.48]" in text
+    assert "90 d (a = 7.7)" in text           # a width at only some aspects is set apart
+    rows[2] = row(np.inf, "aspect", "9.1", 0.465, 0.455, 0.475)
+    assert "some μ lies in every one" in " ".join(continuum_verdict(table, pd.DataFrame(rows)))

@@ -213,8 +213,10 @@ def _calibrate_width(args):
               f"aspects {out['aspects']}; {out['numerics']['scheme']}, "
               f"{out['numerics']['calibration_cells']} cells; paper 0.45")
         for p in out["per_width"] + out["per_aspect"]:
+            fitted = (f"a = {p['aspects'][0]:g} alone" if p in out["per_aspect"]
+                      else f"aspects {p['aspects']}")
             print(f"  width {p['width']}: mu = {p['mu']:.4f} [{p['interval'][0]:.4f}, "
-                  f"{p['interval'][1]:.4f}] over aspects {p['aspects']}"
+                  f"{p['interval'][1]:.4f}] ({fitted})"
                   + ("  [one seed somewhere: the interval misses its scatter]"
                      if p["degenerate"] else ""))
 

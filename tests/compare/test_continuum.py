@@ -286,3 +286,18 @@ def test_verdict_on_mu_drift_and_the_misfit_across_aspects():
     assert "90 d (a = 7.7)" in text           # a width at only some aspects is set apart
     rows[2] = row(np.inf, "aspect", "9.1", 0.465, 0.455, 0.475)
     assert "some μ lies in every one" in " ".join(continuum_verdict(table, pd.DataFrame(rows)))
+
+
+@pytest.mark.slow
+def test_real_data_shallow_water_within_half_a_percent_beside_every_limit(tmp_path):
+    from compare.grainruns import default_data_dir
+    res = cc.compare_continuum(default_data_dir(), bootstrap=100,
+                               runner=Runner(ACCURATE.numerics, str(tmp_path / "cache"), 2))
+    t = res["table"]
+    assert {4.0, 7.7, 9.1} <= set(t["aspect"])
+    for col in ("sw_runout", "sw_runout_thick", "sw_duration", "sw_final_height"):
+        assert np.all(t[col + "_error"] / t[col] <= 0.005), col
+    lim = t[~np.isfinite(t["width"])]
+    assert np.all((lim["runout_low"] <= lim["runout"]) & (lim["runout"] <= lim["runout_high"]))
+    joint = res["mu"][(res["mu"]["scope"] == "joint") & ~np.isfinite(res["mu"]["width"])].iloc[0]
+    assert joint["low"] <= joint["mu"] <= joint["high"]

@@ -18,7 +18,15 @@ module sets the two side by side:
   aspects; the interval is the central 95 % of the fit repeated on every
   bootstrap sample of the limits, so it carries the extrapolation's
   uncertainty) and against each width's means (bootstrap over seeds), to show
-  how the fitted friction drifts with the number of grains.
+  how the fitted friction drifts with the number of grains; jointly over the
+  aspects (``scope = joint``) and per aspect alone (``scope = aspect``), so
+  the drift is not confused with a width run at fewer aspects.
+
+:func:`save_continuum` writes the report's ``continuum.csv``,
+``continuum_mu.csv``, ``continuum_runs.csv`` and ``continuum_fits.json``
+(read back by :func:`compare.figures.saved.read_continuum`). With a
+:class:`compare.sweeps.Runner`, every shallow-water point is solved in one
+batch on its processes and cache.
 
 Shallow water's front is where h falls to the dry threshold; the grains'
 gap-rule front is a layer one or two grains thick, i.e. a thickness that

@@ -51,7 +51,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import machine_load, table, timed_interleaved  # noqa: E402
 
-from shallow import CoulombFriction, EarthPressure, Numerics, Rain, run  # noqa: E402
+from shallow import CoulombFriction, EarthPressure, Numerics, Rain, Step, run  # noqa: E402
 from shallow.problems import dambreak_scene  # noqa: E402
 from shallow.problems.column import column_scene  # noqa: E402
 from shallow.reference import step as numpy_step  # noqa: E402
@@ -69,7 +69,7 @@ def scene(effects, steps):
         extra.append(CoulombFriction(MU))
     if "rain" in effects:     # rains throughout the run: t_f = steps * dt
         extra.append(Rain(radius=RAIN_RADIUS, fall_height=(steps * DT) ** 2))
-    base = dambreak_scene(h_left=H_LEFT, h_right=H_RIGHT, dam_at=DAM, length=LENGTH,
+    base = dambreak_scene(Step(at=DAM, h_left=H_LEFT, h_right=H_RIGHT), length=LENGTH,
                           cells=CELLS, t_end=1.5 * steps * DT)
     return base.replace(effects=(EarthPressure(1.0),) + tuple(extra), contain_front=False)
 
@@ -192,19 +192,19 @@ TREE_SNIPPET = """
 import sys, time
 from dataclasses import replace
 import numpy as np
-from shallow import CoulombFriction, EarthPressure, Numerics, Rain, run
-from shallow.problems import dambreak_scene
+from shallow import CoulombFriction, EarthPressure, Grid, Numerics, Rain, Scene, Step, run
 from shallow.problems.column import column_scene
 case, steps, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 dt = {dt!r}
 if case.startswith("column"):
     sc = column_scene(7.7, "planar", cells={cells}, length=30.0, t_end=1.5 * steps * dt)
 else:
-    sc = dambreak_scene(h_left={hl}, h_right={hr}, dam_at={dam}, length={length}, cells={cells},
-                        t_end=1.5 * steps * dt)
+    # the dam break built from Scene itself: the builders' signatures change between trees
     extra = (CoulombFriction({mu}), Rain(radius={rr}, fall_height=(steps * dt) ** 2))
-    sc = sc.replace(effects=(EarthPressure(1.0),) + (extra if "rain" in case else ()),
-                    contain_front=False)
+    sc = Scene(grid=Grid("planar", {length}, {cells}),
+               initial=Step(at={dam}, h_left={hl}, h_right={hr}),
+               effects=(EarthPressure(1.0),) + (extra if "rain" in case else ()),
+               t_end=1.5 * steps * dt, front_threshold=1e-3 * {hl}, contain_front=False)
 num = Numerics(dt=dt, stop_at_rest=False, **(dict(order=2) if "MUSCL" in case else {{}}))
 run(sc, replace(num, max_steps=10))
 t0 = time.perf_counter()

@@ -33,7 +33,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import RESULTS, machine_load, table, timed  # noqa: E402
 
-from shallow import Numerics, run  # noqa: E402
+from shallow import Numerics, Step, run  # noqa: E402
 from shallow.exact import ritter, stoker  # noqa: E402
 from shallow.problems import column_scene, dambreak_scene  # noqa: E402
 
@@ -54,7 +54,7 @@ def ritter_error(n, numerics):
 
 
 def stoker_error(n, numerics):
-    r = run(dambreak_scene(cells=n, h_right=HR_STOKER, t_end=1.0), numerics)
+    r = run(dambreak_scene(Step(at=20.0, h_left=1.0, h_right=HR_STOKER), cells=n, t_end=1.0), numerics)
     he, _ = stoker(r.r, 1.0, 1.0, HR_STOKER, 20.0, GK)
     return float(np.sum(np.abs(r.h - he)) * r.scene.grid.dx)
 

@@ -3,9 +3,10 @@
 Public API::
 
     from shallow import Grid, Scene, Numerics, run
-    from shallow import EarthPressure, CoulombFriction, Rain, ExternalSource
+    from shallow import EarthPressure, CoulombFriction, InertialFriction, Slope
+    from shallow import Rain, ExternalSource
     from shallow import Uniform, Step, Column, CellValues, Profile
-    from shallow.problems import column_scene, dambreak_scene
+    from shallow.problems import column_scene, dambreak_scene, Layers
 
 Importing the package runs :func:`shallow.jitcache.ensure_fresh_cache` once:
 if a compiled source changed since the numba caches were written, they are
@@ -16,7 +17,8 @@ from .jitcache import ensure_fresh_cache
 
 ensure_fresh_cache()     # the one file-system effect of the import (see jitcache)
 
-from .effects import CoulombFriction, EarthPressure, ExternalSource, Rain
+from .effects import (CoulombFriction, EarthPressure, ExternalSource, InertialFriction, Rain,
+                      Slope)
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
 from .grid import Grid
 from .initial import CellValues, Column, Profile, Step, Uniform
@@ -27,6 +29,7 @@ from .scene import Scene
 from .solver import run
 
 __all__ = ["Grid", "Scene", "Numerics", "run", "Result", "load_result", "SOLVERS",
-           "EarthPressure", "CoulombFriction", "Rain", "ExternalSource",
+           "EarthPressure", "CoulombFriction", "InertialFriction", "Slope", "Rain",
+           "ExternalSource",
            "Uniform", "Step", "Column", "CellValues", "Profile",
            "ParameterError", "DomainTooShortError", "UnstableRunError"]

@@ -65,6 +65,19 @@ COLUMN_ONLY = ("aspect", "mu", "h_i", "no_rain")
 DAMBREAK_ONLY = ("h_left", "h_right", "dam_at")
 
 
+def _add_friction(p, kind, lists):
+    """The friction-law flags of ``run`` (one value each) and ``sweep`` (comma lists)."""
+    p.add_argument("--friction", choices=["coulomb", "inertial"], default="coulomb",
+                   help="basal friction law: coulomb (the paper's, --mu) or inertial mu(I) "
+                        "(--mu-s, --mu-2, --I0, --grain-size)")
+    p.add_argument("--mu-s", dest="mu_s", type=kind, help=f"mu(I): friction at I -> 0{lists}")
+    p.add_argument("--mu-2", dest="mu_2", type=kind,
+                   help=f"mu(I): friction at I -> inf (>= mu_s){lists}")
+    p.add_argument("--I0", dest="I0", type=kind, help=f"mu(I): I where mu is halfway (> 0){lists}")
+    p.add_argument("--grain-size", dest="grain_size", type=kind,
+                   help=f"mu(I): grain diameter d in r0, 0 < d < 1 (a box of W grains: 2/W){lists}")
+
+
 def _add_numerics(p):
     p.add_argument("--solver", choices=sorted(SOLVERS), default="roe", help="Riemann solver")
     p.add_argument("--cfl", type=_float, default=0.9, help="Courant number (0, 1]")
@@ -95,14 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--h-left", dest="h_left", type=_float, help="dam break: upstream depth (default 1)")
     r.add_argument("--h-right", dest="h_right", type=_float, help="dam break: downstream depth (default 0)")
     r.add_argument("--dam-at", dest="dam_at", type=_float, help="dam break: dam position (default 20)")
-    r.add_argument("--friction", choices=["coulomb", "inertial"], default="coulomb",
-                   help="basal friction law: coulomb (the paper's, --mu) or inertial mu(I) "
-                        "(--mu-s, --mu-2, --I0, --grain-size)")
-    r.add_argument("--mu-s", dest="mu_s", type=_float, help="mu(I): friction at I -> 0")
-    r.add_argument("--mu-2", dest="mu_2", type=_float, help="mu(I): friction at I -> inf (>= mu_s)")
-    r.add_argument("--I0", dest="I0", type=_float, help="mu(I): I where mu is halfway (> 0)")
-    r.add_argument("--grain-size", dest="grain_size", type=_float,
-                   help="mu(I): grain diameter d in r0, 0 < d < 1 (a box of W grains: 2/W)")
+    _add_friction(r, _float, "")
     r.add_argument("--slope", type=_float,
                    help="dam break: bed inclined at this angle in degrees, x pointing down")
     r.add_argument("--times", type=_floats, default=[], help="comma-separated profile times in t0")
@@ -116,7 +122,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--geometry", default="planar",
                    help="planar, axisymmetric, or both comma-separated")
     s.add_argument("--aspects", type=_floats, required=True)
-    s.add_argument("--mu", type=_floats, default=[0.45])
+    s.add_argument("--mu", type=_floats, default=None,
+                   help="Coulomb friction, comma-separated (default 0.45)")
     s.add_argument("--cells", type=_ints, default=[1000])
     s.add_argument("--h-i", dest="h_i", type=_floats, default=[0.1])
     s.add_argument("--K", type=_float, default=1.0)
@@ -131,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="address of an existing Dask scheduler (implies --dask)")
     s.add_argument("--cache-dir", dest="cache_dir", metavar="DIR",
                    help="store finished points here under a hash of their parameters and reuse them")
+    _add_friction(s, _floats, " (comma-separated: every combination is a point)")
     s.add_argument("--out", required=True, metavar="FILE.csv")
     s.add_argument("--json", action="store_true", help="print the rows as JSON")
     _add_numerics(s)
@@ -146,22 +154,42 @@ def _check_output_path(path):
 INERTIAL_ONLY = ("mu_s", "mu_2", "I0", "grain_size")
 
 
-def _friction_law(args):
-    """(mu for the scene builder, an InertialFriction to put in its place or None)."""
-    from .effects import InertialFriction
+def _check_friction_flags(args):
+    """The flags of one friction law only: --mu for coulomb, the four mu(I) ones for inertial."""
     if args.friction == "coulomb":
         for name in INERTIAL_ONLY:
             if getattr(args, name) is not None:
                 raise ParameterError(name.replace("_", "-"), "applies to --friction inertial only")
-        return args.mu, None
+        return
     if args.mu is not None:
         raise ParameterError("mu", "with --friction inertial give --mu-s (and --mu-2, --I0, "
                              "--grain-size)")
     missing = [n for n in INERTIAL_ONLY if getattr(args, n) is None]
     if missing:
         raise ParameterError(missing[0].replace("_", "-"), "is required with --friction inertial")
+
+
+def _friction_law(args):
+    """(mu for the scene builder, an InertialFriction to put in its place or None)."""
+    from .effects import InertialFriction
+    _check_friction_flags(args)
+    if args.friction == "coulomb":
+        return args.mu, None
     law = InertialFriction(args.mu_s, args.mu_2, args.I0, args.grain_size)
     return law.mu_s, law
+
+
+def _friction_laws(args):
+    """The sweep's friction: (Coulomb's mus, None) or (None, every InertialFriction of the
+    lists' product), each law validated (a bad value is a ParameterError)."""
+    import itertools
+
+    from .effects import InertialFriction
+    _check_friction_flags(args)
+    if args.friction == "coulomb":
+        return args.mu, None
+    return None, [InertialFriction(*values) for values in
+                  itertools.product(*(getattr(args, n) for n in INERTIAL_ONLY))]
 
 
 def _run(args):
@@ -193,20 +221,18 @@ def _run(args):
             value = getattr(args, name)
             if value not in (None, False) and name != "mu":
                 raise ParameterError(name.replace("_", "-"), "applies to --scene column only")
-        scene = dambreak_scene(h_left=1.0 if args.h_left is None else args.h_left,
-                               h_right=0.0 if args.h_right is None else args.h_right,
-                               dam_at=20.0 if args.dam_at is None else args.dam_at,
-                               length=40.0 if args.length is None else args.length,
+        from .effects import CoulombFriction, Slope
+        from .initial import Step
+        step = Step(at=20.0 if args.dam_at is None else args.dam_at,
+                    h_left=1.0 if args.h_left is None else args.h_left,
+                    h_right=0.0 if args.h_right is None else args.h_right)
+        friction = law if law is not None else CoulombFriction(0.0 if mu is None else mu)
+        scene = dambreak_scene(step, length=40.0 if args.length is None else args.length,
                                cells=2000 if args.cells is None else args.cells,
                                geometry=args.geometry, t_end=1.0 if args.t_end is None else args.t_end,
-                               mu=0.0 if mu is None or law is not None else mu, K=args.K,
-                               eps=args.eps)
-        extra = (law,) if law is not None else ()
+                               friction=friction, K=args.K, eps=args.eps)
         if args.slope is not None:
-            from .effects import Slope
-            extra += (Slope(args.slope),)
-        if extra:
-            scene = scene.replace(effects=scene.effects + extra)
+            scene = scene.replace(effects=scene.effects + (Slope(args.slope),))
         result = run(scene, numerics, times=args.times, progress=_progress_bar(),
                      history=args.history)
     if args.save:
@@ -255,6 +281,7 @@ def _print_summary(s):
 
 
 def _sweep(args):
+    from .problems.column import scene_from_point
     from .sweep import column_points, run_sweep
     _check_output_path(args.out)
     geometries = [g.strip() for g in args.geometry.split(",")]
@@ -264,9 +291,12 @@ def _sweep(args):
     if args.workers is not None and args.workers < 1:
         raise ParameterError("workers", "must be >= 1")
     numerics = Numerics(solver=args.solver, cfl=args.cfl, dt=args.dt)
-    points = column_points(geometries=geometries, aspects=args.aspects, mus=args.mu,
+    mus, laws = _friction_laws(args)
+    points = column_points(geometries=geometries, aspects=args.aspects, mus=mus,
                            cells=args.cells, h_is=args.h_i, K=args.K, eps=args.eps,
-                           rain=not args.no_rain)
+                           rain=not args.no_rain, frictions=laws)
+    for point in points:            # every point is checked before any is run
+        scene_from_point(point)
     if args.dask or args.scheduler:
         from .distributed import run_sweep_dask
         table = run_sweep_dask(points, numerics, scheduler=args.scheduler, workers=args.workers,
@@ -277,8 +307,8 @@ def _sweep(args):
     if args.json:
         print(table.to_json(orient="records"))
     else:
-        cols = [c for c in ("geometry", "aspect", "mu", "cells", "runout", "final_height",
-                            "duration", "mass_error") if c in table]
+        cols = [c for c in ("geometry", "aspect", "mu", "mu_2", "I0", "grain_size", "cells",
+                            "runout", "final_height", "duration", "mass_error") if c in table]
         print(table[cols].to_string(index=False))
     return 0
 

@@ -20,8 +20,10 @@ import numpy as np
 import pandas as pd
 
 from . import jitcache
+from .effects import FRICTION_LAWS, CoulombFriction
+from .errors import ParameterError
 from .numerics import Numerics
-from .problems.column import solve_column
+from .problems.column import solve_column, static_mu
 from .storage import load_npz, load_table, save_npz, save_table
 
 CACHE_KIND = "shallow-sweep-point"
@@ -31,16 +33,54 @@ DEPOSITS_KIND = "shallow-deposits"
 PARAMETER_COLUMNS = ("geometry", "aspect", "mu", "K", "h_i", "eps", "cells", "rain")
 
 
-def column_points(geometries=("planar",), aspects=(7.7,), mus=(0.45,), cells=(1000,),
-                  h_is=(0.1,), K=1.0, eps=1e-7, rain=True, length=None):
-    """The cartesian product of parameters, as dicts for :func:`column_scene`."""
-    return [dict(geometry=g, aspect=float(a), mu=float(m), K=float(K), h_i=float(hi),
-                 eps=float(eps), cells=int(c), rain=bool(rain), length=length)
-            for g, a, m, c, hi in itertools.product(geometries, aspects, mus, cells, h_is)]
+def friction_columns(law) -> dict:
+    """The row columns of a point's friction effect: its law and fields (none for Coulomb,
+    whose mu is a parameter column)."""
+    if law is None or isinstance(law, CoulombFriction):
+        return {}
+    name = type(law).__name__.replace("Friction", "").lower()
+    return {"friction": name, **{k: float(v) for k, v in vars(law).items()}}
+
+
+def column_points(geometries=("planar",), aspects=(7.7,), mus=None, cells=(1000,),
+                  h_is=(0.1,), K=1.0, eps=1e-7, rain=True, length=None, frictions=None):
+    """The cartesian product of parameters, as points for :func:`solve_column`.
+
+    A point is a flat dict (:func:`shallow.problems.column.scene_from_point`).
+    The friction is either Coulomb's, ``mus`` (default (0.45,), the paper's),
+    or ``frictions``, a sequence of friction effects: a
+    :class:`~shallow.effects.CoulombFriction` gives the same point as its mu
+    in ``mus``, an :class:`~shallow.effects.InertialFriction` a point with
+    ``mu`` its mu_s (the friction at rest, which sets the automatic length)
+    and ``friction`` the effect. A Coulomb point carries no ``friction`` key,
+    so its cache key and its row are those of the sweeps made before mu(I).
+    """
+    if frictions is not None and mus is not None:
+        raise ParameterError("mu", "give Coulomb's mus or friction laws (frictions), not both")
+    if frictions is None:
+        laws = [CoulombFriction(float(m)) for m in ((0.45,) if mus is None else mus)]
+    else:
+        laws = list(frictions)
+        for law in laws:
+            if not isinstance(law, FRICTION_LAWS):
+                raise ParameterError("friction", f"not a friction law: {law!r}")
+    points = []
+    for g, a, law, c, hi in itertools.product(geometries, aspects, laws, cells, h_is):
+        point = dict(geometry=g, aspect=float(a), mu=float(static_mu(law)), K=float(K),
+                     h_i=float(hi), eps=float(eps), cells=int(c), rain=bool(rain), length=length)
+        if not isinstance(law, CoulombFriction):
+            point["friction"] = law
+        points.append(point)
+    return points
 
 
 def point_key(params: dict, numerics: Numerics) -> str:
-    """Hash of a point's parameters, numerics and solver sources (the cache file name)."""
+    """Hash of a point's parameters, numerics and solver sources (the cache file name).
+
+    A friction effect in the point is hashed by its str (a frozen dataclass:
+    its repr, the type and every field, floats exactly), so each law and
+    parameter set has its own key.
+    """
     blob = json.dumps({"params": params, "numerics": numerics.__dict__,
                        "sources": jitcache.results_digest()}, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
@@ -89,6 +129,7 @@ def _compute_point(params, numerics):
     result = solve_column(params, numerics)
     s = result.summary()
     row = {k: params[k] for k in PARAMETER_COLUMNS}
+    row.update(friction_columns(params.get("friction")))
     row["dt"] = numerics.dt if numerics.dt is not None else np.nan
     row["solver"] = numerics.solver
     energy = s.pop("energy")

@@ -1,7 +1,7 @@
 """Problems: small modules that build scenes (as in pyro2)."""
-from .column import column_scene, auto_length
+from .column import Layers, auto_length, column_scene, scene_from_point
 from .dambreak import dambreak_scene
 
 SCENES = {"column": column_scene, "dambreak": dambreak_scene}
 
-__all__ = ["SCENES", "column_scene", "dambreak_scene", "auto_length"]
+__all__ = ["SCENES", "column_scene", "dambreak_scene", "auto_length", "Layers", "scene_from_point"]

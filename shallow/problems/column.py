@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..effects import CoulombFriction, EarthPressure, Rain
+from dataclasses import dataclass
+
+from ..effects import CoulombFriction, EarthPressure, InertialFriction, Rain
 from ..errors import ParameterError, require_bool, require_finite
 from ..grid import Grid
 from ..initial import Column
@@ -47,36 +49,78 @@ def auto_length(aspect: float, mu: float, K: float, geometry: str, rain: bool,
     return float(speed_bound)
 
 
-def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45,
-                 K: float = 1.0, h_i: float = 0.1, eps: float = 1e-7, cells: int = 1000,
+@dataclass(frozen=True)
+class Layers:
+    """The thin depths of the column, in r0: what the paper's column sets below its height.
+
+    Parameters
+    ----------
+    h_i : float              initial squat layer on r <= r0 (rain only; > 0)
+    eps : float              prelayer depth (>= 0); at most ``EPS_MAX_FRACTION`` (1e-5) of
+                             the initial layer (h_i with rain, a without), checked by
+                             :func:`column_scene`, which knows the layer: larger values
+                             change the answer (see :data:`EPS_MAX_FRACTION`)
+    front_threshold : float  the front is the outermost point with h > eps + this (> 0)
+    """
+
+    h_i: float = 0.1
+    eps: float = 1e-7
+    front_threshold: float = 1e-3
+
+    def __post_init__(self):
+        object.__setattr__(self, "h_i", require_finite("h_i", self.h_i, positive=True))
+        object.__setattr__(self, "eps", require_finite("eps", self.eps, nonnegative=True))
+        object.__setattr__(self, "front_threshold",
+                           require_finite("front_threshold", self.front_threshold, positive=True))
+
+
+PAPER_FRICTION = CoulombFriction(0.45)
+
+
+def static_mu(friction) -> float:
+    """The friction coefficient of a layer at rest: mu (Coulomb), mu_s (mu(I)); 0 without."""
+    if friction is None:
+        return 0.0
+    if isinstance(friction, CoulombFriction):
+        return friction.mu
+    if isinstance(friction, InertialFriction):
+        return friction.mu_s
+    raise ParameterError("friction", f"not a friction law: {friction!r} (CoulombFriction, "
+                         f"InertialFriction or None)")
+
+
+def column_scene(aspect: float = 7.7, geometry: str = "planar",
+                 friction: CoulombFriction | InertialFriction | None = PAPER_FRICTION,
+                 K: float = 1.0, layers: Layers = Layers(), cells: int = 1000,
                  length: float | None = None, rain: bool = True, t_end: float | None = None,
-                 r0: float = 1.0, g: float = 2.0, front_threshold: float = 1e-3) -> Scene:
+                 r0: float = 1.0, g: float = 2.0) -> Scene:
     """Build the column scene.
 
     Parameters
     ----------
     aspect : float      a = h0 / r0
     geometry : str      'planar' (symmetry line at x = 0) or 'axisymmetric'
-    mu, K : float       basal friction (0: no friction effect) and earth pressure
-    h_i : float         initial squat layer, in r0 (rain only)
-    eps : float         prelayer depth, in r0; at most ``EPS_MAX_FRACTION`` (1e-5) of
-                        the initial layer (h_i with rain, a without): larger values change
-                        the answer (see :data:`EPS_MAX_FRACTION`)
+    friction : CoulombFriction, InertialFriction or None
+                        the basal friction law (default: the paper's Coulomb mu = 0.45);
+                        None or CoulombFriction(0): no friction effect
+    K : float           earth pressure
+    layers : Layers     the initial squat layer h_i, the prelayer eps and the front
+                        threshold, in r0
     cells : int
-    length : float      domain length in r0 (None: chosen by :func:`auto_length`)
+    length : float      domain length in r0 (None: chosen by :func:`auto_length`, which
+                        uses the friction at rest)
     rain : bool         the paper's model (True) or the classical collapse (False)
     t_end : float       time limit in t0 (default 60, the flow stops well before)
     r0, g : float       dimensional scales (defaults: the paper's units)
-    front_threshold : float  in r0, above eps
     """
     aspect = require_finite("aspect", aspect, positive=True, upper=MAX_ASPECT)
-    mu = require_finite("mu", mu, nonnegative=True)
+    mu = static_mu(friction)
+    if not isinstance(layers, Layers):
+        raise ParameterError("layers", f"must be a Layers(h_i, eps, front_threshold), got {layers!r}")
     K = EarthPressure(K).K          # validated once, by the effect itself
     r0 = require_finite("r0", r0, positive=True)
     g = require_finite("g", g, positive=True)
-    h_i = require_finite("h_i", h_i, positive=True)
-    eps = require_finite("eps", eps, nonnegative=True)
-    front_threshold = require_finite("front_threshold", front_threshold, positive=True)
+    h_i, eps = layers.h_i, layers.eps
     rain = require_bool("rain", rain)
     t0 = np.sqrt(2.0 * r0 / g)
     t_end = 60.0 if t_end is None else require_finite("t_end", t_end, positive=True, upper=MAX_T_END)
@@ -96,8 +140,8 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
         raise ParameterError("length", f"the domain ({length} r0) must extend beyond the column")
     grid = Grid(geometry, length * r0, cells)
     effects = [EarthPressure(K)]
-    if mu > 0:
-        effects.append(CoulombFriction(mu))
+    if mu > 0 or isinstance(friction, InertialFriction):
+        effects.append(friction)
     if rain:
         initial = Column(radius=r0, height=h_i * r0, base=0.0)
         effects.append(Rain(radius=r0, fall_height=(aspect - h_i) * r0))
@@ -105,8 +149,34 @@ def column_scene(aspect: float = 7.7, geometry: str = "planar", mu: float = 0.45
         initial = Column(radius=r0, height=aspect * r0, base=0.0)
     return Scene(grid=grid, initial=initial, effects=tuple(effects), t_end=t_end * t0,
                  eps=eps * r0, g=g, left="symmetry", right="wall",
-                 front_threshold=front_threshold * r0,
+                 front_threshold=layers.front_threshold * r0,
                  name="column" if rain else "column-norain")
+
+
+#: Keys of a column point (:func:`scene_from_point`) that go into :class:`Layers`.
+LAYER_KEYS = ("h_i", "eps", "front_threshold")
+
+
+def scene_from_point(params: dict) -> Scene:
+    """The column scene of a sweep point: a flat dict of scalars (one CSV row's parameters).
+
+    The keys are those of :func:`column_scene` with ``mu`` (Coulomb's
+    coefficient) in place of ``friction`` and ``h_i``, ``eps``,
+    ``front_threshold`` in place of ``layers``; a point may instead carry
+    ``friction``, a friction effect (e.g. :class:`~shallow.effects.InertialFriction`),
+    and then its ``mu``, if given, must be that law's friction at rest
+    (:func:`static_mu`). Unknown keys raise.
+    """
+    params = dict(params)
+    law = params.pop("friction", None)
+    mu = params.pop("mu", None)
+    if law is None:
+        law = PAPER_FRICTION if mu is None else CoulombFriction(mu)
+    elif mu is not None and float(mu) != static_mu(law):
+        raise ParameterError("mu", f"mu = {mu} disagrees with the point's friction {law!r} "
+                             f"(give its friction at rest, {static_mu(law)}, or no mu)")
+    layers = Layers(**{k: params.pop(k) for k in LAYER_KEYS if k in params})
+    return column_scene(friction=law, layers=layers, **params)
 
 
 def solve_column(params: dict, numerics=None, times=(), progress=None, max_retries: int = 6,
@@ -114,22 +184,16 @@ def solve_column(params: dict, numerics=None, times=(), progress=None, max_retri
     """Build and run a column; with an automatic length, grow the domain
     (keeping the cell size) until the front stays inside.
 
-    ``params`` are the keyword arguments of :func:`column_scene`, and optionally
-    ``friction``: a friction effect (e.g. :class:`~shallow.effects.InertialFriction`)
-    that takes the place of Coulomb's (give ``mu`` its static coefficient, which
-    sets the automatic length). Returns the :class:`~shallow.result.Result`; its
-    scene records the length used.
+    ``params`` is a column point (:func:`scene_from_point`: the flat
+    parameters of a sweep row, optionally with a ``friction`` effect).
+    Returns the :class:`~shallow.result.Result`; its scene records the length
+    used.
     """
     from ..errors import DomainTooShortError
     from ..solver import run
 
-    params = dict(params)
-    law = params.pop("friction", None)
     auto = params.get("length") is None
-    scene = column_scene(**params)
-    if law is not None:
-        scene = scene.replace(effects=tuple(e for e in scene.effects
-                                            if not isinstance(e, CoulombFriction)) + (law,))
+    scene = scene_from_point(params)
     for _ in range(max_retries + 1):
         try:
             return run(scene, numerics, times=times, progress=progress, history=history)

@@ -5,14 +5,14 @@ import pandas as pd
 import pytest
 
 from shallow import Numerics
-from shallow.problems import column_scene, dambreak_scene
+from shallow.problems import Layers, column_scene, dambreak_scene
 from shallow.solver import run
 from shallow.storage import load_npz
 from shallow.sweep import column_points, run_sweep
 
 SCENES = {
     "paper-planar": (column_scene(cells=1000), Numerics()),
-    "axi-a50-eps0": (column_scene(aspect=50, geometry="axisymmetric", eps=0.0), Numerics()),
+    "axi-a50-eps0": (column_scene(aspect=50, geometry="axisymmetric", layers=Layers(eps=0.0)), Numerics()),
     "axi-dt-hlle": (column_scene(aspect=30, geometry="axisymmetric", cells=500),
                     Numerics(solver="hlle", dt=0.05)),
     "dambreak": (dambreak_scene(cells=800, t_end=1.0), Numerics()),

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 
 from shallow import (CellValues, Column, CoulombFriction, EarthPressure, ExternalSource, Grid,
                      Numerics, ParameterError, Profile, Rain, Scene, Step, Uniform, run)
-from shallow.problems import column_scene, dambreak_scene
+from shallow.problems import column_scene, dambreak_scene, scene_from_point
 
 from .counts import count
 
@@ -121,12 +121,21 @@ def build(entry, kwargs):
     if entry in ("Uniform", "Step", "Column", "CellValues"):
         state = globals()[entry](**kwargs)
         return state.cell_averages(grid)       # checks that need the grid
-    if entry == "column_scene":
-        scene = column_scene(**kwargs)
+    if entry == "column_scene":      # the flat parameters of a sweep point
+        scene = scene_from_point(kwargs)
         return scene.initial_state(), run(scene)
     if entry == "dambreak_scene":
-        scene = dambreak_scene(**kwargs)
+        scene = dambreak_from_flat(kwargs)
         return scene.initial_state()
+
+
+def dambreak_from_flat(kwargs):
+    """dambreak_scene from flat scalars: the Step's and the friction's fields drawn apart."""
+    kwargs = dict(kwargs)
+    step = Step(at=kwargs.pop("dam_at", 20.0), h_left=kwargs.pop("h_left", 1.0),
+                h_right=kwargs.pop("h_right", 0.0))
+    friction = CoulombFriction(kwargs.pop("mu")) if "mu" in kwargs else None
+    return dambreak_scene(step, friction=friction, **kwargs)
 
 
 def names_for(entry, arg):
@@ -269,5 +278,5 @@ def test_absurd_cells_is_a_parameter_error():
 @pytest.mark.parametrize("value", ["abc", None, [1e-7], True], ids=["str", "None", "list", "True"])
 def test_column_scene_eps_threshold_wrong_type(arg, value):
     with pytest.raises(ParameterError) as info:
-        column_scene(cells=50, **{arg: value})
+        scene_from_point(dict(cells=50, **{arg: value}))
     assert info.value.parameter == arg

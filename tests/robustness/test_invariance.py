@@ -29,7 +29,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shallow import Numerics
-from shallow.problems.column import auto_length, column_scene
+from shallow.problems.column import auto_length, column_scene, scene_from_point
 from shallow.solver import run
 
 from .counts import count
@@ -78,8 +78,8 @@ def test_similarity_is_exact_for_powers_of_four(p, n):
     """Exact while the dry tolerance 2 eps r0 stays above its absolute floor 1e-14."""
     count("similarity r0 = 4^n (exact)", True)
     lam = 4.0 ** n
-    a = run(column_scene(**p))
-    b = run(column_scene(r0=lam, **p))
+    a = run(scene_from_point(p))
+    b = run(scene_from_point(dict(p, r0=lam)))
     assert dimensionless(b) == dimensionless(a)
     assert np.array_equal(b.h / lam, a.h) and np.array_equal(b.hu / lam ** 1.5, a.hu)
     # (the front history is sampled every Numerics.sample_every in the scene's own
@@ -91,8 +91,8 @@ def test_similarity_is_exact_for_powers_of_four(p, n):
 @given(columns(), st.floats(1e-3, 1e3), st.floats(0.5, 20.0))
 def test_similarity_any_scale(p, lam, g):
     count("similarity any r0, g (round-off)", True)
-    a = run(column_scene(**p))
-    b = run(column_scene(r0=lam, g=g, **p))
+    a = run(scene_from_point(p))
+    b = run(scene_from_point(dict(p, r0=lam, g=g)))
     assert_close(dimensionless(b), dimensionless(a))
 
 
@@ -101,8 +101,8 @@ def test_similarity_any_scale(p, lam, g):
 def test_dimensional_run_matches_unit_run(p):
     """r0 = 5 cm, g = 9.81 m/s^2 (t0 = 0.101 s) against r0 = 1, g = 2."""
     count("dimensional run (SI)", True)
-    a = run(column_scene(**p))
-    b = run(column_scene(r0=0.05, g=9.81, **p))
+    a = run(scene_from_point(p))
+    b = run(scene_from_point(dict(p, r0=0.05, g=9.81)))
     if p["eps"] == 0.0:      # absolute 1e-14 dry floor: ~1e-12 (see the module docstring)
         assert_close(dimensionless(b), dimensionless(a), rel=1e-10, energy_abs=1e-10)
     else:
@@ -131,8 +131,8 @@ def test_longer_domain_same_cells_changes_nothing_inside(p, log2_cells_per_r0, f
     n1 = int(math.ceil(L / dx))
     n2 = int(math.ceil(factor * n1))
     count("domain length (same dx)", True)
-    a = run(column_scene(**dict(p, cells=n1, length=n1 * dx)))
-    b = run(column_scene(**dict(p, cells=n2, length=n2 * dx)))
+    a = run(scene_from_point(dict(p, cells=n1, length=n1 * dx)))
+    b = run(scene_from_point(dict(p, cells=n2, length=n2 * dx)))
     assert a.scene.grid.dx == b.scene.grid.dx
     assert np.array_equal(a.h, b.h[:n1]) and np.array_equal(a.hu, b.hu[:n1])
     eps = p["eps"]
@@ -148,8 +148,8 @@ def test_absolute_dry_floor_breaks_exact_similarity():
     Numerics.dry_depth, so the run is no longer an exact rescaling; it still
     agrees to ~1e-11 (measured 5e-12 on the runout)."""
     p = dict(aspect=7.7, geometry="planar", mu=0.45, K=1.0, h_i=0.1, eps=1e-12, cells=300)
-    a = run(column_scene(**p))
-    b = run(column_scene(r0=4.0 ** -4, **p))
+    a = run(scene_from_point(p))
+    b = run(scene_from_point(dict(p, r0=4.0 ** -4)))
     da, db = dimensionless(a), dimensionless(b)
     assert da != db
     assert_close(db, da, rel=1e-10, energy_abs=1e-12)

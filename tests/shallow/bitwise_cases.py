@@ -11,7 +11,7 @@ import hashlib
 import numpy as np
 
 from shallow import (CellValues, CoulombFriction, EarthPressure, ExternalSource, Grid, Numerics,
-                     Profile, Scene)
+                     Profile, Scene, Step)
 from shallow.problems import dambreak_scene
 from shallow.problems.column import column_scene
 
@@ -36,16 +36,17 @@ def scenes():
     for geo in ("planar", "axisymmetric"):
         # the paper's column: rain + friction, and without each
         yield f"column-{geo}-rain-mu", column_scene(7.7, geo, cells=300)
-        yield f"column-{geo}-rain-nomu", column_scene(3.0, geo, mu=0.0, cells=200, t_end=3.0)
+        yield f"column-{geo}-rain-nomu", column_scene(3.0, geo, friction=None, cells=200, t_end=3.0)
         yield f"column-{geo}-norain-mu", column_scene(3.0, geo, rain=False, cells=300)
         # dam breaks: wet and dry, with and without friction, walled and open
-        yield f"dam-wet-{geo}", dambreak_scene(1.0, 0.1, dam_at=5.0, length=10.0, cells=400,
+        yield f"dam-wet-{geo}", dambreak_scene(Step(5.0, 1.0, 0.1), length=10.0, cells=400,
                                                geometry=geo, t_end=2.0)
-        yield f"dam-dry-{geo}", dambreak_scene(1.0, 0.0, dam_at=5.0, length=12.0, cells=400,
+        yield f"dam-dry-{geo}", dambreak_scene(Step(5.0, 1.0, 0.0), length=12.0, cells=400,
                                                geometry=geo, t_end=1.5)
-        yield f"dam-dry-mu-{geo}", dambreak_scene(1.0, 0.0, dam_at=5.0, length=20.0, cells=400,
-                                                  geometry=geo, t_end=20.0, mu=0.3)
-        yield f"dam-wet-open-{geo}", dambreak_scene(1.0, 0.1, dam_at=5.0, length=10.0,
+        yield f"dam-dry-mu-{geo}", dambreak_scene(Step(5.0, 1.0, 0.0), length=20.0, cells=400,
+                                                  geometry=geo, t_end=20.0,
+                                                  friction=CoulombFriction(0.3))
+        yield f"dam-wet-open-{geo}", dambreak_scene(Step(5.0, 1.0, 0.1), length=10.0,
                                                     cells=300, geometry=geo, t_end=6.0,
                                                     right="open")
         # a static pile (held faces) and an external source

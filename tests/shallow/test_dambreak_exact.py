@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from shallow import Numerics, run
+from shallow import Numerics, Step, run
 from shallow.exact import ritter, stoker_plateau
 from shallow.problems import dambreak_scene
 
@@ -62,7 +62,7 @@ def test_transonic_point_fails_without_entropy_fix():
 
 @pytest.mark.parametrize("hr", [0.5, 0.05])
 def test_stoker_plateau_and_bore(hr):
-    scene = dambreak_scene(h_right=hr, cells=2000)
+    scene = dambreak_scene(Step(at=20.0, h_left=1.0, h_right=hr), cells=2000)
     r = run(scene)
     hm, um, sbore, cm = stoker_plateau(1.0, hr, GK)
     x, h = r.r, r.h

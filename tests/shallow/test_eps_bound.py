@@ -3,20 +3,20 @@ import pytest
 
 from shallow import ParameterError
 from shallow.cli import main
-from shallow.problems.column import EPS_MAX_FRACTION, column_scene
+from shallow.problems.column import EPS_MAX_FRACTION, Layers, column_scene, scene_from_point
 
 
 def test_eps_up_to_the_bound_is_accepted():
-    column_scene(aspect=7.7, h_i=0.1, eps=EPS_MAX_FRACTION * 0.1)
-    column_scene(aspect=7.7, h_i=0.01, eps=1e-7)         # exactly the bound, in floating point
-    column_scene(aspect=7.7, eps=0.0)
+    column_scene(aspect=7.7, layers=Layers(h_i=0.1, eps=EPS_MAX_FRACTION * 0.1))
+    column_scene(aspect=7.7, layers=Layers(h_i=0.01, eps=1e-7))  # exactly the bound, in floating point
+    column_scene(aspect=7.7, layers=Layers(eps=0.0))
 
 
 @pytest.mark.parametrize("kw", [dict(eps=1.0), dict(eps=1e-5), dict(h_i=0.01, eps=1e-6),
                                 dict(rain=False, aspect=2.0, eps=1e-4)])
 def test_eps_beyond_the_bound_is_rejected_with_the_reason(kw):
     with pytest.raises(ParameterError, match="eps") as exc:
-        column_scene(**kw)
+        scene_from_point(kw)          # the flat parameters, as a sweep point gives them
     assert "initial layer" in str(exc.value) and "changes the runout" in str(exc.value)
 
 

@@ -25,7 +25,7 @@ def with_law(scene, law):
 @pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
 @pytest.mark.parametrize("order", [1, 2])
 def test_mu2_equal_mus_is_coulomb(geometry, order):
-    sc = column_scene(7.7, geometry, mu=0.45, cells=300)
+    sc = column_scene(7.7, geometry, friction=CoulombFriction(0.45), cells=300)
     a = run(sc, Numerics(order=order))
     b = run(with_law(sc, InertialFriction(0.45, 0.45, 0.4, 0.05)), Numerics(order=order))
     ra, rb = a.summary()["runout"], b.summary()["runout"]
@@ -87,9 +87,14 @@ laws = st.builds(lambda ms, extra, i0, d: InertialFriction(ms, ms + extra, i0, d
                  st.floats(1e-4, 0.5))
 
 
+# Speeds of at least 1e-150 (or 0): below, h u and the friction terms reach the subnormal
+# range, where a relative residual of 1e-12 is not representable (hypothesis found
+# u = 1.1e-308: q* = 8.7e-311, residual 5.7e-322, about a hundred subnormal spacings).
+speeds = st.one_of(st.just(0.0), st.floats(1e-150, 20.0), st.floats(-20.0, -1e-150))
+
+
 @settings(max_examples=200, deadline=None)
-@given(law=laws, h=st.floats(2e-7 * 1.01, 10.0), u=st.floats(-20.0, 20.0),
-       dt=st.floats(1e-6, 0.1))
+@given(law=laws, h=st.floats(2e-7 * 1.01, 10.0), u=speeds, dt=st.floats(1e-6, 0.1))
 def test_implicit_update_is_monotone_and_solves_its_equation(law, h, u, dt):
     phys = R.physics(G, G, 2e-7)
     eff = R.effect_params(Grid("planar", 1.0, 10), phys, mu=law.mu_s,
@@ -125,7 +130,7 @@ def test_runs_stay_positive_finite_and_dissipative(law, seed, geometry):
 
 @pytest.mark.parametrize("aspect", [1.0, 3.0, 7.7])
 def test_a_larger_grain_never_lengthens_the_runout(aspect):
-    sc = column_scene(aspect, "planar", mu=0.4, cells=200)
+    sc = column_scene(aspect, "planar", friction=CoulombFriction(0.4), cells=200)
     runouts = [run(with_law(sc, InertialFriction(0.4, 0.7, 0.3, d))).summary()["runout"]
                for d in (0.005, 0.02, 0.05, 0.1)]
     assert all(b <= a for a, b in zip(runouts, runouts[1:])), runouts

@@ -5,7 +5,7 @@ import pytest
 
 from shallow import (Column, CoulombFriction, EarthPressure, Grid, Numerics, ParameterError,
                      Rain, Scene, Step, Uniform)
-from shallow.problems import column_scene
+from shallow.problems import column_scene, scene_from_point
 
 
 def test_effects_are_required_and_unique():
@@ -26,7 +26,7 @@ def test_effects_are_required_and_unique():
 ])
 def test_column_bad_parameters_name_themselves(kwargs, name):
     with pytest.raises(ValueError, match=f"^{name}"):
-        column_scene(**kwargs)
+        scene_from_point(kwargs)
 
 
 @pytest.mark.parametrize("kwargs,name", [

@@ -15,10 +15,6 @@ import shallow
 
 PACKAGE = pathlib.Path(shallow.__file__).parent
 MAX_PARAMETERS = 12
-# Keyword-only scene builders of shallow/problems: every parameter is named and
-# validated by name (a swap cannot pass silently). Not yet regrouped: see the
-# issue-12 report; they are the only exceptions.
-BUILDERS = {("problems/column.py", "column_scene"), ("problems/dambreak.py", "dambreak_scene")}
 COMPILED = ("kernel", "muscl", "loop", "passes", "sources", "riemann.faces", "riemann.roe",
             "riemann.hlle", "riemann.states")
 
@@ -44,8 +40,6 @@ def test_the_scan_sees_the_compiled_functions():
 @pytest.mark.parametrize("path,name,node", list(functions()),
                          ids=lambda v: v if isinstance(v, str) else "")
 def test_no_function_takes_more_than_twelve_parameters(path, name, node):
-    if (path, name) in BUILDERS:
-        pytest.skip("keyword-only scene builder (see BUILDERS)")
     assert count(node.args) <= MAX_PARAMETERS, f"{path}:{node.lineno} {name}"
 
 

@@ -51,8 +51,7 @@ def valid_run(draw):
          "--cfl": draw(st.floats(0.2, 1.0))}
     if draw(st.booleans()):
         o["--K"] = draw(st.floats(0.5, 2.0))
-    if draw(st.booleans()):
-        o["--eps"] = draw(st.sampled_from([0.0, 1e-12, 1e-7, 1e-3]))
+    eps = draw(st.booleans())
     if draw(st.booleans()):
         o["--dt"] = draw(st.floats(1e-3, 0.1))
     if scene == "column":
@@ -63,7 +62,15 @@ def valid_run(draw):
             o["--h-i"] = draw(st.floats(0.01, 0.4))
         if draw(st.booleans()):
             o["--no-rain"] = None
+        if eps:
+            # a column accepts eps <= 1e-5 of its initial layer (h_i, or a without rain;
+            # tests/shallow/test_eps_bound.py): up to that bound, which 1e-3 exceeds
+            layer = a if "--no-rain" in o else o.get("--h-i", 0.1)
+            o["--eps"] = draw(st.sampled_from([0.0, 1e-12, 1e-7,
+                                               1e-5 * layer]))
     else:
+        if eps:
+            o["--eps"] = draw(st.sampled_from([0.0, 1e-12, 1e-7, 1e-3]))
         o["--h-left"] = draw(st.floats(0.1, 2.0))
         o["--h-right"] = draw(st.sampled_from([0.0, 0.05, 0.5]))
         o["--dam-at"] = draw(st.floats(5.0, 25.0))
@@ -81,8 +88,16 @@ def valid_sweep(draw):
     o = {"--aspects": ",".join(num(a) for a in aspects),
          "--geometry": draw(st.sampled_from(["planar", "axisymmetric", "planar,axisymmetric"])),
          "--cells": str(draw(st.integers(10, 80))),
-         "--mu": num(draw(st.floats(0.3, 1.0))),
          "--solver": draw(st.sampled_from(["roe", "hlle"]))}
+    if draw(st.booleans()):
+        o["--mu"] = num(draw(st.floats(0.3, 1.0)))
+    else:                   # the mu(I) law (issue 15): lists of each parameter
+        mu_s = draw(st.floats(0.3, 0.8))
+        o.update({"--friction": "inertial", "--mu-s": num(mu_s),
+                  "--mu-2": num(mu_s + draw(st.floats(0.0, 0.4))),
+                  "--I0": num(draw(st.floats(0.05, 1.0))),
+                  "--grain-size": ",".join(num(d) for d in draw(
+                      st.lists(st.floats(0.01, 0.2), min_size=1, max_size=2)))})
     if draw(st.booleans()):
         o["--h-i"] = num(draw(st.floats(0.01, 0.4)))
     if draw(st.booleans()):
@@ -149,6 +164,10 @@ SWEEP_BAD = {
     "--workers": (["0", "-1", "x", "1.5"], ("workers",)),
     "--geometry": (["foo", "planar,foo", ""], ("geometry",)),
     "--solver": (["nope"], ("solver",)),
+    # the mu(I) flags: out of range, or given with Coulomb friction (issue 15)
+    "--mu-2": (["-1", "nan", "x"], ("mu_2", "mu-2")),
+    "--I0": (["0", "-1", "inf", "x"], ("I0",)),
+    "--grain-size": (["0", "1", "0.05,1", "-0.1", "x"], ("grain_size", "grain-size")),
 }
 
 
@@ -233,7 +252,8 @@ def test_valid_sweep_command_lines_run(opts):
         argv = argv_of("sweep", opts, path, "--out")
         code, out, err, exc = call(argv)
         assert exc is None and code == 0, f"{argv}: exit {code}, {exc!r}, {err!r}"
-        n = len(opts["--aspects"].split(",")) * len(opts["--geometry"].split(","))
+        n = (len(opts["--aspects"].split(",")) * len(opts["--geometry"].split(","))
+             * len(opts.get("--grain-size", "one").split(",")))
         assert len(pd.read_csv(path)) == n
         arrays, meta = load_npz(path + ".deposits.npz", "shallow-deposits")
         assert meta["rows"] == n

@@ -23,14 +23,18 @@ Objective
     the whole profile the data do not identify I0.
 Surrogate
     One node per (nominal aspect, width) group, at the group's mean measured
-    aspect and d = 2/W; ln R_sw is tabulated there on a grid in (mu_s,
-    Delta = mu_2 - mu_s) (:data:`MU_S_GRID` x :data:`DELTA_GRID`) and
-    interpolated by bicubic splines; J is minimised on the surrogate in the
-    box :data:`MU_S_BOUNDS` x :data:`DELTA_BOUNDS` (L-BFGS-B from the best grid
-    node). The solver is then run at the fit at every run's own measured
-    aspect: ``surrogate_error`` is the largest relative difference, and the
-    reported misfits use those runs. Delta = 0 is Coulomb friction at mu_s and
-    is run as Coulomb (identical to round-off, tests/shallow).
+    aspect and d = 2/W; ln R_sw is tabulated there on a coarse grid in (mu_s,
+    Delta = mu_2 - mu_s) (:data:`MU_S_GRID` x :data:`DELTA_GRID`), interpolated
+    by bicubic splines and J minimised on it in the box :data:`MU_S_BOUNDS` x
+    :data:`DELTA_BOUNDS` (L-BFGS-B from the best grid node). The coarse
+    surrogate is good to a few per cent only, so the fit is repeated on a local
+    4 x 4 grid (steps :data:`LOCAL_STEP`) about the coarse fit, the window moved
+    and the fit repeated if it lands on the window's edge; the bootstrap runs on
+    the local surrogate. The solver is then run at the fit at every run's own
+    measured aspect: ``surrogate_error`` is the largest relative difference at
+    the group nodes, and the reported misfits use the solver's runs. Delta = 0 is
+    Coulomb friction at mu_s and is run as Coulomb (identical to round-off,
+    tests/shallow). The I0 profile uses the coarse surrogate at each I0.
 Beside it (same objective, same solver)
     Coulomb friction with one mu for every run (``coulomb_single``), Coulomb
     with one mu per width (``coulomb_per_width``: fitted to that width's runs
@@ -63,10 +67,15 @@ from .grainruns import ASPECT_USED, column_aspect
 #: I0 of glass beads (Jop, Forterre & Pouliquen 2006); the fit's fixed value.
 I0_DEFAULT = 0.279
 #: I0 values of the identifiability profile (the default among them).
-I0_PROFILE = (0.05, 0.1, 0.279, 0.7, 2.0)
-#: Surrogate nodes in mu_s and in Delta = mu_2 - mu_s (4 or more each, covering the bounds).
-MU_S_GRID = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0)
-DELTA_GRID = (0.0, 0.1, 0.25, 0.5, 1.0, 2.0)
+I0_PROFILE = (0.1, 0.279, 0.7, 2.0)
+#: Coarse surrogate nodes in mu_s and in Delta = mu_2 - mu_s (4 or more each, covering the bounds).
+MU_S_GRID = (0.1, 0.2, 0.35, 0.55, 1.0)
+DELTA_GRID = (0.0, 0.3, 0.7, 1.2, 2.0)
+#: Local refinement: 4 x 4 nodes spaced by these steps around the coarse fit.
+LOCAL_STEP = (0.03, 0.06)
+LOCAL_OFFSETS = (-1.5, -0.5, 0.5, 1.5)
+#: Refinements at most (a fit on the local window's edge moves the window).
+MAX_REFINE = 3
 MU_S_BOUNDS = (0.1, 1.0)
 DELTA_BOUNDS = (0.0, 2.0)
 #: Largest nominal aspect of the "small-a" groups.
@@ -172,9 +181,10 @@ def _grid_check(mu_s_grid, delta_grid):
     return ms, dl
 
 
-def inertial_tables(groups, model, I0, mu_s_grid=MU_S_GRID, delta_grid=DELTA_GRID):
+def inertial_tables(groups, model, I0, mu_s_grid=MU_S_GRID, delta_grid=DELTA_GRID, check=True):
     """ln R_sw on the (mu_s, Delta) grid at every group's node: array (groups, ms, deltas)."""
-    ms, dl = _grid_check(mu_s_grid, delta_grid)
+    ms, dl = _grid_check(mu_s_grid, delta_grid) if check else (np.asarray(mu_s_grid, float),
+                                                                  np.asarray(delta_grid, float))
     pts = [(g["node"], m, m + dd, I0, g["d"]) for g in groups for m in ms for dd in dl]
     return np.log(model.many(pts)).reshape(len(groups), ms.size, dl.size)
 
@@ -212,13 +222,14 @@ class _Data:
                      [rng.choice(s, size=len(s), replace=True) for s in self.samples])
 
 
-def _fit_inertial(splines, data, ms, dl):
-    """(mu_s, Delta) minimising J on the surrogate, from the best grid node."""
+def _fit_inertial(splines, data, ms, dl, bounds=None):
+    """(mu_s, Delta) minimising J on the surrogate in ``bounds``, from the best grid node."""
+    bounds = bounds or [MU_S_BOUNDS, DELTA_BOUNDS]
     def f(x):
         return data.j(np.array([s(x[0], x[1])[0, 0] for s in splines]))
     grid = np.array([[data.j(np.array([s(m, d)[0, 0] for s in splines])) for d in dl] for m in ms])
     i, k = np.unravel_index(np.argmin(grid), grid.shape)
-    res = minimize(f, x0=[ms[i], dl[k]], method="L-BFGS-B", bounds=[MU_S_BOUNDS, DELTA_BOUNDS],
+    res = minimize(f, x0=[ms[i], dl[k]], method="L-BFGS-B", bounds=bounds,
                    options={"ftol": 1e-12, "gtol": 1e-9})
     return float(res.x[0]), float(res.x[1]), float(res.fun)
 
@@ -230,10 +241,24 @@ def _fit_coulomb(splines, data):
     return float(res.x), float(res.fun)
 
 
+def local_grid(centre, step, bounds):
+    """4 nodes spaced by ``step`` about ``centre``, the window shifted inside ``bounds``."""
+    nodes = centre + step * np.asarray(LOCAL_OFFSETS)
+    nodes = nodes + max(0.0, bounds[0] - nodes[0]) - max(0.0, nodes[-1] - bounds[1])
+    return nodes
+
+
 def _interval(samples):
     tail = 0.5 * (1.0 - CONFIDENCE)
     lo, hi = np.quantile(np.asarray(samples, float), [tail, 1.0 - tail])
     return [float(lo), float(hi)]
+
+
+def _inside(x, window, bounds, tol=1e-4):
+    """x strictly inside the local window, or on a global bound (where the window cannot move)."""
+    lo = window[0] + tol < x or x <= bounds[0] + tol
+    hi = x < window[1] - tol or x >= bounds[1] - tol
+    return bool(lo and hi)
 
 
 def _at_bound(x, bounds):
@@ -284,18 +309,29 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
     data = _Data(groups)
     n_runs = int(sum(len(g["index"]) for g in groups))
 
-    def splines_at(i0):
-        t = inertial_tables(groups, model, i0, ms, dl)
-        return [RectBivariateSpline(ms, dl, t[k], kx=3, ky=3) for k in range(len(groups))]
+    def splines_at(i0, gm, gd):
+        t = inertial_tables(groups, model, i0, gm, gd, check=False)
+        return [RectBivariateSpline(gm, gd, t[k], kx=3, ky=3) for k in range(len(groups))]
 
     profile = []
-    fits = {}
     for i0 in sorted(set([float(I0)] + [float(v) for v in i0_profile])):
-        sp = splines_at(i0)
-        m_s, dd, j = _fit_inertial(sp, data, ms, dl)
-        fits[i0] = (sp, m_s, dd)
-        profile.append({"I0": i0, "mu_s": m_s, "mu_2": m_s + dd, "objective_surrogate": j})
-    splines, mu_s, delta = fits[float(I0)]
+        m_s, dd, j = _fit_inertial(splines_at(i0, ms, dl), data, ms, dl)
+        profile.append({"I0": i0, "mu_s": m_s, "mu_2": m_s + dd, "objective_surrogate": j,
+                        "surrogate": "coarse"})
+    coarse = next(p for p in profile if p["I0"] == float(I0))
+    mu_s, delta = coarse["mu_s"], coarse["mu_2"] - coarse["mu_s"]
+    # the local surrogate about the coarse fit (the coarse one is good to a few per cent)
+    for refinement in range(MAX_REFINE):
+        lm = local_grid(mu_s, LOCAL_STEP[0], MU_S_BOUNDS)
+        ld = local_grid(delta, LOCAL_STEP[1], DELTA_BOUNDS)
+        splines = splines_at(float(I0), lm, ld)
+        window = [(lm[0], lm[-1]), (ld[0], ld[-1])]
+        mu_s, delta, j_local = _fit_inertial(splines, data, lm, ld, window)
+        inside = all(_inside(x, w, b) for x, w, b in ((mu_s, window[0], MU_S_BOUNDS),
+                                                       (delta, window[1], DELTA_BOUNDS)))
+        if inside:
+            break
+    coarse["objective_local"] = j_local
     j_min = min(p["objective_surrogate"] for p in profile)
     consistent = [p["I0"] for p in profile if n_runs * np.log(p["objective_surrogate"] / j_min) <= CHI2_1]
     identified = bool(len(profile) >= 3 and consistent and min(consistent) > profile[0]["I0"]
@@ -311,9 +347,12 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
 
     rng = np.random.default_rng(seed)
     boot = {"mu_s": [], "delta": [], "mu_single": [], **{w: [] for w in widths}}
+    on_edge = 0
     for _ in range(int(n_boot)):
         b = data.resample(rng)
-        m_s, dd, _ = _fit_inertial(splines, b, ms, dl)
+        m_s, dd, _ = _fit_inertial(splines, b, lm, ld, window)
+        on_edge += not all(_inside(x, w, bd) for x, w, bd in ((m_s, window[0], MU_S_BOUNDS),
+                                                             (dd, window[1], DELTA_BOUNDS)))
         boot["mu_s"].append(m_s)
         boot["delta"].append(dd)
         boot["mu_single"].append(_fit_coulomb(c_splines, b)[0])
@@ -375,6 +414,9 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
                               "the choice of I0 (see i0_profile)"],
         "objective": rms["inertial"] ** 2, "rms_log_misfit": rms["inertial"],
         "surrogate_error": surrogate_error,
+        "local_window": {"mu_s": [float(v) for v in window[0]], "delta": [float(v) for v in window[1]]},
+        "refinements": refinement + 1,
+        "bootstrap_on_window_edge": int(on_edge),
         "surrogate_error_runs": float(np.max(np.abs(surrogate / exact["inertial"] - 1.0))),
         "at_bound": {"mu_s": _at_bound(mu_s, MU_S_BOUNDS), "delta": _at_bound(delta, DELTA_BOUNDS)},
         "bounds": {"mu_s": list(MU_S_BOUNDS), "delta": list(DELTA_BOUNDS)},

@@ -194,6 +194,14 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
     with stages.stage("continuum", "grains extrapolated to W -> inf, shallow water and mu beside "
                       "them") as st:
         st["done"] = save_continuum_results(out_dir, grains_dir, setting, n_boot, runner)
+
+    with stages.stage("mu(I)", "mu_s, mu_2 fitted to every width; runout over d/W; dynamics at "
+                      f"{', '.join(f'{a:g}' for a in DYNAMICS_ASPECTS)}") as st:
+        from .inertial_report import compute_inertial
+        mi = compute_inertial(out_dir, runs, runner, setting, n_boot, quick, DYNAMICS_ASPECTS,
+                              write_json=write_json, write_csv=write_csv)
+        st["done"] = (f"mu_s = {mi['mu_s']:.3f}, mu_2 = {mi['mu_2']:.3f}"
+                      if mi.get("mu_s") is not None else "no grain runs")
     return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict()}
 
 

@@ -284,6 +284,9 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
               "uses the width with most seeds.", "", width_section(out_dir), ""]
     lines += ["## The many-grain limit: shallow water against the grains as W → ∞ "
               "(`continuum.csv`)", "", continuum_section(out_dir), ""]
+    from .reportmd_inertial import inertial_section
+    lines += ["## μ(I) calibrated against the grains at every width "
+              "(`inertial_calibration.json`)", "", inertial_section(out_dir), ""]
     # Figure 7
     pl = p.sort_values("aspect")
     eq30 = pl[np.isclose(pl.aspect, 30.0)]

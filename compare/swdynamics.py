@@ -17,7 +17,7 @@ G = 2.0
 
 
 def run_dynamics(aspect, mu=0.45, geometry="planar", cells=1000, h_i=0.1,
-                 fractions=FRACTIONS, numerics=None) -> dict:
+                 fractions=FRACTIONS, numerics=None, friction=None) -> dict:
     """Front history and h, u profiles of one column at ``fractions`` of its t_inf.
 
     Parameters
@@ -33,6 +33,9 @@ def run_dynamics(aspect, mu=0.45, geometry="planar", cells=1000, h_i=0.1,
     fractions : sequence of float
         Profile times as fractions of t_inf (each in (0, 1]).
     numerics : shallow.Numerics, optional
+    friction : shallow.effects.InertialFriction, optional
+        A friction law in place of Coulomb's (``mu`` then gives its static
+        coefficient, which sets the automatic domain length).
 
     Returns
     -------
@@ -48,6 +51,8 @@ def run_dynamics(aspect, mu=0.45, geometry="planar", cells=1000, h_i=0.1,
         raise ValueError("fractions: profile times must be fractions of t_inf in (0, 1]")
     params = dict(aspect=float(aspect), geometry=geometry, mu=float(mu), h_i=float(h_i),
                   cells=int(cells))
+    if friction is not None:
+        params["friction"] = friction
     first = solve_column(params, numerics)
     s = first.summary()
     if not first.stopped or s["duration"] is None:

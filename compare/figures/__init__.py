@@ -3,7 +3,7 @@
 ``FIGURES`` maps a PNG name to ``plot(results_dir, out_path) -> path``.
 """
 from . import extra, fig1_runout, fig2_deposits, fig3_front, fig4_duration, fig7_energy
-from . import fig56_profiles, fig_continuum
+from . import fig56_profiles, fig_continuum, fig_inertial
 
 FIGURES = {
     "figure1_runout_height.png": fig1_runout.plot,
@@ -16,6 +16,7 @@ FIGURES = {
     "extra_prefactor_vs_mu.png": extra.plot_mu,
     "extra_runout_vs_h_i.png": extra.plot_h_i,
     "figure_continuum.png": fig_continuum.plot,
+    **fig_inertial.FIGURES,
 }
 
 __all__ = ["FIGURES"]

@@ -160,3 +160,17 @@ def test_cli_json_keys(tmp_path, monkeypatch, capsys):
     assert set(out["intervals"]) >= {"mu_s", "mu_2"}
     assert {r["width"] for r in out["per_group"]} == {30.0, 60.0, 90.0}
     assert out["mu_s"] == pytest.approx(0.35, abs=1e-2)
+
+
+def test_bin_onto_keeps_mass_and_momentum():
+    from compare.inertial_report import bin_onto
+    r = np.linspace(0.0, 3.0, 31)
+    h = np.abs(np.sin(r[:-1])) + 0.1
+    hu = h * np.cos(r[:-1])
+    edges = np.linspace(0.0, 3.0, 7)
+    hb, ub = bin_onto(edges, r, h, hu)
+    assert np.sum(hb * np.diff(edges)) == pytest.approx(np.sum(h * np.diff(r)), rel=1e-12)
+    assert np.sum(hb * ub * np.diff(edges)) == pytest.approx(np.sum(hu * np.diff(r)), rel=1e-12)
+    # bins that are the cells give the cells back
+    same_h, same_u = bin_onto(r, r, h, hu)
+    assert same_h == pytest.approx(h, rel=1e-12) and same_u == pytest.approx(hu / h, rel=1e-12)

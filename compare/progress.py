@@ -19,12 +19,8 @@ import time
 
 def kernels_cached() -> bool:
     """True if numba's on-disk cache holds the shallow-water kernels (no compile ahead)."""
-    import shallow
-    package = os.path.dirname(os.path.abspath(shallow.__file__))
-    roots = [package]
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        roots.append(os.environ["NUMBA_CACHE_DIR"])
-    return any(glob.glob(os.path.join(root, "**", "*.nbi"), recursive=True) for root in roots)
+    from shallow import jitcache      # the caches of the sources as they are now
+    return bool(glob.glob(os.path.join(jitcache.cache_dir(), "**", "*.nbi"), recursive=True))
 
 
 class Stages:

@@ -11,11 +11,15 @@ Public API::
 Importing the package runs :func:`shallow.jitcache.ensure_fresh_cache` once:
 if a compiled source changed since the numba caches were written, they are
 removed (under a lock, so concurrent imports are safe) before any compiled
-function can be loaded from them.
+function can be loaded from them; and :func:`shallow.jitcache.install_cache_locator`:
+the caches live in a directory named after the compiled sources' digest,
+so a process running older sources can never hand its compiled code to a
+newer one.
 """
-from .jitcache import ensure_fresh_cache
+from .jitcache import ensure_fresh_cache, install_cache_locator
 
-ensure_fresh_cache()     # the one file-system effect of the import (see jitcache)
+ensure_fresh_cache()     # the file-system effects of the import (see jitcache)
+install_cache_locator()  # before any compiled module is imported
 
 from .effects import (CoulombFriction, EarthPressure, ExternalSource, InertialFriction, Rain,
                       Slope)

@@ -8,7 +8,20 @@ that compiled code is built from (``COMPILED``); if the hash differs from
 the one stamped beside the caches, it removes the package's numba cache
 files (rebuilt on first use) and stamps the new hash.
 
-It runs once per process, from ``shallow/__init__.py`` (before any compiled
+That alone left a hazard (seen): a long-running process that had loaded
+older sources wrote its cache files into ``__pycache__`` *after* a newer
+process had cleared them, so for a while new runs silently loaded the old
+compiled code. :func:`install_cache_locator` closes it: the package's
+numba caches live in a directory named after the compiled sources' digest,
+``shallow/__pycache__/numba-<digest>/`` (under ``$NUMBA_CACHE_DIR`` when it
+is set), computed when the package is imported, i.e. from the code the
+process runs. A process can only read and write the caches of its own
+sources, so old and new code never share a cache file; the directories of
+older sources are left in place (a process still running them may write
+there; delete ``shallow/__pycache__/numba-*`` when no shallow process
+runs to reclaim the space).
+
+Both run once per process, from ``shallow/__init__.py`` (before any compiled
 function can be loaded): library callers (studies, benchmarks, tests) need
 the guard as much as the CLIs do. It is safe when many processes import
 ``shallow`` together (pool or Dask workers): the check, the removal and the
@@ -74,6 +87,74 @@ def results_digest(package: str | None = None) -> str:
 
 _RESULTS_DIGEST = None
 results_digest()        # at import: the sources of the code this process runs
+
+
+#: {package directory: its numba cache directory}, set by :func:`install_cache_locator`.
+_CACHE_DIRS: dict = {}
+
+
+def cache_dir(package: str | None = None) -> str:
+    """The numba cache directory of ``package``'s compiled sources, as they are now.
+
+    ``<NUMBA_CACHE_DIR or package/__pycache__>/numba-<sources_digest[:16]>``.
+    """
+    package = os.path.abspath(package or PACKAGE)
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(package, "__pycache__")
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        base = os.path.join(base, os.path.basename(package))
+    return os.path.join(base, "numba-" + sources_digest(package)[:16])
+
+
+def _locator_class():
+    from numba.core import caching
+
+    class DigestCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
+        """Caches of a registered package's functions in its sources' digest directory."""
+
+        def __init__(self, py_func, py_file, root, package):
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            self._cache_path = os.path.normpath(os.path.join(
+                root, os.path.relpath(os.path.dirname(os.path.abspath(py_file)), package)))
+
+        def get_cache_path(self):
+            return self._cache_path
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            path = os.path.abspath(py_file)
+            for package, root in _CACHE_DIRS.items():
+                if path.startswith(package + os.sep) and os.path.exists(path):
+                    self = cls(py_func, py_file, root, package)
+                    try:
+                        self.ensure_cache_path()
+                    except OSError:     # read-only: numba's own locators decide
+                        return None
+                    return self
+            return None
+
+    return DigestCacheLocator
+
+
+_LOCATOR = None
+
+
+def install_cache_locator(package: str | None = None) -> str:
+    """Put the numba caches of ``package`` (default: shallow) in :func:`cache_dir`.
+
+    Registers, once per process, a numba cache locator ahead of numba's own;
+    it applies to the functions defined in the registered packages' files and
+    must run before they are decorated (``shallow/__init__.py`` calls it
+    before importing any compiled module). Returns the directory.
+    """
+    global _LOCATOR
+    from numba.core import caching
+    package = os.path.abspath(package or PACKAGE)
+    _CACHE_DIRS[package] = cache_dir(package)
+    if _LOCATOR is None:
+        _LOCATOR = _locator_class()
+        caching.CacheImpl._locator_classes.insert(0, _LOCATOR)
+    return _CACHE_DIRS[package]
 
 
 @contextlib.contextmanager

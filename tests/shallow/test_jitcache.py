@@ -74,3 +74,93 @@ def test_concurrent_imports_clear_once_and_agree(tmp_path):
         assert open(stamp).read().strip() == jitcache.sources_digest()
     finally:
         jitcache.PACKAGE = old_package
+
+
+# -- the numba caches live in a directory named after the compiled sources ----------
+FAKE_KERNEL = """from numba import njit
+from .riemann.roe import flux
+
+@njit(cache=True)
+def step(x):
+    return flux(x) + 1.0
+"""
+FAKE_ROE = """from numba import njit
+
+@njit(cache=True)
+def flux(x):
+    return {} * x
+"""
+RUN_FAKE = """import os, sys
+from shallow import jitcache
+package, use_locator = sys.argv[1], sys.argv[2] == "1"
+root = jitcache.install_cache_locator(package) if use_locator else ""
+sys.path.insert(0, os.path.dirname(package))
+from fakepkg.kernel import step
+print(root or "-", step(1.0))
+"""
+
+
+def _fake_package(tmp_path, factor):
+    pkg = tmp_path / "fakepkg"
+    (pkg / "riemann").mkdir(parents=True, exist_ok=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "riemann" / "__init__.py").write_text("")
+    (pkg / "kernel.py").write_text(FAKE_KERNEL)
+    (pkg / "riemann" / "roe.py").write_text(FAKE_ROE.format(factor))
+    return pkg
+
+
+def _run_fake(pkg, use_locator):
+    import subprocess
+    import sys
+    done = subprocess.run([sys.executable, "-c", RUN_FAKE, str(pkg), "1" if use_locator else "0"],
+                          capture_output=True, text=True, timeout=300,
+                          env=dict(os.environ, NUMBA_CACHE_DIR=""))
+    assert done.returncode == 0, done.stderr
+    root, value = done.stdout.split()
+    return root, float(value)
+
+
+def test_cache_directory_is_named_after_the_compiled_sources(tmp_path):
+    pkg = _fake_package(tmp_path, 2.0)
+    first = jitcache.cache_dir(str(pkg))
+    assert os.path.dirname(first) == str(pkg / "__pycache__")
+    (pkg / "cli.py").write_text("x = 1\n")             # not a compiled source
+    assert jitcache.cache_dir(str(pkg)) == first
+    (pkg / "riemann" / "roe.py").write_text(FAKE_ROE.format(3.0))
+    assert jitcache.cache_dir(str(pkg)) != first
+
+
+def test_shallow_caches_go_to_the_digest_directory():
+    import shallow.kernel as kernel
+    import shallow.riemann.roe as roe
+    assert jitcache.cache_dir() == jitcache._CACHE_DIRS[jitcache.PACKAGE]
+    assert kernel.first_order_step._cache._impl.locator.get_cache_path() == jitcache.cache_dir()
+    paths = {d._cache._impl.locator.get_cache_path() for d in vars(roe).values()
+             if hasattr(d, "_cache") and hasattr(d._cache, "_impl")}
+    assert paths == {os.path.join(jitcache.cache_dir(), "riemann")}
+
+
+def test_an_edited_callee_gets_a_fresh_cache_and_new_code(tmp_path):
+    """numba keys a cache by the caller's own file: after an edit of the callee alone it
+    serves the old compiled caller (shown below without the locator). With the caches in
+    the sources' digest directory, the edited sources get a fresh directory and new code;
+    the old directory (which a process still running the old sources may use) is kept."""
+    pkg = _fake_package(tmp_path, 2.0)
+    root_old, value = _run_fake(pkg, True)
+    assert value == 3.0 and any(f.endswith(".nbi") for f in os.listdir(root_old))
+    old_files = sorted(os.listdir(root_old))
+    (pkg / "riemann" / "roe.py").write_text(FAKE_ROE.format(5.0))
+    root_new, value = _run_fake(pkg, True)
+    assert root_new != root_old and value == 6.0
+    assert any(f.endswith(".nbi") for f in os.listdir(root_new))
+    assert sorted(os.listdir(root_old)) == old_files
+    assert _run_fake(pkg, True) == (root_new, 6.0)             # and it is reused
+
+
+def test_without_the_locator_numba_serves_the_stale_caller(tmp_path):
+    """The hazard the digest directory removes (numba's own in-tree cache)."""
+    pkg = _fake_package(tmp_path, 2.0)
+    assert _run_fake(pkg, False)[1] == 3.0
+    (pkg / "riemann" / "roe.py").write_text(FAKE_ROE.format(5.0))
+    assert _run_fake(pkg, False)[1] == 3.0        # stale: the edit of flux is not seen

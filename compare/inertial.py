@@ -345,19 +345,35 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
     for w in widths:
         per_width[w] = _fit_coulomb(c_splines, data.subset([g["width"] == w for g in groups]))[0]
 
-    rng = np.random.default_rng(seed)
-    boot = {"mu_s": [], "delta": [], "mu_single": [], **{w: [] for w in widths}}
-    on_edge = 0
-    for _ in range(int(n_boot)):
-        b = data.resample(rng)
-        m_s, dd, _ = _fit_inertial(splines, b, lm, ld, window)
-        on_edge += not all(_inside(x, w, bd) for x, w, bd in ((m_s, window[0], MU_S_BOUNDS),
-                                                             (dd, window[1], DELTA_BOUNDS)))
-        boot["mu_s"].append(m_s)
-        boot["delta"].append(dd)
-        boot["mu_single"].append(_fit_coulomb(c_splines, b)[0])
-        for w in widths:
-            boot[w].append(_fit_coulomb(c_splines, b.subset([g["width"] == w for g in groups]))[0])
+    def bootstrap(window):
+        rng = np.random.default_rng(seed)
+        boot = {"mu_s": [], "delta": [], "mu_single": [], **{w: [] for w in widths}}
+        edge = 0
+        for _ in range(int(n_boot)):
+            b = data.resample(rng)
+            m_s, dd, _ = _fit_inertial(splines, b, lm, ld, window)
+            edge += not all(_inside(x, w, bd) for x, w, bd in ((m_s, window[0], MU_S_BOUNDS),
+                                                              (dd, window[1], DELTA_BOUNDS)))
+            boot["mu_s"].append(m_s)
+            boot["delta"].append(dd)
+            boot["mu_single"].append(_fit_coulomb(c_splines, b)[0])
+            for w in widths:
+                boot[w].append(_fit_coulomb(c_splines, b.subset([g["width"] == w for g in groups]))[0])
+        return boot, edge
+
+    # the bootstrap fits must not be stopped by the local window: widen it while more
+    # than 2.5 % of them end on its edge
+    steps = np.asarray(LOCAL_STEP, float)
+    for widening in range(MAX_REFINE):
+        boot, on_edge = bootstrap(window)
+        if on_edge <= 0.025 * int(n_boot) or widening == MAX_REFINE - 1:
+            break
+        steps = 2.0 * steps
+        lm = local_grid(mu_s, steps[0], MU_S_BOUNDS)
+        ld = local_grid(delta, steps[1], DELTA_BOUNDS)
+        splines = splines_at(float(I0), lm, ld)
+        window = [(lm[0], lm[-1]), (ld[0], ld[-1])]
+        mu_s, delta, j_local = _fit_inertial(splines, data, lm, ld, window)
     mu_2 = mu_s + delta
     mu2_boot = np.asarray(boot["mu_s"]) + np.asarray(boot["delta"])
 
@@ -399,6 +415,20 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         row["coulomb_per_width_mu"] = per_width[g["width"]]
         rows.append(row)
     table = pd.DataFrame(rows)
+    trend = []
+    # the width trend: ln R of the widest box over the narrowest, per aspect with two widths or more
+    for a, sub in table.groupby("aspect"):
+        if sub["width"].nunique() < 2:
+            continue
+        lo, hi = sub.loc[sub["width"].idxmin()], sub.loc[sub["width"].idxmax()]
+        grains = float(np.log(hi["grains_mean"] / lo["grains_mean"]))
+        row = {"aspect": float(a), "from_width": float(lo["width"]), "to_width": float(hi["width"]),
+               "grains": grains,
+               "grains_standard_error": float(pooled * np.sqrt(1 / lo["runs"] + 1 / hi["runs"]))}
+        for k in ("inertial", "coulomb_single"):
+            row[k] = float(np.log(hi[f"{k}_runout"] / lo[f"{k}_runout"]))
+            row[f"{k}_fraction"] = row[k] / grains if grains != 0 else float("nan")
+        trend.append(row)
     rms = {k: float(np.sqrt(np.mean(v ** 2))) for k, v in resid.items()}
     out = {
         "mu_s": mu_s, "mu_2": mu_2, "I0": float(I0),
@@ -416,7 +446,7 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         "surrogate_error": surrogate_error,
         "local_window": {"mu_s": [float(v) for v in window[0]], "delta": [float(v) for v in window[1]]},
         "refinements": refinement + 1,
-        "bootstrap_on_window_edge": int(on_edge),
+        "bootstrap_on_window_edge": int(on_edge), "local_steps": [float(v) for v in steps],
         "surrogate_error_runs": float(np.max(np.abs(surrogate / exact["inertial"] - 1.0))),
         "at_bound": {"mu_s": _at_bound(mu_s, MU_S_BOUNDS), "delta": _at_bound(delta, DELTA_BOUNDS)},
         "bounds": {"mu_s": list(MU_S_BOUNDS), "delta": list(DELTA_BOUNDS)},
@@ -428,7 +458,7 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         "coulomb_per_width_rms_log_misfit": rms["coulomb_per_width"],
         "coulomb_paper": {"mu": PAPER_MU, "rms_log_misfit": rms["coulomb_paper"]},
         "seed_log_scatter": pooled,
-        "per_group": table.to_dict(orient="records"),
+        "per_group": table.to_dict(orient="records"), "width_trend": trend,
         "i0_profile": profile, "i0_consistent": consistent, "i0_identified": identified,
         "n_runs": n_runs, "n_boot": int(n_boot), "widths": widths,
         "aspects": sorted(set(g["aspect"] for g in groups)), "aspect_used": ASPECT_USED,
@@ -480,7 +510,7 @@ def verdict(cal: dict) -> dict:
            "explained_groups": {k: int(t[f"{k}_explained"].sum())
                                 for k in ("inertial", "coulomb_single", "coulomb_per_width",
                                           "coulomb_paper")},
-           "groups": int(len(t)),
+           "groups": int(len(t)), "width_trend": cal.get("width_trend", []),
            "elsewhere": {k: rms(rest, k) for k in ("inertial", "coulomb_single",
                                                     "coulomb_per_width")},
            "elsewhere_aspects": sorted(float(a) for a in rest["aspect"].unique())}

@@ -50,6 +50,12 @@ def verdict_text(v, t) -> str:
                      f"{_STATE[v['width_dependence']]}.")
     else:
         parts.append("No aspect has runs in two widths: the width dependence is not tested.")
+    for w in v.get("width_trend", []):
+        parts.append(f"At a = {w['aspect']:g} the grains run out further by ln(R_{w['to_width']:g}/"
+                     f"R_{w['from_width']:g}) = {w['grains']:.3f} ± {2 * w['grains_standard_error']:.3f} "
+                     f"from {w['from_width']:g} d to {w['to_width']:g} d; μ(I) gives {w['inertial']:.3f} "
+                     f"({100 * w['inertial_fraction']:.0f} % of it), Coulomb "
+                     f"{w['coulomb_single']:+.3f} (the measured aspect's change alone).")
     if v["small_a_aspects"]:
         parts.append(f"The small-a shortfall (a = {_aspects(v['small_a_aspects'])}) is "
                      f"{_STATE[v['small_a']]}.")

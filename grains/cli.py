@@ -98,7 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "the cluster of --scheduler; a run lost with its worker is redone "
                         "(needs the dask extra: pip install -e '.[dask]')")
     e.add_argument("--scheduler", metavar="ADDRESS",
-                   help="with --dask: an existing scheduler, e.g. tcp://10.0.0.1:8786 "
+                   help="with --dask: an existing scheduler, e.g. tcp://HOST:8786 "
                         "(workers started with `dask worker ADDRESS --nthreads 1`)")
     e.add_argument("--out", required=True, help="output directory")
     e.add_argument("--resume", action="store_true", help="reuse finished runs in DIR")

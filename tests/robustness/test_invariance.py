@@ -25,10 +25,10 @@
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from shallow import Numerics
+from shallow import DomainTooShortError, Numerics
 from shallow.problems.column import auto_length, column_scene, scene_from_point
 from shallow.solver import run
 
@@ -120,18 +120,41 @@ def test_dimensional_cli_units_are_t0_and_r0():
     assert b.rest_time != a.rest_time
 
 
+def containing_run(p, dx, cells):
+    """The run on ``cells`` cells of size dx, grown by 1.5 (as solve_column does, keeping dx)
+    until the flow stays inside: no DomainTooShortError and only resting prelayer in the
+    last cells. The invariance is that of a domain that holds the flow; auto_length's
+    estimate does not always (without rain at K = 2, a >= 10 and dx = 1/32 the runout
+    converges to ~90 r0 beyond its 89.4 r0; with eps = 0 a film below the front
+    threshold runs ahead of the front to the wall)."""
+    eps = p["eps"]
+    for _ in range(6):
+        try:
+            res = run(scene_from_point(dict(p, cells=cells, length=cells * dx)))
+        except DomainTooShortError:
+            res = None
+        if res is not None and np.all(res.h[-2:] == eps) and np.all(res.hu[-2:] == 0.0):
+            return res
+        cells = int(math.ceil(1.5 * cells))
+    raise AssertionError(f"no domain up to {cells * dx} r0 holds the flow of {p}")
+
+
 @SET
 @given(columns(eps=st.sampled_from([0.0, 1e-12, 1e-7, 1e-8])), st.integers(4, 6),
        st.floats(1.2, 2.0), st.booleans())
+@example(dict(aspect=12.0, geometry="planar", mu=0.5, K=2.0, h_i=0.25, eps=0.0, cells=50,
+              rain=False), 5, 2.0, False)       # auto_length too short: DomainTooShortError
+@example(dict(aspect=10.0, geometry="planar", mu=0.5, K=2.0, h_i=0.25, eps=0.0, cells=50,
+              rain=False), 5, 2.0, False)       # a film below the threshold reached the wall
 def test_longer_domain_same_cells_changes_nothing_inside(p, log2_cells_per_r0, factor, frictionless):
     dx = 2.0 ** -log2_cells_per_r0               # exact cell size
     if frictionless:
         p = dict(p, mu=0.0, t_end=2.0)
     L = auto_length(p["aspect"], p["mu"], p["K"], p["geometry"], p["rain"], p.get("t_end", 60.0))
-    n1 = int(math.ceil(L / dx))
+    a = containing_run(p, dx, int(math.ceil(L / dx)))
+    n1 = a.scene.grid.cells
     n2 = int(math.ceil(factor * n1))
     count("domain length (same dx)", True)
-    a = run(scene_from_point(dict(p, cells=n1, length=n1 * dx)))
     b = run(scene_from_point(dict(p, cells=n2, length=n2 * dx)))
     assert a.scene.grid.dx == b.scene.grid.dx
     assert np.array_equal(a.h, b.h[:n1]) and np.array_equal(a.hu, b.hu[:n1])

@@ -80,3 +80,18 @@ def test_cli_dask_sweep_with_cache(tmp_path):
     rows = json.loads(p.stdout)
     assert [r["aspect"] for r in rows] == [2.0, 3.0]
     assert len(os.listdir(cache)) == 2
+
+
+def test_dask_sweep_of_mu_of_i_points_equals_the_default_sweep(tmp_path):
+    """The friction law travels with the point to the workers and into the one writer."""
+    from shallow import InertialFriction
+    points = column_points(aspects=(2.0,), cells=(80,),
+                           frictions=[InertialFriction(0.4, 0.6, 0.3, d) for d in (0.05, 0.1)])
+    out = str(tmp_path / "s.csv")
+    table = sd.run_sweep_dask(points, NUMERICS, workers=1, cache_dir=str(tmp_path / "cache"),
+                              out=out, progress=False)
+    default = run_sweep(points, NUMERICS, workers=1, progress=False)
+    for col in ("runout", "steps", "grain_size", "mu_2", "friction"):
+        assert list(table[col]) == list(default[col]), col
+    loaded, _ = load_sweep(out)
+    assert list(loaded["grain_size"]) == [0.05, 0.1] and set(loaded["friction"]) == {"inertial"}

@@ -110,6 +110,10 @@ def test_calibration_and_report_text(report):
     # the synthetic runs share one width: the width table is written, empty, and says so
     assert len(pd.read_csv(out / "width_study.csv")) == 0
     assert "No aspect ratio has grain runs in more than one box width." in text
+    # ... and no width series: the many-grain limit's files are written empty, and the text says so
+    assert "## The many-grain limit" in text
+    assert "No aspect ratio has grain runs at three box widths or more" in text
+    assert len(pd.read_csv(out / "continuum_mu.csv")) == 0
 
 
 def test_second_run_uses_the_cache(report):

@@ -10,6 +10,9 @@ read the files only.
     the planar runout at the calibrated mu(I) over box widths W =
     :data:`CURVE_WIDTHS` (d = 2/W r0), beside Coulomb at the paper's mu = 0.45
     and at the best single mu, which have no grain size (flat lines).
+``limit`` (in the calibration file)
+    mu(I) as W -> inf (d -> 0, so I -> 0 and mu -> mu_s: Coulomb at mu_s) beside the
+    grains' many-grain limits of ``continuum.csv``, where those exist.
 ``inertial_dynamics_a<A>.npz``
     The front history and profiles at t/t_inf of :data:`compare.swdynamics.FRACTIONS`
     at the calibrated mu(I), for the grain width of the dynamics figures
@@ -136,6 +139,28 @@ def curves(cal, runs, model) -> pd.DataFrame:
     return t
 
 
+def limit_rows(out_dir, cal, model) -> list:
+    """mu(I) as W -> inf (d -> 0: I -> 0, Coulomb at mu_s) beside the grains' many-grain limits.
+
+    Reads ``continuum.csv`` (:mod:`compare.continuum`, the rows ``width = inf``:
+    the grain runout's limit, its 95 % interval and the limit's measured aspect);
+    empty without it.
+    """
+    path = os.path.join(out_dir, "continuum.csv")
+    if not os.path.exists(path):
+        return []
+    t = pd.read_csv(path)
+    t = t[~np.isfinite(t["width"])]
+    if t.empty:
+        return []
+    pred = model.many([(float(a), cal["mu_s"], cal["mu_s"], cal["I0"], 1e-6) for a in t["aspect_used"]])
+    return [{"aspect": float(r["aspect"]), "aspect_used": float(r["aspect_used"]),
+             "grains_limit": float(r["runout"]), "low": float(r["runout_low"]),
+             "high": float(r["runout_high"]), "inertial_limit": float(p),
+             "log_misfit": float(np.log(p / r["runout"]))}
+            for (_, r), p in zip(t.iterrows(), pred)]
+
+
 def compute_inertial(out_dir, runs, runner, setting, n_boot=400, quick=False, aspects=(7.7, 9.1),
                      write_json=None, write_csv=None, i0_profile=()) -> dict:
     """Every mu(I) result of the report, saved in ``out_dir`` (see the module docstring).
@@ -156,6 +181,8 @@ def compute_inertial(out_dir, runs, runner, setting, n_boot=400, quick=False, as
         write_json(os.path.join(out_dir, "inertial_calibration.json"), cal)
         return cal
     cal["setting"] = setting.as_dict()
+    write_json(os.path.join(out_dir, "inertial_calibration.json"), cal)
+    cal["limit"] = limit_rows(out_dir, cal, model)
     write_json(os.path.join(out_dir, "inertial_calibration.json"), cal)
     write_csv(os.path.join(out_dir, "inertial_curves.csv"), curves(cal, runs, model))
     calls = []

@@ -56,6 +56,18 @@ def verdict_text(v, t) -> str:
                      f"from {w['from_width']:g} d to {w['to_width']:g} d; μ(I) gives {w['inertial']:.3f} "
                      f"({100 * w['inertial_fraction']:.0f} % of it), Coulomb "
                      f"{w['coulomb_single']:+.3f} (the measured aspect's change alone).")
+    lims = v.get("limit", [])
+    if lims:
+        inside = [x for x in lims if x["low"] <= x["inertial_limit"] <= x["high"]]
+        parts.append("In the many-grain limit (W → ∞, d → 0: μ(I) → μ_s, Coulomb friction at "
+                     "μ_s) the fit predicts "
+                     + "; ".join(f"{x['inertial_limit']:.2f} at a = {x['aspect']:g} against the "
+                                 f"grains' {x['grains_limit']:.2f} [{x['low']:.2f}, {x['high']:.2f}] "
+                                 f"(log misfit {x['log_misfit']:+.3f})" for x in lims)
+                     + (": inside the grains' interval at every aspect." if len(inside) == len(lims)
+                        else f": outside it at {len(lims) - len(inside)} of {len(lims)} aspects, so "
+                             "the parameter set that best fits the finite boxes does not "
+                             "extrapolate to the grains' own limit."))
     if v["small_a_aspects"]:
         parts.append(f"The small-a shortfall (a = {_aspects(v['small_a_aspects'])}) is "
                      f"{_STATE[v['small_a']]}.")
@@ -130,7 +142,7 @@ def inertial_section(out_dir) -> str:
     out.append("")
     out.append(markdown_table(pd.DataFrame(rows)))
     out.append("")
-    out.append(verdict_text(v, t))
+    out.append(verdict_text({**v, "limit": cal.get("limit", [])}, t))
     out.append("")
     out += ["![](inertial_runout_vs_width.png)", "",
             "Runout against d/W = 1/W per aspect: grain runs (points), Coulomb μ = 0.45 and the "

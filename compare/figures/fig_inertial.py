@@ -55,16 +55,28 @@ def plot_width(results_dir, out) -> str:
         pw = groups[np.isclose(groups["aspect"], a)]
         ax.plot(pw["d_over_W"], pw["coulomb_per_width_runout"], "x", color="tab:blue", ms=6,
                 label=r"Coulomb, $\mu$ fitted per width")
+        for lim in (x for x in cal.get("limit", []) if np.isclose(x["aspect"], a)):
+            ax.errorbar([0.0], [lim["grains_limit"]],
+                        yerr=[[lim["grains_limit"] - lim["low"]], [lim["high"] - lim["grains_limit"]]],
+                        fmt="s", color="tab:red", mfc="white", ms=6, capsize=3,
+                        label="grains, W → ∞ limit (95 %)")
+            note(ax, f"W → ∞: μ(I) {lim['inertial_limit']:.1f}\n(Coulomb at μ_s),\n"
+                     f"grains {lim['grains_limit']:.1f}", loc="upper right")
         ax.set_title(f"a = {a:g}", fontsize=9)
-        ax.set_xlim(0, 1.05 * float(c["d_over_W"].max()))
+        ax.set_xlim(-0.003, 1.05 * float(c["d_over_W"].max()))
         if k % ncols == 0:
             ax.set_ylabel(r"$(r_\infty - r_0)/r_0$")
         if k // ncols == nrows - 1:
-            ax.set_xlabel(r"$d/W$ (grain size over box width; $d = 2/W\ r_0$)")
+            ax.set_xlabel(r"$d/W$")
     for k in range(len(aspects), nrows * ncols):
         axes[k // ncols][k % ncols].set_visible(False)
-    axes[0][0].legend(loc="lower left", fontsize=6.5)
-    fig.suptitle(f"{title}: grains, Coulomb and the calibrated " r"$\mu(I)$"
+    handles = {}
+    for ax in axes.ravel():
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=3, fontsize=7.5,
+               bbox_to_anchor=(0.5, -0.06))
+    fig.suptitle(f"{title} (d = 2/W r0): grains, Coulomb and the calibrated " r"$\mu(I)$"
                  f" (rms log misfit: mu(I) {cal['rms_log_misfit']:.3f}, Coulomb single "
                  f"{cal['coulomb_single']['rms_log_misfit']:.3f})", fontsize=10)
     return save_png(fig, out)
@@ -148,7 +160,7 @@ def plot_profiles(results_dir, out, field="h", aspect=9.1) -> str:
                 ax.plot(centres, seeds.mean(axis=0), color=colors[j], lw=0.8)
         ax.set_title(name, fontsize=9)
         ax.set_xlabel(r"$r/r_0$")
-        l1 = src.get(f"{prefix}l1_{key}") if hasattr(src, "get") else None
+        l1 = mi.get(f"{prefix}l1_{key}")       # both laws' distances are saved with mu(I)
         if l1 is not None and np.size(l1):
             note(ax, f"L1({key}) to grains\n" + "\n".join(
                 f"t/t_inf={f:.1f}: {v:.3f}" for f, v in zip(fractions, l1)), loc="upper right")

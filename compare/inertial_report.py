@@ -150,7 +150,9 @@ def limit_rows(out_dir, cal, model) -> list:
     if not os.path.exists(path):
         return []
     t = pd.read_csv(path)
-    t = t[~np.isfinite(t["width"])]
+    if t.empty or "width" not in t:
+        return []
+    t = t[np.isinf(pd.to_numeric(t["width"], errors="coerce"))]
     if t.empty:
         return []
     pred = model.many([(float(a), cal["mu_s"], cal["mu_s"], cal["I0"], 1e-6) for a in t["aspect_used"]])

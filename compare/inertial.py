@@ -292,7 +292,13 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
     dict
         ``mu_s``, ``mu_2``, ``I0``, ``I0_source``, ``intervals`` ({mu_s, mu_2,
         delta: [low, high]}), ``interval_includes``, ``objective``,
-        ``rms_log_misfit``, ``surrogate_error``, ``at_bound``, ``coulomb_single``
+        ``rms_log_misfit``, ``surrogate_error`` (local surrogate against the solver at
+        the group nodes), ``surrogate_error_runs`` (the group node's surrogate
+        against the solver at each run's own aspect: includes the within-group
+        aspect spread), ``local_window``, ``local_steps``, ``bootstrap_on_window_edge``,
+        ``width_trend`` (per aspect with two widths or more: ln R of the widest box
+        over the narrowest, grains with its standard error, mu(I), Coulomb),
+        ``seed_log_scatter``, ``at_bound``, ``coulomb_single``
         (mu, interval, rms_log_misfit), ``coulomb_per_width`` (list), ``per_group``
         (list: one row per width and aspect), ``i0_profile``, ``i0_consistent``,
         ``i0_identified``, ``verdict``, ``n_runs``, ``widths``, ``aspects``,

@@ -300,7 +300,8 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         over the narrowest, grains with its standard error, mu(I), Coulomb),
         ``seed_log_scatter``, ``at_bound``, ``coulomb_single``
         (mu, interval, rms_log_misfit), ``coulomb_per_width`` (list), ``per_group``
-        (list: one row per width and aspect), ``i0_profile``, ``i0_consistent``,
+        (list: one row per width and aspect), ``per_width`` (rms log misfit of each
+        model over each width's runs), ``i0_profile``, ``i0_consistent``,
         ``i0_identified``, ``verdict``, ``n_runs``, ``widths``, ``aspects``,
         ``numerics``, ``evaluations``.
     """
@@ -421,6 +422,11 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         row["coulomb_per_width_mu"] = per_width[g["width"]]
         rows.append(row)
     table = pd.DataFrame(rows)
+    run_width = np.concatenate([np.full(len(g["ln_r"]), g["width"]) for g in groups])
+    per_width_misfit = [{"width": float(w), "runs": int(np.sum(run_width == w)),
+                         "aspects": sorted(g["aspect"] for g in groups if g["width"] == w),
+                         **{f"{k}_rms_log_misfit": float(np.sqrt(np.mean(r[run_width == w] ** 2)))
+                            for k, r in resid.items()}} for w in widths]
     trend = []
     # the width trend: ln R of the widest box over the narrowest, per aspect with two widths or more
     for a, sub in table.groupby("aspect"):
@@ -464,7 +470,8 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         "coulomb_per_width_rms_log_misfit": rms["coulomb_per_width"],
         "coulomb_paper": {"mu": PAPER_MU, "rms_log_misfit": rms["coulomb_paper"]},
         "seed_log_scatter": pooled,
-        "per_group": table.to_dict(orient="records"), "width_trend": trend,
+        "per_group": table.to_dict(orient="records"), "per_width": per_width_misfit,
+        "width_trend": trend,
         "i0_profile": profile, "i0_consistent": consistent, "i0_identified": identified,
         "n_runs": n_runs, "n_boot": int(n_boot), "widths": widths,
         "aspects": sorted(set(g["aspect"] for g in groups)), "aspect_used": ASPECT_USED,

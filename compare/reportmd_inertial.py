@@ -113,6 +113,13 @@ def inertial_section(out_dir) -> str:
                + ", ".join(f"{p['width']:g} d: {p['mu']:.3f}" for p in cal["coulomb_per_width"])
                + f"), the paper's μ = 0.45 {cal['coulomb_paper']['rms_log_misfit']:.3f}; the seed "
                f"scatter alone (pooled within-group s.d. of ln R) is {cal['seed_log_scatter']:.3f}.")
+    if cal.get("per_width"):
+        out.append("* rms log misfit per width, μ(I) / Coulomb one μ / Coulomb μ per width: "
+                   + "; ".join(f"{p['width']:g} d ({p['runs']} runs): "
+                               f"{p['inertial_rms_log_misfit']:.3f} / "
+                               f"{p['coulomb_single_rms_log_misfit']:.3f} / "
+                               f"{p['coulomb_per_width_rms_log_misfit']:.3f}"
+                               for p in cal["per_width"]) + ".")
     prof = cal.get("i0_profile") or []
     if len(prof) > 1:
         out.append("* I0 profile (μ_s, μ_2 refitted at each I0, coarse surrogate): "

@@ -154,11 +154,14 @@ def test_cli_json_keys(tmp_path, monkeypatch, capsys):
     assert main(["calibrate", "--law", "inertial", "--json", "--quiet", "--bootstrap", "5",
                  "--grains", str(tmp_path)]) == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("mu_s", "mu_2", "I0", "intervals", "per_group", "coulomb_single",
+    for key in ("mu_s", "mu_2", "I0", "intervals", "per_group", "per_width", "coulomb_single",
                 "coulomb_per_width", "i0_profile", "i0_identified", "verdict", "numerics"):
         assert key in out
     assert set(out["intervals"]) >= {"mu_s", "mu_2"}
     assert {r["width"] for r in out["per_group"]} == {30.0, 60.0, 90.0}
+    assert [r["width"] for r in out["per_width"]] == [30.0, 60.0, 90.0]
+    assert all(r["inertial_rms_log_misfit"] < r["coulomb_single_rms_log_misfit"]
+               for r in out["per_width"])
     assert out["mu_s"] == pytest.approx(0.35, abs=1e-2)
 
 

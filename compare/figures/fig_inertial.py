@@ -169,7 +169,8 @@ def plot_profiles(results_dir, out, field="h", aspect=9.1) -> str:
     axes[0].set_ylabel(ylabel)
     if field == "h":
         axes[0].set_ylim(bottom=0)
-    axes[0].legend(loc="center right", fontsize=7)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=len(fractions),
+               fontsize=7.5, bbox_to_anchor=(0.5, -0.07))
     fig.suptitle(title + " (thick: shallow water; thin and band: grain seed mean and range)",
                  fontsize=10)
     return save_png(fig, out)

@@ -35,8 +35,10 @@ def default_data_dir() -> str:
 
 
 #: Directories (any level) whose name starts with one of these are not reference
-#: data: numerical-convergence studies (time step, iterations, ... variants).
-EXCLUDED_PREFIXES = ("numerics",)
+#: data: numerical-convergence studies (time step, iterations, ... variants), and
+#: ``pending_*``: finished runs of a width whose other seeds are still running
+#: (a width enters the analyses with two seeds or more; data/README.md).
+EXCLUDED_PREFIXES = ("numerics", "pending")
 
 
 def _excluded(path, data_dir, prefixes) -> bool:

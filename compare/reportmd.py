@@ -550,6 +550,18 @@ def continuum_section(out_dir) -> str:
                  "scatter but not the uncertainty of the form, and a curvature in d/W would go "
                  "unseen." if single else ""), "",
               markdown_table(pd.DataFrame(form_rows)), ""]
+    asp = []
+    for a, res in fits["aspects"].items():
+        m = res["limits"]["aspect_measured"]
+        asp.append(f"a = {a}: {_f(m['limit'], 4)} [{_f(m['interval'][0], 4)}, "
+                   f"{_f(m['interval'][1], 4)}], {m['form']}"
+                   + (f" (linear would give {_f(m['forms']['linear']['limit'], 4)})"
+                      if m["form"] != "linear" and "linear" in m["forms"] else ""))
+    lines += ["Shallow water at the limit runs at the measured aspect's own W → ∞ limit ("
+              + "; ".join(asp) + "). Its uncertainty is not carried into the shallow-water "
+              "values: the runout goes roughly as a^0.65, so 1 % in the aspect moves shallow "
+              "water's runout by about 0.65 %; where the aspect's form is not linear or its "
+              "interval is wide, read the limit rows with that in mind.", ""]
     errs = []
     for sw_col, name in CONTINUUM_QUANTITIES.values():
         rel = (table[sw_col + "_error"] / table[sw_col].abs()).astype(float)

@@ -211,7 +211,11 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED,
         picks.append(f["form"])
     tail = 0.5 * (1.0 - CONFIDENCE)
     lo, hi = np.quantile(limits, [tail, 1.0 - tail])
+    at_bound = fit["form"] == "power" and (fit["p"] <= P_MIN + 1e-9 or fit["p"] >= P_MAX - 1e-9)
     return {"form": fit["form"], "limit": fit["limit"], "p": fit["p"],
+            # the power form's exponent at the edge of its grid: the data want a
+            # slower (or faster) approach than any allowed power, the limit is not fixed
+            "p_at_bound": bool(at_bound),
             "interval": [float(lo), float(hi)],
             "half_width_relative": float(0.5 * (hi - lo) / abs(fit["limit"]))
             if fit["limit"] else float("nan"),
@@ -277,7 +281,8 @@ def to_markdown(result: dict) -> str:
         for q, lim in res["limits"].items():
             others = "; ".join(f"{f} {v['limit']:.3f} ({v['lowo']:.3f})"
                                for f, v in lim["forms"].items())
-            form = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "")
+            form = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "") + (
+                " (p at its bound: limit not fixed)" if lim["p_at_bound"] else "")
             lines.append(f"| {q} | {form} | {lim['limit']:.3f} | [{lim['interval'][0]:.3f}, "
                          f"{lim['interval'][1]:.3f}] | {100 * lim['half_width_relative']:.1f} | "
                          f"{others} |")

@@ -22,7 +22,8 @@ def test_fit_uses_every_sweep_run(summary):
 
 
 def test_width_study_has_three_widths(summary):
-    assert set(summary["width_study"][4.0]) == {30.0, 40.0, 60.0}
+    # the width series grows (90 and 120 d boxes, issue 13): these three stay
+    assert {30.0, 40.0, 60.0} <= set(summary["width_study"][4.0])
     assert {30.0, 40.0} <= set(summary["width_study"][7.7])
 
 

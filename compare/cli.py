@@ -153,6 +153,18 @@ def _width_arg(text):
     return text
 
 
+def _only_aspects(runs, aspects, data):
+    """The grain runs at the (nominal) ``aspects`` if given; ValueError if none is left."""
+    import numpy as np
+
+    if aspects:
+        runs = runs[np.isin(np.round(runs["aspect"], 6), np.round(aspects, 6))]
+    if len(runs) == 0:
+        raise ValueError(f"grains: no grain runs found in {data}"
+                         + (f" for aspects {aspects}" if aspects else ""))
+    return runs
+
+
 def _calibrate_width(args):
     from .accuracy import get_setting
     from .continuum import compare_continuum
@@ -222,8 +234,6 @@ def _calibrate_width(args):
 
 
 def _calibrate_inertial(args):
-    import numpy as np
-
     from .accuracy import get_setting
     from .grainruns import default_data_dir, find_runs
     from .inertial import I0_DEFAULT, InertialRunout, calibrate_inertial
@@ -234,11 +244,7 @@ def _calibrate_inertial(args):
     setting = get_setting(args.setting)
     data = args.grains or default_data_dir()
     runs = find_runs(data)
-    if args.aspects:
-        runs = runs[np.isin(np.round(runs["aspect"], 6), np.round(args.aspects, 6))]
-    if len(runs) == 0:
-        raise ValueError(f"grains: no grain runs found in {data}"
-                         + (f" for aspects {args.aspects}" if args.aspects else ""))
+    runs = _only_aspects(runs, args.aspects, data)
     stages = Stages(quiet=args.quiet)
     stages.warm_up([setting.numerics])
     runner = Runner(setting.numerics, args.cache, args.workers, stages)
@@ -277,8 +283,6 @@ def _calibrate_inertial(args):
 
 
 def _calibrate(args):
-    import numpy as np
-
     if args.law == "inertial":
         return _calibrate_inertial(args)
     if args.I0 is not None:
@@ -294,11 +298,7 @@ def _calibrate(args):
     setting = get_setting(args.setting)
     data = args.grains or default_data_dir()
     runs = reference_width(find_runs(data))
-    if args.aspects:
-        runs = runs[np.isin(np.round(runs["aspect"], 6), np.round(args.aspects, 6))]
-    if len(runs) == 0:
-        raise ValueError(f"grains: no grain runs found in {data}"
-                         + (f" for aspects {args.aspects}" if args.aspects else ""))
+    runs = _only_aspects(runs, args.aspects, data)
     stages = Stages(quiet=args.quiet)
     stages.warm_up([setting.numerics])
     runner = Runner(setting.numerics, args.cache, args.workers, stages)

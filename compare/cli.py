@@ -165,6 +165,21 @@ def _only_aspects(runs, aspects, data):
     return runs
 
 
+def _calibration_inputs(args, select):
+    """(setting, grain runs chosen by ``select`` and --aspects, stages, warm solver pool)."""
+    from .accuracy import get_setting
+    from .grainruns import default_data_dir, find_runs
+    from .progress import Stages
+    from .sweeps import Runner
+
+    setting = get_setting(args.setting)
+    data = args.grains or default_data_dir()
+    runs = _only_aspects(select(find_runs(data)), args.aspects, data)
+    stages = Stages(quiet=args.quiet)
+    stages.warm_up([setting.numerics])
+    return setting, runs, stages, Runner(setting.numerics, args.cache, args.workers, stages)
+
+
 def _calibrate_width(args):
     from .accuracy import get_setting
     from .continuum import compare_continuum
@@ -234,20 +249,10 @@ def _calibrate_width(args):
 
 
 def _calibrate_inertial(args):
-    from .accuracy import get_setting
-    from .grainruns import default_data_dir, find_runs
     from .inertial import I0_DEFAULT, InertialRunout, calibrate_inertial
-    from .progress import Stages
-    from .sweeps import Runner
     if args.width != "reference":
         raise ValueError(f"width: --law inertial fits every width at once, got --width {args.width}")
-    setting = get_setting(args.setting)
-    data = args.grains or default_data_dir()
-    runs = find_runs(data)
-    runs = _only_aspects(runs, args.aspects, data)
-    stages = Stages(quiet=args.quiet)
-    stages.warm_up([setting.numerics])
-    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    setting, runs, stages, runner = _calibration_inputs(args, lambda runs: runs)
     try:
         with stages.stage("calibration", f"mu(I) to {len(runs)} grain runs of every width"):
             out = calibrate_inertial(runs, InertialRunout(args.cells or setting.sweep_cells,
@@ -290,18 +295,10 @@ def _calibrate(args):
     if args.width != "reference":
         return _calibrate_width(args)
 
-    from .accuracy import get_setting
     from .calibrate import calibrate
-    from .grainruns import default_data_dir, find_runs, reference_width
-    from .progress import Stages
-    from .sweeps import Runner, SweepModel
-    setting = get_setting(args.setting)
-    data = args.grains or default_data_dir()
-    runs = reference_width(find_runs(data))
-    runs = _only_aspects(runs, args.aspects, data)
-    stages = Stages(quiet=args.quiet)
-    stages.warm_up([setting.numerics])
-    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    from .grainruns import reference_width
+    from .sweeps import SweepModel
+    setting, runs, stages, runner = _calibration_inputs(args, reference_width)
     try:
         with stages.stage("calibration", f"{len(runs)} grain runs at their measured aspects"):
             out = calibrate(runs, n_boot=args.bootstrap, seed=args.seed,

@@ -5,8 +5,8 @@ dimensionless (lengths in r0, times in t0 = sqrt(2 r0 / g)).
 
 Checkpoints are paced by wall-clock time (:class:`CheckpointPolicy`), not by
 simulated time: pickling the space (mostly its contact arbiters) costs about
-a hundred steps' time (0.37 s at 3 237 grains, where a step takes about
-4 ms), so pacing them by wall clock bounds their share of a run whatever its
+a hundred steps' time (0.37 s of CPU at 3 237 grains, where a step takes
+about 4 ms: docs/grains.md's cost notes), so pacing them by wall clock bounds their share of a run whatever its
 size. They do not touch the simulation: a run's results do not depend on
 when, or whether, it was checkpointed.
 """

@@ -6,9 +6,10 @@ Energy of a state (per unit width or per radian), with the dry rule
 .. math:: E = \sum_i V_i \left(\tfrac12 h_i u_i^2 + \tfrac12 K g h_i^2\right).
 
 Its budget (the paper's equation 5.1 integrated) is
-:math:`E(t) = E_i + E_q - D_\mu - D_q - E_{out} - D_{num}`: E_q and D_q are
-booked exactly when rain is added, D_mu as the kinetic energy the friction
-projection removes, and the residual :math:`D_{num}` is the numerical
+:math:`E(t) = E_i + E_q + W_g - D_\mu - D_q - E_{out} - D_{num}`: E_q and D_q
+are booked exactly when rain is added, W_g (on a slope, K g replaced by
+K g cos) as the kinetic energy the along-slope gravity's pull adds, D_mu as
+the kinetic energy the friction projection removes, and the residual :math:`D_{num}` is the numerical
 dissipation of the scheme, which must be >= 0 up to round-off.
 """
 from __future__ import annotations

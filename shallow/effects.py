@@ -127,9 +127,9 @@ class Slope:
 
     Gravity splits into g cos(angle) normal to the bed (in the earth pressure,
     the friction and the inertial number) and g sin(angle) along it, a source
-    g sin(angle) h in the momentum. The energy ledger does not book the work
-    of the along-slope gravity: with a slope the energy residual is not a
-    dissipation.
+    g sin(angle) h in the momentum. Its work W_g (the kinetic energy its pull
+    adds, booked in the ledger slot ``W_SLOPE``) enters the energy budget, so
+    the residual stays the scheme's dissipation.
     """
 
     angle: float

@@ -12,10 +12,11 @@ D_FRICTION = 5    # D_mu: kinetic energy removed by the friction projection
 ENERGY_OUT = 6    # energy carried out through open boundaries (upwind estimate)
 FALLBACKS = 7     # faces where Roe fell back to HLLE
 SOURCE_VOLUME = 8 # volume added by an external (manufactured) source
-SIZE = 9
+W_SLOPE = 9       # W_g: kinetic energy the along-slope gravity adds (its work; 0 on a flat bed)
+SIZE = 10
 
 NAMES = {
     MASS_OUT: "mass_out", RAIN_VOLUME: "rain_volume", CLIPPED: "clipped_volume",
     E_RAIN: "E_q", D_RAIN: "D_q", D_FRICTION: "D_mu", ENERGY_OUT: "energy_out",
-    FALLBACKS: "hlle_fallback_faces", SOURCE_VOLUME: "source_volume",
+    FALLBACKS: "hlle_fallback_faces", SOURCE_VOLUME: "source_volume", W_SLOPE: "W_g",
 }

@@ -84,7 +84,7 @@ class Result:
         return float((expected - self.mass_now) / max(abs(self.mass_now), abs(expected), 1e-300))
 
     def energy_budget(self) -> dict:
-        """E0 (full column), Ei, Eq, Dmu, Dq, Einf (now), out, residual (>= 0)."""
+        """E0 (full column), Ei, Eq, Wg (slope work), Dmu, Dq, Einf (now), out, residual (>= 0)."""
         led = self.ledger
         r0, h0, _ = column_scales(self.scene)
         gK = self.scene.K * self.scene.g
@@ -92,11 +92,12 @@ class Result:
             E0 = 0.5 * gK * h0 ** 2 * float(self.scene.grid.volume_between(0.0, r0))
         else:
             E0 = self.energy_initial
-        residual = (self.energy_initial + led[L.E_RAIN] - led[L.D_FRICTION] - led[L.D_RAIN]
-                    - led[L.ENERGY_OUT] - self.energy_now)
+        residual = (self.energy_initial + led[L.E_RAIN] + led[L.W_SLOPE] - led[L.D_FRICTION]
+                    - led[L.D_RAIN] - led[L.ENERGY_OUT] - self.energy_now)
         return {"E0": E0, "Ei": self.energy_initial, "Eq": float(led[L.E_RAIN]),
                 "Dmu": float(led[L.D_FRICTION]), "Dq": float(led[L.D_RAIN]),
                 "Einf": self.energy_now, "out": float(led[L.ENERGY_OUT]),
+                "Wg": float(led[L.W_SLOPE]),
                 "residual": float(residual)}
 
     def final_front(self) -> float:

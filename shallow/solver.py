@@ -159,10 +159,15 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
         for tp in times:
             if tp not in profiles:
                 profiles.add(tp, h, hu)
-        if sample_t[n_samples - 1] < t:
-            sample_t[n_samples] = t
-            sample_front[n_samples] = front_state[R.FRONT]
-            n_samples += 1
+    if n_samples == 0 or sample_t[n_samples - 1] < t:
+        # the front series ends at the final state, not at the last sampling time before it
+        # (a front still moving at t_end would otherwise be up to sample_every stale)
+        if n_samples >= sample_t.size:
+            sample_t = np.concatenate([sample_t, np.empty(4)])
+            sample_front = np.concatenate([sample_front, np.empty(4)])
+        sample_t[n_samples] = t
+        sample_front[n_samples] = front_state[R.FRONT]
+        n_samples += 1
 
     M_now = mass(grid, h)
     E_now = energy(grid, h, hu, gK, h_dry)

@@ -279,11 +279,15 @@ def inertial_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold
     u = work.u
     sq = work.sq
     Fh = work.faces.Fh
+    pulled = 0.0
     for i in range(n):
         hn = h[i]
-        hun = hu[i] + drive_dt * hn
+        hu_before = hu[i]
+        hun = hu_before + drive_dt * hn
         wet = hn > h_dry
         inv_h = 1.0 / hn
+        # the work of the along-slope gravity over dt: the kinetic energy its pull adds
+        pulled += 0.5 * volume[i] * (hun * hun - hu_before * hu_before) * inv_h if wet else 0.0
         lost = 0.0
         if friction:
             cap = mu_g * hn * dt
@@ -309,6 +313,8 @@ def inertial_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold
         sq[i] = sqi
     if friction:
         ledger[L.D_FRICTION] += total(energy)
+    if drive_dt != 0.0:
+        ledger[L.W_SLOPE] += pulled
     return moving, finite, i_front
 
 

@@ -85,3 +85,18 @@ def test_ritter_convergence_order(solver, capsys):
         print("  L1(h)  ", " ".join(f"{e:.3e}" for e in errs[:, 0]), " orders", np.round(orders[:, 0], 3))
         print("  L1(hu) ", " ".join(f"{e:.3e}" for e in errs[:, 1]), " orders", np.round(orders[:, 1], 3))
     assert np.all(orders > 0.5)
+
+
+@pytest.mark.parametrize("t_end", [0.995, 1.0, 1.2345])
+@pytest.mark.parametrize("order", [1, 2])
+def test_front_series_ends_at_the_final_state(t_end, order):
+    """The last front sample is the final state's front at t_end, not the last sampling
+    time before it (a moving front would be up to ``sample_every`` stale)."""
+    from shallow.passes import front_position
+    scene = dambreak_scene(cells=800, t_end=t_end)
+    r = run(scene, Numerics(order=order, sample_every=0.05))
+    assert r.t == pytest.approx(t_end) and r.t_front[-1] == r.t
+    thr = scene.eps + scene.front_threshold
+    wet = np.flatnonzero(r.h > thr)
+    assert r.front[-1] == front_position(r.h, r.r, scene.grid.dx, int(wet[-1]), thr)
+    assert np.all(np.diff(r.t_front) > 0)

@@ -24,20 +24,34 @@ compared with the exact point where h equals that depth,
 :math:`x = t (2 c_0 + m t/2 - 3\sqrt{K g_n h_{thr}})`, not with the tip.
 Both friction laws are tested in their Coulomb limit (mu(I) with mu_2 = mu_s).
 
-Measured (first order, Roe): the profile's L1 error falls from 0.041 (500
-cells) to 0.016 (2000) and 0.0056 (8000); the front converges slowly, as
-every first-order dry front does: 13.5 %, 8.1 % and 3.9 % short at 500,
-2000 and 8000 cells (MUSCL-MC: 9.1 %, 2.7 %, 0.9 %). A frictionless dam
-break on a flat bed lags by the same amount at the same resolution (8.6 %
-at 2000 cells), so the 1 % asked of the front at 2000 cells is not reached
-by either scheme; what is tested at 1 % is the part the slope and the
-friction add: in the moving frame the incline's front must be the flat
-Ritter front with gravity g_n computed on the same grid.
+Measured (30 degrees, mu = tan 20 degrees, t = 1.5; the front series ends at
+the final state since the fix of a front recorded up to one sampling
+interval early): the profile's L1 error falls from 0.041 (500 cells) to
+0.016 (2000) and 0.0056 (8000). The front's lag behind the exact contour,
+in % of its distance, at 500 / 1000 / 2000 / 4000 / 8000 cells:
+
+=============  ===================================  =====
+contour        lag                                  order
+=============  ===================================  =====
+1st, 1e-3 h0   13.09 10.23 7.45 5.06 3.16           0.51
+1st, 1e-2 h0   7.21 4.03 2.16 1.18 0.64             0.88
+MC, 1e-3 h0    8.45 4.77 2.08 0.37 0.19             1.46
+MC, 1e-2 h0    1.85 0.92 0.44 0.23 0.12             1.00
+=============  ===================================  =====
+
+So at 2000 cells the front is within 1 % for MUSCL-MC down to the 1e-2 h0
+contour; the thin tip (1e-3 h0) lags 2.1 % (MC) and 7.5 % (first order),
+the slow convergence of every first-order dry front. The tests assert the
+convergence, the 1 % at 2000 cells for MC at 1e-2 h0, and that the slope and
+friction add nothing to the front in the moving frame (the incline's front
+is the flat Ritter front with gravity g_n, same grid, within 0.2 %).
+Energy: the along-slope gravity's work W_g is booked (ledger W_SLOPE), so
+the residual E_i + W_g - D_mu - out - E is the scheme's dissipation, >= 0.
 """
 import numpy as np
 import pytest
 
-from shallow import CoulombFriction, EarthPressure, Grid, Scene, Step, run
+from shallow import CoulombFriction, EarthPressure, Grid, Numerics, Scene, Step, run
 from shallow.effects import InertialFriction, Slope
 
 G, THETA, H0, T = 2.0, 30.0, 1.0, 1.5
@@ -59,6 +73,9 @@ def exact_front(t, threshold):
     return t * (2.0 * C0 + 0.5 * M * t - 3.0 * np.sqrt(G_N * threshold))
 
 
+MC = Numerics(order=2, limiter="mc")
+
+
 def flat_ritter_front(cells):
     """The first-order front of the frictionless dam break with gravity g_n, same grid."""
     sc = Scene(grid=Grid("planar", 20.0, cells, origin=-10.0),
@@ -67,11 +84,17 @@ def flat_ritter_front(cells):
     return run(sc).front[-1]
 
 
-def incline(cells, law):
+def incline(cells, law, threshold=THRESHOLD):
     return Scene(grid=Grid("planar", 20.0, cells, origin=-10.0),
                  initial=Step(at=0.0, h_left=H0, h_right=0.0),
                  effects=(EarthPressure(1.0), law, Slope(THETA)), t_end=T, g=G,
-                 left="open", right="wall", front_threshold=THRESHOLD, name="incline")
+                 left="open", right="wall", front_threshold=threshold, name="incline")
+
+
+def lag(res, threshold):
+    """The front's lag behind the exact contour, relative to the contour's distance."""
+    exact = exact_front(T, threshold)
+    return (exact - res.front[-1]) / exact
 
 
 def test_the_exact_solution_is_valid_here():
@@ -93,8 +116,23 @@ def test_profile_and_front_converge(law):
         fronts.append(res.front[-1])
     assert all(b < a for a, b in zip(errors, errors[1:])), errors
     assert errors[-1] < 0.5 * errors[0], errors
-    lag = [exact_front(T, THRESHOLD) - f for f in fronts]
-    assert all(0 < b < a for a, b in zip(lag, lag[1:])), lag
+    lags = [exact_front(T, THRESHOLD) - f for f in fronts]
+    assert all(0 < b < a for a, b in zip(lags, lags[1:])), lags
+
+
+@pytest.mark.parametrize("threshold", [1e-3, 1e-2])
+def test_mc_front_converges(threshold):
+    lags = [lag(run(incline(cells, LAWS["coulomb"], threshold), MC), threshold)
+            for cells in (500, 1000, 2000)]
+    assert all(0 < b < a for a, b in zip(lags, lags[1:])), lags
+    assert lags[-1] <= 4.0 ** -0.8 * lags[0], lags        # observed order >= 0.8 (measured 1.0-1.5)
+
+
+def test_mc_front_at_2000_cells_is_within_one_percent_down_to_a_hundredth_of_h0():
+    for threshold in (1e-2, 3e-2, 1e-1):
+        res = run(incline(2000, LAWS["coulomb"], threshold), MC)
+        assert res.t_front[-1] == res.t == pytest.approx(T)
+        assert abs(lag(res, threshold)) <= 0.01, (threshold, lag(res, threshold))
 
 
 @pytest.mark.parametrize("law", sorted(LAWS))
@@ -123,3 +161,30 @@ def test_a_pile_below_the_friction_angle_stays_put():
     res = run(sc)
     assert res.stopped and np.all(res.hu == 0.0)
     assert np.array_equal(res.h, sc.initial_state()[0])
+
+
+def test_energy_residual_is_a_dissipation_with_the_slope_booked():
+    for numerics in (Numerics(), MC):
+        res = run(incline(1000, LAWS["coulomb"]), numerics)
+        e = res.energy_budget()
+        assert e["Wg"] > 0.0 and e["Dmu"] > 0.0
+        assert e["residual"] >= 0.0
+        assert e["residual"] <= 0.05 * e["Wg"], e       # the scheme's dissipation, small here
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.3])
+@pytest.mark.parametrize("numerics", [Numerics(), MC], ids=["first-order", "mc"])
+def test_a_uniform_slab_books_the_slope_work_exactly(mu, numerics):
+    """An infinite uniform layer (open ends) has no pressure gradient: u = (g sin - mu g cos) t
+    exactly, and W_g - D_mu is exactly its kinetic energy gain (round-off)."""
+    effects = (EarthPressure(1.0), Slope(THETA)) + ((CoulombFriction(mu),) if mu else ())
+    sc = Scene(grid=Grid("planar", 4.0, 100), initial=Step(at=2.0, h_left=0.5, h_right=0.5),
+               effects=effects, t_end=1.0, g=G, left="open", right="open", contain_front=False)
+    res = run(sc, numerics)
+    accel = G * np.sin(np.deg2rad(THETA)) - mu * G_N
+    assert np.allclose(res.hu / res.h, accel * res.t, rtol=1e-13, atol=0)
+    e = res.energy_budget()
+    kinetic = 0.5 * 0.5 * (accel * res.t) ** 2 * 4.0
+    assert e["Wg"] - e["Dmu"] == pytest.approx(kinetic, rel=1e-13)
+    assert abs(e["residual"]) <= 1e-13 * e["Ei"]
+    assert (e["Dmu"] > 0.0) == (mu > 0.0)

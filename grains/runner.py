@@ -9,10 +9,24 @@ a hundred steps' time (0.37 s of CPU at 3 237 grains, where a step takes
 about 4 ms: docs/grains.md's cost notes), so pacing them by wall clock bounds their share of a run whatever its
 size. They do not touch the simulation: a run's results do not depend on
 when, or whether, it was checkpointed.
+
+Test hook (fault injection): with ``GRAINS_FAULT_KILL_AFTER_T0=T`` in the
+environment (a finite number > 0, read once per :func:`run`), the process
+SIGKILLs itself right after the first checkpoint of the collapse phase at a
+collapse time >= T t0 has been completely and atomically written. It exists so that
+tests can kill a run at a known checkpoint (``tests/grains/test_checkpoint.py``):
+a real kill, nothing half-written, the output absent, ``--resume`` going on from
+that checkpoint; killing from outside at a polled time lands on a different
+checkpoint under load. With ``checkpoints=CheckpointPolicy(every_s=0)`` (CLI
+``--checkpoint-every 0``) the kill point is the first monitor time >= T t0.
+A run resumed with the variable still set is killed again at its first such
+checkpoint: unset it for the resume. Not for production use.
 """
 
+import math
 import os
 import shutil
+import signal
 import time
 from dataclasses import dataclass, field
 
@@ -21,7 +35,7 @@ from tqdm import tqdm
 from .atomic import check_writable
 from .checkpoint import CHECKPOINT_NAME, load_checkpoint, save_checkpoint
 from .collapse import begin_collapse, monitor, steps_per_monitor, summarise
-from .errors import CheckpointError, InstabilityError
+from .errors import CheckpointError, GrainsInputError, InstabilityError
 from .params import RunParams
 from .prepare import advance_preparation, measure_column, start_preparation
 from .provenance import provenance
@@ -56,14 +70,37 @@ class CheckpointPolicy:
             raise ValueError(f"checkpoint max_fraction must be in (0, 1], got {self.max_fraction!r}")
 
 
-class _Checkpointer:
-    """Writes a run's checkpoints at the pace of a :class:`CheckpointPolicy`."""
+#: Environment variable of the fault-injection test hook (module docstring).
+FAULT_KILL_ENV = "GRAINS_FAULT_KILL_AFTER_T0"
 
-    def __init__(self, out, wall_start: float, policy: CheckpointPolicy):
+
+def _fault_kill_after_t0():
+    """Return the hook's collapse time [t0] from the environment, or None if unset."""
+    text = os.environ.get(FAULT_KILL_ENV)
+    if text is None:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise GrainsInputError(f"{FAULT_KILL_ENV} must be a finite number > 0 [t0], "
+                               f"got {text!r}")
+    return value
+
+
+class _Checkpointer:
+    """Writes a run's checkpoints at the pace of a :class:`CheckpointPolicy`.
+
+    ``kill_after_t0``: the fault-injection test hook (module docstring), or None.
+    """
+
+    def __init__(self, out, wall_start: float, policy: CheckpointPolicy, kill_after_t0=None):
         self.out = out
         self.wall_start = wall_start
         self.policy = policy
         self.due = wall_start + policy.every_s
+        self.kill_after_t0 = kill_after_t0
 
     def __call__(self, state: "RunState") -> None:
         if self.out is None:
@@ -77,6 +114,9 @@ class _Checkpointer:
         state.wall_s = wall + now - self.wall_start
         save_checkpoint(os.path.join(work_dir(self.out), CHECKPOINT_NAME), state)
         state.wall_s = wall
+        if (self.kill_after_t0 is not None and state.phase == "collapse"
+                and state.collapse.times[-1] >= self.kill_after_t0):
+            os.kill(os.getpid(), signal.SIGKILL)  # test hook: the checkpoint is on disk
         done = time.perf_counter()
         if self.policy.every_s > 0:  # 0: at every monitor time, whatever it costs (tests)
             self.due = done + max(self.policy.every_s, (done - now) / self.policy.max_fraction)
@@ -219,7 +259,8 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
     Raises
     ------
     ValueError
-        Unwritable output or a corrupted/mismatched checkpoint (``CheckpointError``).
+        Unwritable output, a corrupted/mismatched checkpoint (``CheckpointError``) or
+        a bad ``GRAINS_FAULT_KILL_AFTER_T0`` (the test hook of the module docstring).
     InstabilityError
         The run went unstable; nothing is written.
     """
@@ -235,13 +276,14 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
         check_writable(sidecar_path(out))
     elif resume:
         raise ValueError("resume needs an output path")
+    kill_after_t0 = _fault_kill_after_t0()
     wall_start = time.perf_counter()
     state = None
     if resume and os.path.exists(os.path.join(work_dir(out), CHECKPOINT_NAME)):
         state = _load_state(params, out)
     if state is None:
         state = _new_state(params, out)
-    checkpoint = _Checkpointer(out, wall_start, checkpoints)
+    checkpoint = _Checkpointer(out, wall_start, checkpoints, kill_after_t0)
     try:
         if state.phase == "prepare":
             _prepare(state, checkpoint, progress)

@@ -6,7 +6,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -14,13 +13,15 @@ import pytest
 from grains.checkpoint import CHECKPOINT_NAME, load_checkpoint, save_checkpoint
 from grains.errors import CheckpointError
 from grains.params import RunParams
-from grains.runner import run, work_dir
+from grains.runner import FAULT_KILL_ENV, run, work_dir
 from grains.snapshots import load_run
 
 from .conftest import REPO, run_cli
 
-KILL_ARGS = ["run", "--aspect", "3", "--width", "10", "--seed", "0",
-             "--checkpoint-every", "0", "--no-progress", "--json"]
+RUN_ARGS = ["run", "--aspect", "3", "--width", "10", "--seed", "0", "--no-progress", "--json"]
+#: The killed run checkpoints at every monitor time, so the fault hook's kill point is
+#: the first monitor time past its threshold, whatever the machine's load.
+KILL_ARGS = [*RUN_ARGS, "--checkpoint-every", "0"]
 #: The run is killed at the first checkpoint past this fraction of the uninterrupted
 #: run's duration_99 (late enough that the tiny, chaotic column has mostly spread).
 KILL_AFTER_FRACTION = 0.5
@@ -39,28 +40,27 @@ def test_round_trip_and_corruption(tmp_path):
         load_checkpoint(path)
 
 
-def _kill_during_collapse(out, kill_after_t0):
-    env = dict(os.environ, PYTHONPATH=REPO)
-    proc = subprocess.Popen([sys.executable, "-m", "grains", *KILL_ARGS, "--out", str(out)],
-                            cwd=REPO, env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    ckpt = os.path.join(work_dir(out), CHECKPOINT_NAME)
-    killed_at = None
-    deadline = time.time() + 120
-    while proc.poll() is None and time.time() < deadline:
-        if os.path.exists(ckpt):
-            try:
-                state = load_checkpoint(ckpt)
-            except CheckpointError:
-                state = None
-            if (state is not None and state.phase == "collapse"
-                    and state.scene.time >= kill_after_t0 * state.collapse.t0):
-                proc.send_signal(signal.SIGKILL)
-                killed_at = state.scene.time / state.collapse.t0
-                break
-        time.sleep(0.01)
-    proc.wait()
-    return proc.returncode, killed_at
+def _cli(*args, env=()):
+    """Run ``python -m grains ARGS`` with the fault hook unset, then ``env`` added."""
+    environ = dict(os.environ, PYTHONPATH=REPO)
+    environ.pop(FAULT_KILL_ENV, None)
+    environ.update(env)
+    return subprocess.run([sys.executable, "-m", "grains", *args], cwd=REPO, env=environ,
+                          capture_output=True, text=True, timeout=300)
+
+
+def _kill_and_resume(out, kill_after_t0):
+    """Kill a run (the runner's fault hook) at its first checkpoint past ``kill_after_t0``
+    [t0], check what the kill left, resume it; return the checkpoint's collapse time [t0]."""
+    killed = _cli(*KILL_ARGS, "--out", str(out), env={FAULT_KILL_ENV: repr(kill_after_t0)})
+    assert killed.returncode == -signal.SIGKILL, (killed.returncode, killed.stderr)
+    assert not out.exists() and not out.with_suffix(".json").exists()
+    state = load_checkpoint(os.path.join(work_dir(out), CHECKPOINT_NAME))  # whole: checksummed
+    times = state.collapse.times
+    assert state.phase == "collapse" and times[-2] < kill_after_t0 <= times[-1], times[-2:]
+    resumed = _cli(*RUN_ARGS, "--out", str(out), "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    return times[-1]
 
 
 def _deposit_spread(path):
@@ -69,19 +69,21 @@ def _deposit_spread(path):
     return float(np.median(np.abs(run_.x[-1]))) / run_.meta["r0_d"]
 
 
-def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path):
+def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path, monkeypatch):
+    monkeypatch.delenv(FAULT_KILL_ENV, raising=False)  # the in-process seed runs below
     full = tmp_path / "full.npz"
-    assert run_cli(*KILL_ARGS, "--out", str(full)).returncode == 0
+    assert _cli(*RUN_ARGS, "--out", str(full)).returncode == 0  # checkpoints change nothing
     full_meta = json.loads(full.with_suffix(".json").read_text())
-    killed = tmp_path / "killed.npz"
-    code, killed_at = _kill_during_collapse(killed,
-                                            KILL_AFTER_FRACTION * full_meta["duration_99"])
-    assert code == -signal.SIGKILL and killed_at is not None, (code, killed_at)
-    assert not killed.exists()
-    resumed = run_cli(*KILL_ARGS, "--out", str(killed), "--resume")
-    assert resumed.returncode == 0, resumed.stderr
+    kill_after_t0 = KILL_AFTER_FRACTION * full_meta["duration_99"]
+    killed, again = tmp_path / "killed.npz", tmp_path / "again.npz"
+    killed_at = _kill_and_resume(killed, kill_after_t0)
+    assert _kill_and_resume(again, kill_after_t0) == killed_at
     meta = json.loads(killed.with_suffix(".json").read_text())
     assert meta["resumed"] == 1
+    # the same kill point, the same checkpoint: the same resumed run, bit for bit
+    run_killed, run_again = load_run(killed), load_run(again)
+    assert np.array_equal(run_killed.x[-1], run_again.x[-1])
+    assert np.array_equal(run_killed.y[-1], run_again.y[-1])
     # pymunk does not export its cached contact impulses (warm starting), so the
     # resumed run cannot be bitwise equal to the uninterrupted one; it must agree
     # within the scatter between seeds of the same column.
@@ -96,10 +98,19 @@ def test_killed_run_resumes_and_matches_within_seed_scatter(tmp_path):
     assert difference <= scatter, (difference, spreads, killed_at)
     assert meta["grains"] == full_meta["grains"]
     assert meta["aspect_measured"] == full_meta["aspect_measured"]  # killed after settling
-    for path in (killed, full):
+    for path in (killed, again, full):
         run_ = load_run(path)
         assert np.all(np.diff(run_.times) > 0) and np.all(np.diff(run_.front.t) > 0)
         assert np.all(np.any(run_.y > 0, axis=1))  # no zeroed frames
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "inf", "nan", "soon"])
+def test_bad_fault_hook_value_is_one_line_and_exit_2(tmp_path, value):
+    out = tmp_path / "r.npz"
+    res = _cli(*KILL_ARGS, "--out", str(out), env={FAULT_KILL_ENV: value})
+    assert res.returncode == 2
+    assert res.stderr.count("\n") == 1 and res.stderr.startswith(f"error: {FAULT_KILL_ENV}")
+    assert not out.exists() and not os.path.exists(work_dir(out))
 
 
 def test_corrupted_checkpoint_is_one_line_and_exit_2(tmp_path):

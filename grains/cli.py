@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,thresholds,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,thresholds,settle-probe,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -26,6 +26,16 @@ def _float_list(text):
         values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r}")
+    if not values:
+        raise argparse.ArgumentTypeError("empty list")
+    return values
+
+
+def _int_list(text):
+    try:
+        values = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of integers: {text!r}")
     if not values:
         raise argparse.ArgumentTypeError("empty list")
     return values
@@ -151,6 +161,20 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--aspects", type=_float_list, default=None, help="only these aspects")
     t.add_argument("--json", action="store_true")
 
+    sp = sub.add_parser("settle-probe", help="continue a preparation checkpoint with other "
+                        "solver iterations", description="From one preparation checkpoint "
+                        "(OUT.npz.partial/checkpoint.pkl), continue the settling with each "
+                        "iteration count from the same state and table the kinetic energy per "
+                        "grain [m g d], the median speed [sqrt(g d)], the top [d] and whether "
+                        "the settle rule is met (grains.settle_probe).")
+    sp.add_argument("checkpoint")
+    sp.add_argument("--iterations", type=_int_list, default=[10, 30],
+                    help="comma-separated solver iterations (default 10,30)")
+    sp.add_argument("--units", type=int, default=10,
+                    help="settle-check intervals of 1 sqrt(d/g) per count (default 10)")
+    sp.add_argument("--out", default=None, help="also write the table as CSV here")
+    sp.add_argument("--json", action="store_true")
+
     m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
     m.add_argument("directory")
     m.add_argument("--verify", action="store_true", help="verify instead of writing")
@@ -254,6 +278,26 @@ def _cmd_thresholds(args) -> int:
     return 0
 
 
+def _cmd_settle_probe(args) -> int:
+    import os
+
+    from .settle_probe import probe
+
+    if not os.path.isfile(args.checkpoint):
+        raise ValueError(f"checkpoint: no such file {args.checkpoint}")
+    echo = None if args.json else (lambda row: print(
+        f"iterations {row['iterations']:4d}  t {row['t']:8.1f}  KE {row['mean_kinetic_mgd']:.3g} "
+        f"m g d  median speed {row['median_speed']:.3g}  top {row['top200_d']:.3f} d  "
+        f"settled {row['settled']}", flush=True))
+    table = probe(args.checkpoint, args.iterations, args.units, progress=echo)
+    if args.out:
+        from .atomic import atomic_write_bytes
+        atomic_write_bytes(args.out, table.to_csv(index=False).encode())
+    if args.json:
+        print(table.to_json(orient="records"))
+    return 0
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -268,7 +312,8 @@ def _cmd_manifest(args) -> int:
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
-            "thresholds": _cmd_thresholds, "manifest": _cmd_manifest}
+            "thresholds": _cmd_thresholds, "settle-probe": _cmd_settle_probe,
+            "manifest": _cmd_manifest}
 
 
 def main(argv=None) -> int:

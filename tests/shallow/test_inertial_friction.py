@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 from shallow import (CellValues, CoulombFriction, EarthPressure, Grid, Numerics, Scene,
                      Uniform, run)
 from shallow import records as R
-from shallow.effects import InertialFriction
+from shallow.effects import InertialFriction, Slope
 from shallow.errors import ParameterError
 from shallow.problems import column_scene
 from shallow.sources import inertial_momentum
@@ -112,20 +112,26 @@ def test_implicit_update_is_monotone_and_solves_its_equation(law, h, u, dt):
 
 @settings(max_examples=40, deadline=None)
 @given(law=laws, seed=st.integers(0, 2**31 - 1), geometry=st.sampled_from(["planar",
-                                                                           "axisymmetric"]))
-def test_runs_stay_positive_finite_and_dissipative(law, seed, geometry):
+                                                                           "axisymmetric"]),
+       slope=st.one_of(st.just(0.0), st.floats(1.0, 45.0)), order=st.sampled_from([1, 2]))
+def test_runs_stay_positive_finite_and_dissipative(law, seed, geometry, slope, order):
+    """With a slope its work W_g is booked, so the residual is still a dissipation."""
     rng = np.random.default_rng(seed)
     n = 40
     grid = Grid(geometry, 2.0, n)
     h = np.maximum(rng.uniform(-0.2, 1.0, n), 0.0)
     hu = np.where(h > 0, rng.normal(0.0, 1.0, n) * h, 0.0)
+    effects = (EarthPressure(1.0), law) + ((Slope(slope),) if slope else ())
     sc = Scene(grid=grid, initial=CellValues(tuple(h), tuple(hu)), t_end=0.5, g=G,
-               effects=(EarthPressure(1.0), law), contain_front=False)
-    r = run(sc, Numerics(max_steps=200))
+               effects=effects, contain_front=False)
+    r = run(sc, Numerics(max_steps=200, order=order, limiter="mc"))
     budget = r.energy_budget()
     assert np.all(r.h >= 0) and np.all(np.isfinite(r.h)) and np.all(np.isfinite(r.hu))
     assert budget["Dmu"] >= 0.0
-    assert budget["residual"] >= -1e-12 * max(r.energy_initial, 1e-300)
+    if slope == 0.0:
+        assert budget["Wg"] == 0.0
+    scale = max(r.energy_initial + budget["Wg"], 1e-300)
+    assert budget["residual"] >= -1e-12 * scale
 
 
 @pytest.mark.parametrize("aspect", [1.0, 3.0, 7.7])

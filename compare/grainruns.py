@@ -19,13 +19,15 @@ import os
 import numpy as np
 import pandas as pd
 
+from grains.continuum import REFERENCE_ITERATIONS
+
 from .coarse import coarse_grain
 
 SIDECAR_FORMAT = "grains-run"
 #: Columns of the ensemble table built from the sidecars.
 COLUMNS = ("aspect", "aspect_measured", "seed", "width", "grains", "r0_d", "t0",
            "packing_fraction", "runout", "runout_thick", "final_height", "duration",
-           "duration_99", "stray_grains", "snapshots", "path")
+           "duration_99", "stray_grains", "iterations", "snapshots", "path")
 
 
 def default_data_dir() -> str:
@@ -81,7 +83,8 @@ def column_aspect(runs: pd.DataFrame) -> np.ndarray:
     return np.where(np.isfinite(measured) & (measured > 0), measured, nominal)
 
 
-def find_runs(data_dir, exclude=EXCLUDED_PREFIXES) -> pd.DataFrame:
+def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
+              iterations: int | None = REFERENCE_ITERATIONS) -> pd.DataFrame:
     """Every finished grain reference run under ``data_dir`` (recursively), one row each.
 
     A run is an ``OUT.json`` sidecar of format ``grains-run`` beside its
@@ -89,7 +92,9 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES) -> pd.DataFrame:
     directories starting with a prefix in ``exclude`` are skipped. A run
     repeated with identical parameters (same aspect, width, seed and every
     numerical parameter, e.g. a study's baseline) is kept once (the first in
-    path order). Returns an empty table with :data:`COLUMNS` if there are none.
+    path order). Only runs made with ``iterations`` contact-solver iterations
+    are kept (the reference series; ``None``: all), so that no comparison mixes
+    two numerics. Returns an empty table with :data:`COLUMNS` if there are none.
     """
     rows, seen = [], set()
     exclude = tuple(exclude or ())
@@ -113,6 +118,9 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES) -> pd.DataFrame:
             seen.add(key)
             row = {k: meta.get(k) for k in COLUMNS if k != "path"}
             row["width"] = meta.get("width", meta.get("params", {}).get("width"))
+            row["iterations"] = meta.get("params", {}).get("iterations")
+            if iterations is not None and row["iterations"] != int(iterations):
+                continue
             # runs without snapshots hold only the initial and final states
             row["snapshots"] = bool(meta.get("params", {}).get("snapshots", True))
             row["path"] = npz

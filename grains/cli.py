@@ -147,6 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("directory", nargs="?", default="data/grains",
                    help="data directory (default data/grains)")
     c.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
+    c.add_argument("--iterations", type=int, default=None,
+                   help="the width series made with this many contact-solver iterations "
+                        "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
     c.add_argument("--json", action="store_true")
 
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
@@ -256,7 +259,12 @@ def _cmd_continuum(args) -> int:
 
     if args.bootstrap < 10:
         raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
-    result = continuum(width_runs(args.directory), bootstrap=args.bootstrap)
+    from .continuum import REFERENCE_ITERATIONS
+
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    if iterations < 1:
+        raise ValueError(f"iterations must be >= 1, got {iterations}")
+    result = continuum(width_runs(args.directory, iterations), bootstrap=args.bootstrap)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
     return 0
 

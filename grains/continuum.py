@@ -64,15 +64,31 @@ BOOTSTRAP_SEED = 20061215
 #: Leave-one-width-out errors this close (relative to the data's scale) tie.
 TIE = 1e-9
 #: Directories of stored runs that hold width-series runs (``compare`` reads the same).
-RUN_DIRECTORIES = ("sweep_w*", "ensemble_*_w*", "width_a*_w*", "extra_a*_w*")
+#: ``iter{N}_a{a}_w{W}`` holds runs made with N solver iterations (not the default).
+RUN_DIRECTORIES = ("sweep_w*", "ensemble_*_w*", "width_a*_w*", "extra_a*_w*", "iter*_a*_w*")
 _P_GRID = np.arange(P_MIN, P_MAX + 0.5 * P_STEP, P_STEP)
 
 
-def width_runs(data_dir) -> pd.DataFrame:
+#: Solver iterations of the reference width series. The stored series up to
+#: 60 d was run at pymunk's default 10; columns taller than about 300 d do not
+#: settle with 10 (docs/grains.md), so the wide boxes need more and a series
+#: must never mix the two: :func:`width_runs` keeps one value.
+REFERENCE_ITERATIONS = 10
+
+
+def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS) -> pd.DataFrame:
     """Every stored run with its width: one row per run (columns of ``ensemble.csv``).
 
     Reads ``ensemble.csv`` of every directory matching :data:`RUN_DIRECTORIES`
-    in ``data_dir``; a run listed twice (same aspect, width, seed) is kept once.
+    in ``data_dir``; a run listed twice (same aspect, width, seed, iterations)
+    is kept once. Adds ``iterations`` (the contact solver's, from each run's
+    metadata) and ``runout_thick_r0``.
+
+    Parameters
+    ----------
+    iterations : int or None
+        Keep only runs made with this many solver iterations (a width series
+        at one numerics); ``None`` keeps all, with the column telling them apart.
     """
     frames = []
     for pattern in RUN_DIRECTORIES:
@@ -85,16 +101,27 @@ def width_runs(data_dir) -> pd.DataFrame:
     if not frames:
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
-    runs = runs.drop_duplicates(["aspect", "width", "seed"]).reset_index(drop=True)
-    runs["runout_thick_r0"] = [
-        thick_front_r0(os.path.join(os.fspath(data_dir), d, f))
-        for d, f in zip(runs["directory"], runs["file"])]
-    return runs
+    iters, thick = [], []
+    for d, f in zip(runs["directory"], runs["file"]):
+        run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
+        iters.append(int(run.meta["params"]["iterations"]))
+        thick.append(thick_front_r0(run))
+    runs["iterations"] = iters
+    runs["runout_thick_r0"] = thick
+    if iterations is not None:
+        runs = runs[runs["iterations"] == int(iterations)]
+        if len(runs) == 0:
+            raise ValueError(f"no stored runs with {iterations} solver iterations under {data_dir}")
+    return runs.drop_duplicates(["aspect", "width", "seed", "iterations"]).reset_index(drop=True)
 
 
-def thick_front_r0(path, thickness_r0: float = THICK_R0) -> float:
-    """Runout [r0] of the final deposit's front thicker than ``thickness_r0`` r0."""
-    run = load_run(path)
+def thick_front_r0(run, thickness_r0: float = THICK_R0) -> float:
+    """Runout [r0] of the final deposit's front thicker than ``thickness_r0`` r0.
+
+    ``run`` is a loaded run (:func:`grains.snapshots.load_run`) or its path.
+    """
+    if isinstance(run, (str, os.PathLike)):
+        run = load_run(run)
     r0 = run.meta["r0_d"]
     params = run.meta["params"]
     m = DepositMeasure(run.x[-1].astype(float), run.y[-1].astype(float),
@@ -237,6 +264,10 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
         "limits": {q: limit(...)}}}``; aspects with fewer widths are listed
         under ``"too_few_widths"``.
     """
+    if "iterations" in runs and runs["iterations"].nunique() > 1:
+        raise ValueError("runs made with different solver iterations "
+                         f"({sorted(int(i) for i in runs['iterations'].unique())}): "
+                         "a width series must be at one numerics")
     out, skipped = {}, {}
     for aspect, at in runs.groupby("aspect"):
         widths = sorted(float(w) for w in at["width"].unique())
@@ -256,6 +287,7 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
                   for q in quantities}
         out[float(aspect)] = {"widths": widths, "per_width": per_width, "limits": limits}
     return {"aspects": out, "too_few_widths": skipped,
+            "iterations": int(runs["iterations"].iloc[0]) if "iterations" in runs else None,
             "rule": "form with the smallest leave-one-width-out error; interval: bootstrap "
                     f"over seeds within widths ({bootstrap} resamples, {CONFIDENCE:.0%}), "
                     "form re-chosen on every resample"}
@@ -264,6 +296,8 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
 def to_markdown(result: dict) -> str:
     """Tables of :func:`continuum` (lengths r0, times t0)."""
     lines = []
+    if result.get("iterations") is not None:
+        lines += [f"Width series at {result['iterations']} contact-solver iterations.", ""]
     for aspect, res in result["aspects"].items():
         lines += [f"### a = {aspect:g}", "",
                   "| W [d] | seeds | N | runout | runout (front > 0.1 r0) | t_inf (99 %) | h_inf "

@@ -28,6 +28,14 @@ def test_find_runs_lists_finished_runs_only(tmp_path):
     assert np.all(t["r0_d"] == 5.0)
 
 
+def test_find_runs_never_mixes_solver_iterations(tmp_path):
+    write_ensemble(tmp_path / "ens", aspects=(2.0,), seeds=(0, 1))
+    write_synthetic_run(tmp_path / "it30" / "a2_w10_s0.npz", aspect=2.0, iterations=30)
+    assert list(find_runs(tmp_path)["iterations"]) == [10, 10]
+    assert list(find_runs(tmp_path, iterations=30)["iterations"]) == [30]
+    assert sorted(find_runs(tmp_path, iterations=None)["iterations"]) == [10, 10, 30]
+
+
 def test_find_runs_of_missing_directory_is_empty(tmp_path):
     t = find_runs(tmp_path / "nothing")
     assert len(t) == 0 and "runout" in t.columns

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from grains import continuum as gc
 
-from .conftest import run_cli
+from .conftest import DATA, run_cli
 
 WIDTHS = np.array([30.0, 40.0, 60.0, 90.0, 120.0])
 
@@ -88,6 +88,24 @@ def test_continuum_skips_aspects_with_few_widths():
     res = gc.continuum(pd.DataFrame(rows), bootstrap=20)
     assert list(res["aspects"]) == [4.0] and res["too_few_widths"] == {2.0: [30.0]}
     assert res["aspects"][4.0]["limits"]["runout"]["limit"] == pytest.approx(10.0, abs=0.05)
+
+
+def test_a_series_never_mixes_solver_iterations():
+    rows = [{"aspect": 4.0, "width": w, "seed": s, "grains": 100 * w, "runout": 10 - 30 / w,
+             "duration_99": 8.0, "final_height": 1.0, "aspect_measured": 4.0,
+             "runout_thick_r0": 9 - 30 / w, "iterations": 30 if w == WIDTHS[-1] else 10}
+            for w in WIDTHS for s in range(2)]
+    with pytest.raises(ValueError, match="iterations"):
+        gc.continuum(pd.DataFrame(rows), bootstrap=20)
+    one = pd.DataFrame(rows[:-2])
+    assert gc.continuum(one, bootstrap=20)["iterations"] == 10
+
+
+def test_stored_runs_are_selected_by_solver_iterations():
+    ref = gc.width_runs(DATA)
+    assert set(ref["iterations"]) == {gc.REFERENCE_ITERATIONS}
+    with pytest.raises(ValueError, match="7 solver iterations"):
+        gc.width_runs(DATA, iterations=7)
 
 
 def test_cli_on_the_stored_data():

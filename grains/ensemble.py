@@ -45,6 +45,20 @@ def run_file_name(params: RunParams) -> str:
     return f"a{params.aspect:g}_w{params.width:g}_s{params.seed}.npz"
 
 
+def _check_same_params(meta: dict, task: Task) -> None:
+    """Refuse to reuse a finished run made with other parameters than the task's.
+
+    A parameter missing from an older sidecar takes its default (what that run used).
+    """
+    stored = RunParams.from_dict(meta.get("params", {})).to_dict()
+    wanted = task.params.to_dict()
+    differ = [f"{k} {stored[k]!r} (stored) != {wanted[k]!r}" for k in wanted
+              if stored[k] != wanted[k]]
+    if differ:
+        raise ValueError(f"{task.out} was made with other parameters ({'; '.join(differ)}): "
+                         "use another --out or drop --resume")
+
+
 def row_from_meta(meta: dict, out: str) -> dict:
     """Return the CSV row (dict over COLUMNS) of a run's metadata."""
     row = {k: meta.get(k) for k in COLUMNS}
@@ -107,7 +121,9 @@ class Ledger:
             side = sidecar_path(task.out)
             if resume and os.path.exists(side) and os.path.exists(task.out):
                 with open(side, encoding="utf-8") as fh:
-                    self._add(task, row_from_meta(json.load(fh), task.out))
+                    meta = json.load(fh)
+                _check_same_params(meta, task)
+                self._add(task, row_from_meta(meta, task.out))
             else:
                 self.pending.append(task)
 

@@ -31,6 +31,10 @@ def test_resume_reuses_finished_runs(tmp_path):
     again = run_ensemble(resume=True, **kw)
     assert again == first
     assert os.path.getmtime(tmp_path / first[0]["file"]) == stamp
+    # a finished run is reused only for the very parameters it was made with
+    with pytest.raises(ValueError, match=r"iterations 10 \(stored\) != 30"):
+        run_ensemble(resume=True, iterations=30, **kw)
+    assert os.path.getmtime(tmp_path / first[0]["file"]) == stamp
 
 
 def test_bad_arguments(tmp_path):

@@ -40,7 +40,7 @@ from scipy.optimize import minimize_scalar
 
 from shallow.problems.column import solve_column
 
-from .accuracy import ACCURATE, richardson_error, scheme_name
+from .accuracy import ACCURATE, resolution, richardson_error, scheme_name
 from .grainruns import ASPECT_USED, column_aspect
 
 MU_BOUNDS = (0.1, 2.0)
@@ -58,10 +58,15 @@ INTERVAL_EXCLUDES = ("the misfit of one mu across aspects (see rms_log_misfit an
 
 
 def column_point(aspect, mu, cells, h_i=0.1) -> dict:
-    """A planar raining column at the paper's parameters (``shallow.sweep`` point format)."""
+    """A planar raining column at the paper's parameters (``shallow.sweep`` point format).
+
+    ``cells``: a :class:`compare.accuracy.Resolution` (cells from the point's domain
+    length) or an int (that many).
+    """
     from shallow.sweep import column_points
-    return column_points(geometries=("planar",), aspects=(float(aspect),), mus=(float(mu),),
-                         cells=(int(cells),), h_is=(float(h_i),))[0]
+    point = column_points(geometries=("planar",), aspects=(float(aspect),), mus=(float(mu),),
+                          h_is=(float(h_i),))[0]
+    return resolution(cells).point(point)
 
 
 class RunoutModel:
@@ -76,8 +81,8 @@ class RunoutModel:
         Initial layer [r0].
     """
 
-    def __init__(self, cells=ACCURATE.sweep_cells, numerics=None, h_i=0.1):
-        self.cells = int(cells)
+    def __init__(self, cells=ACCURATE.sweep, numerics=None, h_i=0.1):
+        self.cells = resolution(cells)
         self.numerics = ACCURATE.numerics if numerics is None else numerics
         self.h_i = float(h_i)
         self._cache = {}
@@ -97,7 +102,14 @@ class RunoutModel:
 
     def half(self) -> "RunoutModel":
         """The same model on half the cells (for the error estimate)."""
-        return RunoutModel(max(self.cells // 2, 1), self.numerics, self.h_i)
+        return RunoutModel(self.cells.scaled(0.5), self.numerics, self.h_i)
+
+
+def _cells_info(cells) -> dict:
+    """``cells`` (fewest) and ``dx_max`` [r0] of a model's resolution (None if it has none)."""
+    if cells is None:
+        return {"cells": None, "dx_max": None}
+    return resolution(cells).as_dict()
 
 
 def _targets(runs):
@@ -180,7 +192,7 @@ def calibrate(runs, cells=None, n_boot=400, mu_grid=MU_GRID, seed=0, numerics=No
         raise ValueError(f"mu_grid: need >= 4 increasing values covering {MU_BOUNDS}, got {mu_grid!r}")
     nominal, used, runout = _targets(runs)
     if model is None:
-        model = RunoutModel(ACCURATE.sweep_cells if cells is None else cells, numerics)
+        model = RunoutModel(ACCURATE.sweep if cells is None else cells, numerics)
     splines = _surrogate(nominal, used, model, mus)
     ln_r = np.log(runout)
 
@@ -235,7 +247,7 @@ def calibrate(runs, cells=None, n_boot=400, mu_grid=MU_GRID, seed=0, numerics=No
             "per_aspect": per_aspect, "n_boot": int(n_boot),
             "numerics": ({"scheme": scheme_name(num), "order": num.order,
                           "limiter": num.limiter if num.order == 2 else None, "cfl": num.cfl,
-                          "dt": num.dt, "cells": int(getattr(model, "cells", 0)) or None}
+                          "dt": num.dt, **_cells_info(getattr(model, "cells", None))}
                          if num is not None else None),
-            "cells": getattr(model, "cells", None),
+            "cells": _cells_info(getattr(model, "cells", None))["cells"],
             "paper_mu": PAPER_MU, "evaluations": getattr(model, "evaluations", None)}

@@ -51,8 +51,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", required=True, help="output directory")
     r.add_argument("--quick", action="store_true", help="fewer aspect ratios and h_i values")
     r.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
-                   help="shallow-water numerics: 'accurate' (MUSCL-Hancock MC, 3200/1600 cells, "
-                        "default), 'fine' (the same on 6400/3200 cells, 4 times slower) or "
+                   help="shallow-water numerics: 'accurate' (MUSCL-Hancock MC, 3200 cells, sweeps on "
+                        ">= 1600 with dx <= 0.0125 r0 at mu = 0.45; default), 'fine' (twice the cells, 4 "
+                        "times slower) or "
                         "'paper' (first-order Roe, 1000 cells, dt = 1e-3)")
     r.add_argument("--workers", type=_positive_int, default=2,
                    help="processes for the shallow-water runs (default 2)")
@@ -71,7 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
                    help="shallow-water numerics (default 'accurate': MUSCL-Hancock MC)")
     c.add_argument("--cells", type=_positive_int, default=None,
-                   help="shallow-water cells (default: the setting's sweep cells, 1600)")
+                   help="shallow-water cells, a fixed count (default: the setting's sweep "
+                        "resolution, >= 1600 cells with dx <= 0.0125 r0 x 0.45/mu)")
     c.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
     c.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
     c.add_argument("--bootstrap", type=_positive_int, default=400, help="bootstrap resamples")
@@ -255,7 +257,7 @@ def _calibrate_inertial(args):
     setting, runs, stages, runner = _calibration_inputs(args, lambda runs: runs)
     try:
         with stages.stage("calibration", f"mu(I) to {len(runs)} grain runs of every width"):
-            out = calibrate_inertial(runs, InertialRunout(args.cells or setting.sweep_cells,
+            out = calibrate_inertial(runs, InertialRunout(args.cells or setting.sweep,
                                                           runner=runner),
                                      I0=args.I0 or I0_DEFAULT, n_boot=args.bootstrap,
                                      seed=args.seed)
@@ -302,7 +304,7 @@ def _calibrate(args):
     try:
         with stages.stage("calibration", f"{len(runs)} grain runs at their measured aspects"):
             out = calibrate(runs, n_boot=args.bootstrap, seed=args.seed,
-                            model=SweepModel(runner, args.cells or setting.sweep_cells))
+                            model=SweepModel(runner, args.cells or setting.sweep))
     finally:
         runner.close()
     out["setting"] = setting.name

@@ -48,7 +48,7 @@ from scipy.optimize import minimize_scalar
 from grains.continuum import THICK_R0, continuum, width_runs
 from shallow.problems.column import solve_column
 
-from .accuracy import ACCURATE, get_setting, richardson_error, scheme_name
+from .accuracy import ACCURATE, get_setting, resolution, richardson_error, scheme_name
 from .calibrate import MU_BOUNDS, MU_GRID, PAPER_MU, column_point
 from .figures.saved import CONTINUUM_FITS, CONTINUUM_MU, CONTINUUM_RUNS, CONTINUUM_TABLE
 
@@ -105,11 +105,13 @@ class ShallowWater:
 
     @staticmethod
     def _key(aspect, mu, cells) -> tuple:
-        return (round(float(aspect), 12), round(float(mu), 12), int(cells))
+        # cells: a fixed count or a Resolution (hashable), normalised so both spell one key
+        return (round(float(aspect), 12), round(float(mu), 12), resolution(cells))
 
     def prefetch(self, triples) -> None:
         """Solve every (aspect, mu, cells) not yet known in one batch on the runner."""
-        todo = sorted({self._key(*t) for t in triples} - set(self._cache))
+        todo = sorted({self._key(*t) for t in triples} - set(self._cache),
+                      key=lambda k: (k[0], k[1], k[2].cells, k[2].dx or 0.0))
         if not todo:
             return
         if self.runner is None:
@@ -133,7 +135,7 @@ class ShallowWater:
 
     def needs(self, aspects) -> list:
         """The (aspect, mu, cells) that :meth:`values` and the calibration ask for at ``aspects``."""
-        cells, sweep = int(self.setting.cells), int(self.setting.sweep_cells)
+        cells, sweep = int(self.setting.cells), self.setting.sweep
         return [t for a in aspects for t in
                 [(a, PAPER_MU, cells), (a, PAPER_MU, cells // 2)] + [(a, m, sweep) for m in MU_GRID]]
 
@@ -148,11 +150,12 @@ class ShallowWater:
         return out
 
     def runout(self, aspect, mu, cells=None) -> float:
-        return self._solve(aspect, mu, int(cells or self.setting.sweep_cells))["runout"]
+        return self._solve(aspect, mu, cells or self.setting.sweep)["runout"]
 
     def describe(self) -> dict:
         return {"setting": self.setting.name, "scheme": scheme_name(self.setting.numerics),
-                "cells": int(self.setting.cells), "calibration_cells": int(self.setting.sweep_cells)}
+                "cells": int(self.setting.cells), "calibration_cells": int(self.setting.sweep_cells),
+                "calibration_dx_max": self.setting.sweep_dx}
 
 
 def fit_mu(aspects, targets, model: ShallowWater, splines=None):

@@ -60,7 +60,7 @@ import pandas as pd
 from scipy.interpolate import CubicSpline, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
 
-from .accuracy import ACCURATE, scheme_name
+from .accuracy import ACCURATE, resolution, scheme_name
 from .calibrate import MU_BOUNDS, MU_GRID, PAPER_MU, column_point
 from .grainruns import ASPECT_USED, column_aspect
 
@@ -104,8 +104,8 @@ class InertialRunout:
         Initial layer [r0].
     """
 
-    def __init__(self, cells=ACCURATE.sweep_cells, numerics=None, runner=None, h_i=0.1):
-        self.cells = int(cells)
+    def __init__(self, cells=ACCURATE.sweep, numerics=None, runner=None, h_i=0.1):
+        self.cells = resolution(cells)
         self.runner = runner
         self.numerics = (runner.numerics if runner is not None else
                          ACCURATE.numerics if numerics is None else numerics)
@@ -150,7 +150,7 @@ class InertialRunout:
         n = self.numerics
         return {"scheme": scheme_name(n), "order": n.order,
                 "limiter": n.limiter if n.order == 2 else None, "cfl": n.cfl, "dt": n.dt,
-                "cells": self.cells}
+                **self.cells.as_dict()}
 
 
 def groups_of(runs: pd.DataFrame) -> list:

@@ -172,7 +172,7 @@ def compute_inertial(out_dir, runs, runner, setting, n_boot=400, quick=False, as
     costs another coarse table of every group, about 280 runs; the profile is
     ``python -m compare calibrate --law inertial``'s). Returns the calibration dict.
     """
-    model = InertialRunout(setting.sweep_cells, runner=runner)
+    model = InertialRunout(setting.sweep, runner=runner)
     try:
         if len(runs) == 0:
             raise ValueError("runs: no grain runs")

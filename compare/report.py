@@ -111,7 +111,7 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
 
 
 def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dict:
-    cells = setting.sweep_cells
+    cells = setting.sweep
     with stages.stage("grains", f"reading the runs in {grains_dir}") as st:
         runs = find_runs(grains_dir)
         # a run that never came to rest has no runout or t_inf: listed, not used
@@ -121,7 +121,7 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
         st["done"] = f"{len(runs)} usable runs"
 
     with stages.stage("calibration", f"mu at the measured aspects, {scheme_name(setting.numerics)},"
-                      f" {cells} cells") as st:
+                      f" {cells.describe()}") as st:
         if len(runs):
             cal = calibrate(reference_width(runs), n_boot=100 if quick else n_boot,
                             model=SweepModel(runner, cells))

@@ -160,18 +160,33 @@ def accuracy_section(out_dir, comp, setting) -> str:
             worst = acc.loc[acc["error_relative"].idxmax()]
             t = acc.pivot_table(index=["geometry", "aspect"], columns="quantity",
                                 values="error_relative").reset_index()
+            grids = acc.groupby(["geometry", "aspect"])[["cells", "finer_cells"]].first()
+            grids = grids.loc[list(zip(t["geometry"], t["aspect"]))]
             t = pd.DataFrame({"geometry": t["geometry"], "a": [f"{a:g}" for a in t["aspect"]],
+                              "cells (check)": [f"{int(n)} ({int(m)})" for n, m in
+                                                zip(grids["cells"], grids["finer_cells"])],
                               **{f"{q} error": [_pct_abs(x) for x in t[q]]
                                  for q in ("runout", "duration", "final_height") if q in t}})
+            rule = (f"at least {setting.get('sweep_cells')} cells and a cell size of at most "
+                    f"{setting.get('sweep_dx'):g} r0 × 0.45/μ, so the cells grow with the domain"
+                    if setting.get("sweep_dx") else
+                    f"{int(acc['cells'].iloc[0])} cells")
+            runout = acc[acc["quantity"] == "runout"]
+            worst_runout = runout.loc[runout["error_relative"].idxmax()] if len(runout) else None
             lines += [f"The sweeps (figures 1, 2, 4, 7, the laws, μ and h_i studies, the "
-                      f"calibration, the width study) run on {int(acc['cells'].iloc[0])} cells. "
-                      f"Their error, checked at a few aspects on {int(acc['finer_cells'].iloc[0])} "
-                      "cells (error = 2 |Q_N − Q_2N|, p = 1; `accuracy.csv`):", "",
-                      markdown_table(t), "",
-                      f"The largest is {_pct_abs(worst['error_relative'])} ({worst['quantity']}, "
-                      f"{worst['geometry']} a = {worst['aspect']:g})"
-                      + (": above 0.5 %, so the sweep values at the largest aspects carry up to "
-                         "that error (the headline numbers above do not)."
+                      f"calibration, the width study) run on {rule}. Their error, checked on "
+                      "twice the cells (error = 2 |Q_N − Q_2N|, p = 1; `accuracy.csv`):", "",
+                      markdown_table(t), ""]
+            if worst_runout is not None:
+                lines += [f"The largest runout error is {_pct_abs(worst_runout['error_relative'])} "
+                          f"({worst_runout['geometry']} a = {worst_runout['aspect']:g})"
+                          + (": above 0.5 %, the sweep runouts there carry up to that error."
+                             if worst_runout["error_relative"] > 0.005 else
+                             ", within the 0.5 % the report's runouts are held to.")]
+            lines += [f"The largest of all is {_pct_abs(worst['error_relative'])} "
+                      f"({worst['quantity']}, {worst['geometry']} a = {worst['aspect']:g})"
+                      + (": above 0.5 %, so that sweep quantity carries up to that error "
+                         "(the headline numbers above do not)."
                          if worst["error_relative"] > 0.005 else "."), ""]
     return "\n".join(lines)
 

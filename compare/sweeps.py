@@ -3,7 +3,9 @@
 Each sweep is written as ``<name>.csv`` (+ ``<name>.csv.deposits.npz``) in
 the results directory; points are cached by a hash of their parameters and
 numerics in ``cache_dir``, so a second report is fast. Every sweep runs on
-the report's setting (:mod:`compare.accuracy`) at its ``sweep_cells``.
+the report's setting (:mod:`compare.accuracy`) at its sweep resolution
+(``Setting.sweep``: at least ``sweep_cells``, cell size at most ``sweep_dx``,
+so the cells grow with each point's domain).
 
 Sweeps
     ``main``    both geometries, the paper's aspects, mu = 0.45 (figures 1, 2, 4, 7, laws)
@@ -11,8 +13,9 @@ Sweeps
     ``mu``      planar, 2 <= a <= 10, mu in {0.3, 0.45, 0.6, 0.9} (prefactor vs mu)
     ``h_i``     planar, h_i in {0.05, 0.1, 0.25, 0.5, 1.0, 1.5} (runout vs h_i)
     ``fit``     planar at the calibrated mu (the runout law it implies)
-    ``check``   the check aspects (:data:`compare.accuracy.CHECK_ASPECTS`) on twice
-                the cells: the sweeps' discretisation error (``accuracy.csv``)
+    ``check``   the ``main`` points (or those at :data:`compare.accuracy.CHECK_ASPECTS`)
+                on twice the cells and half the cell size: the sweeps'
+                discretisation error (``accuracy.csv``)
 """
 from __future__ import annotations
 
@@ -23,7 +26,7 @@ import numpy as np
 from infra.paper import ASPECTS
 from shallow.sweep import column_points, run_sweep
 
-from .accuracy import CHECK_ASPECTS
+from .accuracy import CHECK_ASPECTS, resolution
 
 GEOMETRIES = ("planar", "axisymmetric")
 MUS = (0.3, 0.45, 0.6, 0.9)
@@ -33,22 +36,28 @@ QUICK_H_IS = (0.05, 0.1, 1.0, 1.5)
 
 
 def sweep_specs(quick=False, cells=1000, mu_fit=None, check=True) -> dict:
-    """{name: list of points} of every sweep (see the module docstring)."""
+    """{name: list of points} of every sweep (see the module docstring).
+
+    ``cells`` is a :class:`compare.accuracy.Resolution` (or an int, a fixed count);
+    each point's cells come from it and the point's own domain length.
+    """
+    res = resolution(cells)
     aspects = QUICK_ASPECTS if quick else tuple(float(a) for a in ASPECTS)
     low = tuple(a for a in aspects if a <= 10.0)
     specs = {
-        "main": column_points(geometries=GEOMETRIES, aspects=aspects, cells=(cells,)),
-        "norain": column_points(geometries=GEOMETRIES, aspects=aspects, cells=(cells,), rain=False),
-        "mu": column_points(geometries=("planar",), aspects=low, mus=MUS, cells=(cells,)),
-        "h_i": column_points(geometries=("planar",), aspects=aspects, cells=(cells,),
+        "main": column_points(geometries=GEOMETRIES, aspects=aspects),
+        "norain": column_points(geometries=GEOMETRIES, aspects=aspects, rain=False),
+        "mu": column_points(geometries=("planar",), aspects=low, mus=MUS),
+        "h_i": column_points(geometries=("planar",), aspects=aspects,
                              h_is=QUICK_H_IS if quick else H_IS),
     }
     if mu_fit is not None:
-        specs["fit"] = column_points(geometries=("planar",), aspects=aspects, mus=(float(mu_fit),),
-                                     cells=(cells,))
+        specs["fit"] = column_points(geometries=("planar",), aspects=aspects, mus=(float(mu_fit),))
+    specs = {name: [res.point(p) for p in points] for name, points in specs.items()}
     if check:
-        specs["check"] = column_points(geometries=GEOMETRIES, aspects=CHECK_ASPECTS,
-                                       cells=(2 * cells,))
+        checked = aspects if CHECK_ASPECTS is None else CHECK_ASPECTS
+        specs["check"] = [res.scaled(2).point(p)
+                          for p in column_points(geometries=GEOMETRIES, aspects=checked)]
     return specs
 
 
@@ -171,7 +180,7 @@ class SweepModel:
     def __init__(self, runner: Runner, cells, h_i=0.1, desc="calibration"):
         self.runner = runner
         self.numerics = runner.numerics
-        self.cells = int(cells)
+        self.cells = resolution(cells)
         self.h_i = float(h_i)
         self.desc = desc
         self.evaluations = 0
@@ -192,4 +201,4 @@ class SweepModel:
         return float(self.many([(aspect, mu)])[0])
 
     def half(self) -> "SweepModel":
-        return SweepModel(self.runner, max(self.cells // 2, 1), self.h_i, self.desc)
+        return SweepModel(self.runner, self.cells.scaled(0.5), self.h_i, self.desc)

@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,thresholds,settle-probe,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,thresholds,packing,settle-probe,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -161,6 +161,20 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--aspects", type=_float_list, default=None, help="only these aspects")
     t.add_argument("--json", action="store_true")
 
+    pk = sub.add_parser("packing", help="packing fraction against column height, per numerics",
+                        description="The settled packing fraction of every stored run against "
+                                    "its column height h0/d, grouped by solver iterations, dt, "
+                                    "preparation and any other non-default parameter: binned "
+                                    "table and least-squares trend per 100 d (grains.packing). "
+                                    "With --profile RUN.npz: contact overlap [d] and bulk "
+                                    "packing against height in that run's settled column.")
+    pk.add_argument("directory", nargs="?", default="data/grains",
+                    help="data directory (default data/grains)")
+    pk.add_argument("--profile", nargs="+", default=None, metavar="RUN.npz",
+                    help="depth profiles of these runs instead of the table")
+    pk.add_argument("--strips", type=int, default=6, help="strips per profile (default 6)")
+    pk.add_argument("--json", action="store_true")
+
     sp = sub.add_parser("settle-probe", help="continue a preparation checkpoint with other "
                         "solver iterations", description="From one preparation checkpoint "
                         "(OUT.npz.partial/checkpoint.pkl), continue the settling with each "
@@ -303,6 +317,48 @@ def _cmd_settle_probe(args) -> int:
     return 0
 
 
+def _cmd_packing(args) -> int:
+    from .packing import depth_profile, packing_rows, packing_table, packing_trend, to_markdown
+    from .snapshots import load_run
+
+    if args.profile:
+        if args.strips < 1:
+            raise ValueError(f"strips must be >= 1, got {args.strips}")
+        out = {}
+        for path in args.profile:
+            run = load_run(path)
+            prof = depth_profile(run, strips=args.strips)
+            out[path] = {"iterations": run.meta["params"]["iterations"],
+                         "packing_fraction": run.meta["packing_fraction"],
+                         "h0_d": run.meta["h0_d"], "strips": prof.to_dict(orient="records")}
+        if args.json:
+            print(json.dumps(out, indent=1))
+        else:
+            for path, o in out.items():
+                print(f"{path}: {o['iterations']} iterations, packing {o['packing_fraction']:.4f}"
+                      f", h0 {o['h0_d']:.0f} d")
+                print(pd_markdown(o["strips"]))
+        return 0
+    rows = packing_rows(args.directory)
+    table, trend = packing_table(rows), packing_trend(rows)
+    if args.json:
+        print(json.dumps({"bins": table.to_dict(orient="records"),
+                          "trend": trend.to_dict(orient="records")}, indent=1, default=float))
+    else:
+        print(to_markdown(table, trend))
+    return 0
+
+
+def pd_markdown(records) -> str:
+    """A list of equal-keyed dicts as a markdown table (4 significant digits)."""
+    keys = list(records[0])
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    for r in records:
+        lines.append("| " + " | ".join(f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k])
+                                       for k in keys) + " |")
+    return "\n".join(lines)
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -317,7 +373,8 @@ def _cmd_manifest(args) -> int:
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
-            "thresholds": _cmd_thresholds, "settle-probe": _cmd_settle_probe,
+            "thresholds": _cmd_thresholds, "packing": _cmd_packing,
+            "settle-probe": _cmd_settle_probe,
             "manifest": _cmd_manifest}
 
 

@@ -41,3 +41,68 @@ def test_check_table_doubles_the_difference_at_order_one():
     assert t.loc["duration", "error"] == 0.0
     assert t.loc["final_height", "error"] == pytest.approx(0.2)
     assert set(t["cells"]) == {1600} and set(t["finer_cells"]) == {3200}
+
+
+def test_resolution_rule_bounds_the_cell_size_with_a_minimum():
+    from compare.accuracy import MU_REF, Resolution
+    r = Resolution(1600, 0.0125)
+    assert r.cells_for(10.0) == 1600                        # short domains keep the minimum
+    assert r.cells_for(69.9) == 5592 and 69.9 / r.cells_for(69.9) <= 0.0125
+    assert r.cells_for(0.0125 * 2000) == 2000               # an exact multiple gains no cell
+    # the bound scales as 1/mu (runout and domain both do), and is dx without friction
+    assert r.dx_at(MU_REF) == 0.0125 and r.dx_at(0.9) == pytest.approx(0.00625)
+    assert r.dx_at(0.0) == 0.0125
+    assert r.scaled(2) == Resolution(3200, 0.00625) and r.scaled(0.5) == Resolution(800, 0.025)
+    assert Resolution(1000).cells_for(500.0) == 1000        # no dx: a fixed count
+    for bad in (dict(cells=0), dict(cells=10, dx=0.0), dict(cells=10, dx=float("nan"))):
+        with pytest.raises(ValueError):
+            Resolution(**bad)
+
+
+def _dx(point):
+    from compare.accuracy import point_length
+    return point_length(point) / point["cells"]
+
+
+def test_every_sweep_point_of_the_report_is_within_the_verified_cell_size():
+    """The rule as the report applies it (a fixed 1600 cells put planar a = 30 on dx = 0.044 r0
+    and its runout 1.1 % off; docs/compare.md "The sweeps' cell size" verified 0.0125 r0)."""
+    from compare.calibrate import RunoutModel, column_point
+    from compare.inertial import InertialRunout
+    from compare.sweeps import sweep_specs
+    assert ACCURATE.sweep_dx <= 0.0125 and ACCURATE.sweep_cells >= 1600
+    specs = sweep_specs(quick=False, cells=ACCURATE.sweep, mu_fit=0.59)
+    for name, points in specs.items():
+        bound = 0.0125 / (2 if name == "check" else 1)
+        for p in points:
+            assert p["cells"] >= ACCURATE.sweep_cells * (2 if name == "check" else 1)
+            assert _dx(p) <= bound * 0.45 / p["mu"] * (1 + 1e-9), (name, p["aspect"], p["cells"])
+    worst = max(specs["main"], key=lambda p: p["aspect"] if p["geometry"] == "planar" else 0)
+    assert worst["aspect"] == 30.0 and worst["cells"] > 1600
+    # the calibration, width study, continuum and mu(I) models take the same rule
+    for cells in (RunoutModel().cells, InertialRunout().cells):
+        p = column_point(30.0, 0.45, cells)
+        assert _dx(p) <= 0.0125 * (1 + 1e-9)
+    assert _dx(column_point(30.0, 0.45, RunoutModel().half().cells)) <= 0.025 * (1 + 1e-9)
+    assert column_point(30.0, 0.45, 1600)["cells"] == 1600   # an int stays a fixed count
+
+
+@pytest.mark.slow
+def test_accurate_sweep_runout_error_is_within_half_a_percent_at_every_quick_aspect():
+    """The convergence check the report runs (accuracy.csv), on the quick aspects (~1 min)."""
+    import os
+    import tempfile
+    from compare.sweeps import Runner, run_sweeps, sweep_specs
+    specs = sweep_specs(quick=True, cells=ACCURATE.sweep)
+    specs = {k: specs[k] for k in ("main", "check")}
+    with tempfile.TemporaryDirectory() as tmp:
+        # run_sweeps writes each table from the runner's cache
+        runner = Runner(ACCURATE.numerics, os.path.join(tmp, "cache"), workers=2)
+        try:
+            tables = run_sweeps(specs, tmp, runner)
+        finally:
+            runner.close()
+    acc = check_table(tables["main"], tables["check"])
+    runout = acc[acc["quantity"] == "runout"]
+    assert len(runout) == 2 * 7
+    assert runout["error_relative"].max() <= 0.005, runout.to_string()

@@ -13,8 +13,10 @@ from compare.report import build_report, ensure_out_dir
 
 from .synthetic import write_ensemble
 
-#: The accurate scheme on coarse grids, so the test is fast.
-TINY = Setting("tiny", ACCURATE.numerics, cells=200, sweep_cells=100, description="test grids")
+#: The accurate scheme on coarse grids, so the test is fast; the sweeps' cells still follow
+#: the cell-size rule (planar a = 30, 70 r0 long, gets 233 cells).
+TINY = Setting("tiny", ACCURATE.numerics, cells=200, sweep_cells=100, sweep_dx=0.3,
+               description="test grids")
 
 
 @pytest.fixture(scope="module")
@@ -85,11 +87,29 @@ def test_comparison_table_is_finite_and_carries_the_errors(report):
 
 
 def test_sweep_check_on_twice_the_cells(report):
+    from compare.sweeps import QUICK_ASPECTS
     out, _ = report
     acc = pd.read_csv(out / "accuracy.csv")
-    assert set(acc["cells"]) == {100} and set(acc["finer_cells"]) == {200}
-    assert set(acc["geometry"]) == {"planar", "axisymmetric"} and len(acc) == 2 * 3 * 3
+    # every aspect of the sweep is checked, both geometries, three quantities
+    assert set(acc["geometry"]) == {"planar", "axisymmetric"}
+    assert len(acc) == 2 * len(QUICK_ASPECTS) * 3
+    assert set(acc["aspect"]) == set(QUICK_ASPECTS)
+    assert np.all(np.abs(acc["finer_cells"] - 2 * acc["cells"]) <= 1)
     assert np.all(np.isfinite(acc["error"])) and np.all(acc["error"] >= 0)
+    text = (out / "report.md").read_text()
+    assert "cells (check)" in text and "The largest runout error is" in text
+
+
+def test_sweep_cells_follow_the_cell_size_rule(report):
+    out, _ = report
+    for name in ("sweep_main", "sweep_norain", "sweep_mu", "sweep_h_i", "sweep_fit"):
+        t = pd.read_csv(out / f"{name}.csv")
+        # the row's length is the domain run (grown, if it was, at the same cell size)
+        assert np.all(t["cells"] >= TINY.sweep_cells), name
+        assert np.all(t["length"] / t["cells"] <= TINY.sweep_dx * 0.45 / t["mu"] * (1 + 1e-9)), name
+    main = pd.read_csv(out / "sweep_main.csv")
+    # the long domains got more than the fewest cells (a fixed count would fail the bound above)
+    assert main.loc[main["aspect"] == 30.0, "cells"].min() > TINY.sweep_cells
 
 
 def test_calibration_and_report_text(report):
@@ -100,6 +120,7 @@ def test_calibration_and_report_text(report):
     assert np.isfinite(cal["mu"]) and cal["interval"][0] <= cal["interval"][1]
     assert cal["at_bound"] is True
     assert cal["aspect_used"] == "measured" and cal["numerics"]["cells"] == 100
+    assert cal["numerics"]["dx_max"] == TINY.sweep_dx
     assert cal["setting"]["setting"] == "tiny"
     text = (out / "report.md").read_text()
     for name in list(FIGURES) + ["animation_a7.7_strip.png"]:

@@ -102,11 +102,18 @@ def test_sweep_check_on_twice_the_cells(report):
 
 def test_sweep_cells_follow_the_cell_size_rule(report):
     out, _ = report
+    from compare.accuracy import point_length
+    from shallow.sweep import column_points
     for name in ("sweep_main", "sweep_norain", "sweep_mu", "sweep_h_i", "sweep_fit"):
         t = pd.read_csv(out / f"{name}.csv")
-        # the row's length is the domain run (grown, if it was, at the same cell size)
         assert np.all(t["cells"] >= TINY.sweep_cells), name
-        assert np.all(t["length"] / t["cells"] <= TINY.sweep_dx * 0.45 / t["mu"] * (1 + 1e-9)), name
+        for _, r in t.iterrows():
+            # the row's cells are those the run started with, on the automatic domain (a
+            # domain the front reaches grows at the same cell size)
+            p = column_points(geometries=(r["geometry"],), aspects=(r["aspect"],),
+                              mus=(r["mu"],), h_is=(r["h_i"],), rain=bool(r["rain"]))[0]
+            assert point_length(p) / r["cells"] <= TINY.sweep_dx * 0.45 / r["mu"] * (1 + 1e-9), \
+                (name, r["geometry"], r["aspect"], r["cells"])
     main = pd.read_csv(out / "sweep_main.csv")
     # the long domains got more than the fewest cells (a fixed count would fail the bound above)
     assert main.loc[main["aspect"] == 30.0, "cells"].min() > TINY.sweep_cells
@@ -137,13 +144,18 @@ def test_calibration_and_report_text(report):
     assert len(pd.read_csv(out / "continuum_mu.csv")) == 0
 
 
-def test_second_run_uses_the_cache(report):
+def test_second_run_uses_the_cache(report, monkeypatch):
+    import shallow.sweep
     from compare.report import compute
     out, info = report
-    again = compute(str(out), quick=True, setting=TINY, grains_dir=str(out.parent / "grains"),
-                    n_boot=20, progress=False)
-    # every sweep point is read back from the cache: no solver run
-    assert again["timings"]["sweeps"] < max(0.5 * info["timings"]["sweeps"], 0.5)
+
+    def no_solver(params, numerics):
+        raise AssertionError(f"a cached point was solved again: {params}")
+    # every sweep-like point (sweeps, calibration, widths, continuum, mu(I)) is read back
+    # from the cache: none reaches the solver (workers=1 runs them in this process)
+    monkeypatch.setattr(shallow.sweep, "_compute_point", no_solver)
+    compute(str(out), quick=True, setting=TINY, grains_dir=str(out.parent / "grains"),
+            n_boot=20, progress=False, workers=1)
 
 
 def test_stages_are_printed_with_elapsed_time_unless_quiet(tmp_path, capsys):

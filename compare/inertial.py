@@ -234,9 +234,11 @@ def _fit_inertial(splines, data, ms, dl, bounds=None):
     return float(res.x[0]), float(res.x[1]), float(res.fun)
 
 
-def _fit_coulomb(splines, data):
+def _fit_coulomb(spline, data):
+    """mu minimising J; ``spline`` is one CubicSpline in ln mu with a column per group
+    (one call for every group: the bootstrap makes some 10^4 of these fits)."""
     def f(mu):
-        return data.j(np.array([s(np.log(mu)) for s in splines]))
+        return data.j(spline(np.log(mu)))
     res = minimize_scalar(f, bounds=MU_BOUNDS, method="bounded", options={"xatol": 1e-5})
     return float(res.x), float(res.fun)
 
@@ -345,7 +347,8 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
                       and max(consistent) < profile[-1]["I0"])
 
     coul = coulomb_tables(groups, model, mus)
-    c_splines = [CubicSpline(np.log(mus), coul[k]) for k in range(len(groups))]
+    # the columns are splined independently: the same values as one spline per group
+    c_splines = CubicSpline(np.log(mus), np.column_stack([coul[k] for k in range(len(groups))]))
     mu_single, _ = _fit_coulomb(c_splines, data)
     widths = sorted(set(g["width"] for g in groups))
     per_width = {}

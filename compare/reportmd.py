@@ -115,6 +115,13 @@ def width_section(out_dir) -> str:
     return markdown_table(t)
 
 
+def _cells_text(numerics: dict) -> str:
+    """'1600 cells', or with a cell-size bound '>= 1600 cells and dx <= 0.0125 r0 × 0.45/μ'."""
+    if numerics.get("dx_max"):
+        return f"≥ {numerics.get('cells')} cells and dx ≤ {numerics['dx_max']:g} r0 × 0.45/μ"
+    return f"{numerics.get('cells')} cells"
+
+
 def accuracy_section(out_dir, comp, setting) -> str:
     """The numerical setting, the headline numbers with their errors, the sweep check."""
     lines = [f"Every shallow-water number below is computed on the `{setting.get('setting')}` "
@@ -182,7 +189,8 @@ def accuracy_section(out_dir, comp, setting) -> str:
                           f"({worst_runout['geometry']} a = {worst_runout['aspect']:g})"
                           + (": above 0.5 %, the sweep runouts there carry up to that error."
                              if worst_runout["error_relative"] > 0.005 else
-                             ", within the 0.5 % the report's runouts are held to.")]
+                             ", within 0.5 % (this check is Coulomb at μ = 0.45; the μ(I) "
+                             "points are not in it).")]
             lines += [f"The largest of all is {_pct_abs(worst['error_relative'])} "
                       f"({worst['quantity']}, {worst['geometry']} a = {worst['aspect']:g})"
                       + (": above 0.5 %, so that sweep quantity carries up to that error "
@@ -338,7 +346,7 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
                   f"[{_f(cal['interval'][0], 4)}, {_f(cal['interval'][1], 4)}] over {cal['n_runs']} "
                   f"grain runs (aspects {', '.join(f'{a:g}' for a in cal['aspects'])}; seeds per "
                   f"aspect {cal['seeds_per_aspect']}); the paper's value is 0.45. Shallow water "
-                  f"ran on {num.get('scheme')} with {num.get('cells')} cells, at each grain "
+                  f"ran on {num.get('scheme')} with {_cells_text(num)}, at each grain "
                   f"column's {cal.get('aspect_used', 'nominal')} aspect ratio. Objective: mean "
                   "squared log-runout misfit; rms log misfit at the optimum "
                   f"{_f(cal['rms_log_misfit'])}. The interval includes "

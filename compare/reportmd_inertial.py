@@ -10,6 +10,11 @@ _STATE = {"explained": "explained", "partly": "explained only in part",
           "not explained": "not explained", "no data": "not testable (no data)"}
 
 
+def _cells_text(numerics):
+    from .reportmd import _cells_text as text   # reportmd imports this module lazily
+    return text(numerics)
+
+
 def _iv(x, iv, digits=3):
     return f"{x:.{digits}f} [{iv[0]:.{digits}f}, {iv[1]:.{digits}f}]"
 
@@ -99,7 +104,7 @@ def inertial_section(out_dir) -> str:
         "grain run at its own grain size d = 2/W r0 and measured aspect ratio, fitted by least "
         f"squares in log runout to all {cal['n_runs']} runs of every width "
         f"({', '.join(f'{w:g}' for w in cal['widths'])} d) and aspect at once "
-        f"({cal['numerics']['scheme']}, {cal['numerics']['cells']} cells; `inertial_calibration.json`, "
+        f"({cal['numerics']['scheme']}, {_cells_text(cal['numerics'])}; `inertial_calibration.json`, "
         "`compare.inertial`). 95 % bootstrap intervals over seeds:")
     out.append("")
     out.append(f"* **μ_s = {_iv(cal['mu_s'], cal['intervals']['mu_s'])}, μ_2 = "

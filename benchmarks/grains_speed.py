@@ -17,8 +17,8 @@ and reports
 The collapse copy is the run's own state (same seed, same code path), so the
 bare numbers are the same physics without the bookkeeping.
 
-Run: ``python benchmarks/grains_speed.py [--sizes 7.7:22,7.7:42,7.7:60,7.7:88]
-[--bare-steps 300] [--engines tree,hash,threads,hash+threads]``; results are
+Run: ``python benchmarks/grains_speed.py [--sizes 7.7:22,7.7:42,7.7:60,4:120]
+[--iterations 10] [--bare-steps 300] [--engines tree,hash,threads,hash+threads]``; results are
 printed and written to ``benchmarks/results/grains_speed.txt`` (appended, one
 section per session).
 """
@@ -119,9 +119,13 @@ def full_run(params: RunParams) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--sizes", type=_sizes, default=_sizes("7.7:22,7.7:42,7.7:60,7.7:88"),
-                    help="aspect:width pairs (default 7.7:22,7.7:42,7.7:60,7.7:88 = about "
-                         "2k, 7k, 14k, 30k grains)")
+    # the 30k size is a = 4 in a 120 d box (240 d tall): an a = 7.7, 88 d column
+    # (330 d tall) does not settle with 10 iterations (docs/grains.md)
+    ap.add_argument("--sizes", type=_sizes, default=_sizes("7.7:22,7.7:42,7.7:60,4:120"),
+                    help="aspect:width pairs (default 7.7:22,7.7:42,7.7:60,4:120 = about "
+                         "2k, 7k, 14k, 29k grains)")
+    ap.add_argument("--iterations", type=int, default=RunParams.iterations,
+                    help=f"contact-solver iterations (default {RunParams.iterations})")
     ap.add_argument("--bare-steps", type=int, default=300)
     ap.add_argument("--engines", default="tree,hash,threads",
                     help=f"bare-stepping engines, comma list of {','.join(ENGINES)}")
@@ -137,7 +141,7 @@ def main(argv=None) -> int:
     rows, bare_rows, fit = [], [], []
     for aspect, width in args.sizes:
         params = RunParams(aspect=aspect, width=width, seed=0, snapshots=False,
-                           velocity_dtype="float16")
+                           velocity_dtype="float16", iterations=args.iterations)
         res = full_run(params)
         meta = res["meta"]
         n, steps = meta["grains"], meta["steps_total"]
@@ -152,7 +156,7 @@ def main(argv=None) -> int:
         print(table(rows[-1:], HEAD_RUN), flush=True)
 
     lines = [f"## {datetime.datetime.now():%Y-%m-%d %H:%M}  (load {machine_load():.2f}, "
-             f"seed 0, dt 0.02, 10 iterations, --no-snapshots)", "",
+             f"seed 0, dt 0.02, {args.iterations} iterations, --no-snapshots)", "",
              "Full runs (ns per grain-step; stepping = time inside Space.step):", "",
              table(rows, HEAD_RUN), "",
              f"Bare Space.step from the collapse start, {args.bare_steps} steps, median of 3 "

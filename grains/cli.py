@@ -124,6 +124,9 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--workers", type=int, default=1)
     n.add_argument("--out", required=True, help="output CSV (run files go to CSV_runs/)")
     n.add_argument("--keep-runs", action="store_true", help="keep the run files")
+    n.add_argument("--iterations", type=int, default=None,
+                   help="the baseline's contact-solver iterations (default 10; "
+                        "triple_iterations triples it)")
     n.add_argument("--resume", action="store_true")
     n.add_argument("--no-progress", action="store_true")
 
@@ -243,8 +246,11 @@ def _cmd_numerics(args) -> int:
     if args.seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {args.seeds}")
     variants = [v.strip() for v in args.variants.split(",") if v.strip()]
+    if args.iterations is not None and args.iterations < 1:
+        raise ValueError(f"iterations must be >= 1, got {args.iterations}")
     run_study(args.aspect, args.width, range(args.seeds), variants, args.out, args.workers,
-              keep_runs=args.keep_runs, resume=args.resume, progress=not args.no_progress)
+              keep_runs=args.keep_runs, resume=args.resume, progress=not args.no_progress,
+              iterations=args.iterations)
     print(f"wrote {args.out}")
     return 0
 

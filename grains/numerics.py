@@ -29,8 +29,10 @@ VARIANTS = {
 }
 
 
-def study_tasks(aspect, width, seeds, variants, run_dir) -> list:
-    """Return the tasks (label = (variant,)) of a study."""
+def study_tasks(aspect, width, seeds, variants, run_dir, iterations=None) -> list:
+    """Return the tasks (label = (variant,)) of a study.
+
+    ``iterations``: the baseline's contact-solver iterations (default: RunParams')."""
     unknown = [v for v in variants if v not in VARIANTS]
     if unknown:
         raise ValueError(f"variants: unknown {', '.join(unknown)} (known: {', '.join(VARIANTS)})")
@@ -40,7 +42,9 @@ def study_tasks(aspect, width, seeds, variants, run_dir) -> list:
     for variant in variants:
         for seed in seeds:
             base = RunParams(aspect=aspect, width=width, seed=seed, snapshots=False,
-                             velocity_dtype="float16")
+                             velocity_dtype="float16",
+                             iterations=RunParams.iterations if iterations is None
+                             else int(iterations))
             params = VARIANTS[variant](base)
             out = os.path.join(run_dir, variant + "_" + run_file_name(params))
             tasks.append(Task((variant,), params, out))
@@ -48,14 +52,14 @@ def study_tasks(aspect, width, seeds, variants, run_dir) -> list:
 
 
 def run_study(aspect, width, seeds, variants, csv_path, workers=1, keep_runs=False,
-              resume=False, progress=True) -> list:
+              resume=False, progress=True, iterations=None) -> list:
     """Run the study and write ``csv_path`` (column ``variant`` first); return rows."""
     csv_path = os.fspath(csv_path)
     if not csv_path.endswith(".csv"):
         raise ValueError(f"output path {csv_path} must end in .csv")
     run_dir = csv_path[:-4] + "_runs"
     os.makedirs(run_dir, exist_ok=True)
-    tasks = study_tasks(aspect, width, list(seeds), variants, run_dir)
+    tasks = study_tasks(aspect, width, list(seeds), variants, run_dir, iterations)
     rows = run_tasks(tasks, workers, csv_path, label_names=("variant",), resume=resume,
                      progress=progress)
     if not keep_runs:

@@ -78,6 +78,9 @@ def packing_rows(data_dir) -> pd.DataFrame:
         rows.append(_row(params, float(meta["h0_d"]), float(meta["packing_fraction"]),
                          os.path.relpath(side, data_dir)))
     for csv in sorted(glob.glob(os.path.join(data_dir, "numerics_*.csv"))):
+        if os.path.isdir(csv[:-4] + "_runs"):
+            continue  # its runs were kept: read from their sidecars above
+        # runs not kept: the study's baseline was the default RunParams
         table = pd.read_csv(csv)
         for _, r in table.iterrows():
             base = RunParams(aspect=float(r["aspect"]), width=float(r["width"]),

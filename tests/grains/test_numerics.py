@@ -30,6 +30,11 @@ def test_study_tasks_change_one_thing():
     assert by["triple_iterations", 1].iterations == 3 * by["baseline", 1].iterations
     with pytest.raises(ValueError, match="variants"):
         study_tasks(4.0, 30.0, [0], ["bogus"], "/tmp")
+    # a baseline at 30 iterations: every variant keeps it but the one that triples it
+    tasks = study_tasks(7.7, 90.0, [0], ["half_dt", "triple_iterations", "layers"], "/tmp",
+                        iterations=30)
+    its = {t.label[0]: t.params.iterations for t in tasks}
+    assert its == {"baseline": 30, "half_dt": 30, "triple_iterations": 90, "layers": 30}
 
 
 def test_stored_evidence_dt_and_iterations_within_seed_scatter():

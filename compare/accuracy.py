@@ -38,9 +38,9 @@ Error estimate
     (``work_precision.txt``), which would give an estimate three times smaller,
     but at discontinuities (Ritter, Stoker fronts) MC converges at order 1.
 The sweep check
-    The sweeps' error is estimated on a few check aspects
-    (:data:`CHECK_ASPECTS`, both geometries, mu = 0.45) by running them on
-    twice the sweep's cells: err(Q_N) = |Q_N - Q_{2N}| (1 + 1/(2^p - 1)) = 2 |Q_N - Q_{2N}|
+    The sweeps' error is estimated at every aspect of the sweep (or at
+    :data:`CHECK_ASPECTS` if set; both geometries, mu = 0.45) by running the
+    points again on twice the cells and half the cell size bound: err(Q_N) = |Q_N - Q_{2N}| (1 + 1/(2^p - 1)) = 2 |Q_N - Q_{2N}|
     at p = 1, tabled per aspect in ``accuracy.csv``.
 """
 from __future__ import annotations

@@ -230,6 +230,12 @@ def richardson_error(fine, coarse, order=ORDER):
     return np.abs(np.asarray(fine, float) - np.asarray(coarse, float)) / (2.0 ** order - 1.0)
 
 
+def _used(row) -> int:
+    """The cells a sweep row ran on (``cells_used``: more than ``cells`` if its domain grew)."""
+    used = row.get("cells_used", np.nan)
+    return int(used if pd.notna(used) else row["cells"])
+
+
 def check_table(sweep: pd.DataFrame, finer: pd.DataFrame, order=ORDER) -> pd.DataFrame:
     """Error of the sweep values at the check points from the same points on twice the cells.
 
@@ -243,7 +249,8 @@ def check_table(sweep: pd.DataFrame, finer: pd.DataFrame, order=ORDER) -> pd.Dat
     Returns
     -------
     DataFrame
-        One row per (geometry, aspect, quantity): ``value`` (N cells),
+        One row per (geometry, aspect, quantity): ``cells`` and ``finer_cells`` as
+        run (``cells_used`` where the rows have it), ``value`` (N cells),
         ``finer`` (2N), ``error`` = |value - finer| (1 + 1/(2^p - 1)) [units of
         the quantity] and ``error_relative`` = error / value.
     """
@@ -258,8 +265,8 @@ def check_table(sweep: pd.DataFrame, finer: pd.DataFrame, order=ORDER) -> pd.Dat
         for q, unit in QUANTITIES.items():
             err = factor * abs(float(m[q]) - float(f[q]))
             rows.append({"geometry": f["geometry"], "aspect": float(f["aspect"]), "quantity": q,
-                         "unit": unit, "cells": int(m["cells"]), "value": float(m[q]),
-                         "finer_cells": int(f["cells"]), "finer": float(f[q]), "error": err,
+                         "unit": unit, "cells": _used(m), "value": float(m[q]),
+                         "finer_cells": _used(f), "finer": float(f[q]), "error": err,
                          "error_relative": err / abs(float(m[q]))})
     return pd.DataFrame(rows, columns=["geometry", "aspect", "quantity", "unit", "cells", "value",
                                        "finer_cells", "finer", "error", "error_relative"])

@@ -133,7 +133,10 @@ def _compute_point(params, numerics):
     row["dt"] = numerics.dt if numerics.dt is not None else np.nan
     row["solver"] = numerics.solver
     energy = s.pop("energy")
-    for key in ("scene", "geometry", "aspect", "cells", "solver"):
+    # ``cells`` stays the point's parameter (its identity); a grown domain (solve_column
+    # adds cells with the length) ran on more, which ``length`` alone would not tell
+    row["cells_used"] = int(s.pop("cells"))
+    for key in ("scene", "geometry", "aspect", "solver"):
         s.pop(key, None)
     row.update({k: (np.nan if v is None else v) for k, v in s.items()})
     row.update({f"energy_{k}": v for k, v in energy.items()})

@@ -21,6 +21,11 @@ elapsed time on stderr (:mod:`compare.progress`; ``progress=False`` is quiet):
 2. draw (:func:`draw`): every figure is drawn from those files only, then
    ``report.md`` is written from them (:mod:`compare.reportmd`).
 
+The dynamics, the many-grain limit and the mu(I) stage are deterministic and
+dear; their files are cached in ``cache_dir/stages`` under a hash of
+everything they read and of the code they run (:mod:`compare.stagecache`),
+so a second report with nothing changed restores them instead of computing.
+
 The output directory is checked to be creatable and writable before any
 computation (:func:`ensure_out_dir`); every file is written atomically.
 Without grain data the report still runs: the grain columns are NaN, the
@@ -28,6 +33,7 @@ calibration is absent, and ``report.md`` says so.
 """
 from __future__ import annotations
 
+import glob
 import json
 import os
 import tempfile
@@ -35,6 +41,7 @@ import tempfile
 import numpy as np
 import pandas as pd
 
+from grains.snapshots import sidecar_path
 from infra.paper import GRAINS_A77, SHALLOW_A77
 from shallow.storage import atomic_write_bytes, save_npz
 
@@ -50,10 +57,15 @@ from .grainruns import default_data_dir, find_runs, reference_width
 from .widths import width_study
 from .laws import fit_laws
 from .progress import Stages
+from .stagecache import StageCache, file_digest, source_digest, tree_digest
 from .sweeps import Runner, SweepModel, run_sweeps, sweep_specs
 
 #: Aspect ratios of the dynamics comparisons (figures 3, 5, 6).
 DYNAMICS_ASPECTS = (7.7, 9.1)
+#: Where the cached stages' code starts (:mod:`compare.stagecache` follows its imports): this
+#: module holds the stages' wrappers and imports everything they call.
+STAGE_MODULES = ("compare.report",)
+source_digest(STAGE_MODULES)        # now: the sources of the code this process runs
 
 
 def write_csv(path, table: pd.DataFrame) -> None:
@@ -81,7 +93,7 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
     grains_dir : str, optional
         Grain reference data (default: the repository's ``data/grains``).
     cache_dir : str, optional
-        Sweep cache (default ``out_dir/cache``).
+        Solver points and cached stages (default ``out_dir/cache``).
     n_boot : int
         Bootstrap resamples of the calibration.
     progress : bool
@@ -91,7 +103,8 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
     Returns
     -------
     dict
-        Timings per stage [s], the number of grain runs used, mu, the setting.
+        Timings per stage [s], the number of grain runs used, mu, the setting, and the
+        stages restored from the cache or computed (``stages_cached``, ``stages_computed``).
     """
     setting = get_setting(setting)
     if int(workers) < 1:
@@ -112,6 +125,7 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
 
 def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dict:
     cells = setting.sweep
+    cache = StageCache(runner.cache_dir)
     with stages.stage("grains", f"reading the runs in {grains_dir}") as st:
         runs = find_runs(grains_dir)
         # a run that never came to rest has no runout or t_inf: listed, not used
@@ -151,39 +165,15 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
     with stages.stage("dynamics", f"a = {', '.join(f'{a:g}' for a in DYNAMICS_ASPECTS)} on "
                       f"{setting.cells} and {setting.cells // 2} cells, grain profiles; the "
                       "paper's setting; h(x, t) for the animation") as st:
-        calls, subs = [], []
-        for aspect in DYNAMICS_ASPECTS:
-            # the dynamics need snapshots (runs made without them are for runouts only)
-            sub = runs[np.isclose(runs["aspect"], aspect) & runs["snapshots"]] if len(runs) else runs
-            sub = pick_width(sub)
-            subs.append(sub)
-            calls.append((dynamics, (aspect, sub), dict(cells=setting.cells, mu_fit=cal["mu"],
-                                                        numerics=setting.numerics)))
-        # the paper's own setting, once, as a row beside ours
-        with_paper = setting.name != PAPER.name
-        if with_paper:
-            calls.append((setting_summary, (7.7, PAPER), {}))
-        calls.append((save_animation_profiles, (out_dir, ANIMATION_ASPECT, setting), {}))
-        results = runner.call_all(calls, desc="dynamics")
-        other = results[len(DYNAMICS_ASPECTS)] if with_paper else None
-        rows = []
-        for aspect, sub, d in zip(DYNAMICS_ASPECTS, subs, results):
-            meta = {"aspect": aspect, "grain_files": [os.path.abspath(p) for p in sub["path"]],
-                    "grain_t_inf": GRAIN_T_INF,
-                    "mu": 0.45, "mu_fit": cal["mu"], "cells": setting.cells,
-                    "setting": setting.as_dict(),
-                    "units": {"lengths": "r0", "times": "t0", "u": "sqrt(g r0)"}}
-            save_npz(dynamics_path(out_dir, aspect), d, meta, DYNAMICS_KIND)
-            paper = ({"runout": (SHALLOW_A77["runout"], GRAINS_A77["runout"]),
-                      "duration": (SHALLOW_A77["duration"], GRAINS_A77["duration"])}
-                     if np.isclose(aspect, 7.7) else {})
-            rows.extend(comparison_rows(d, paper, setting.name,
-                                        other if np.isclose(aspect, 7.7) else None))
-        comparison = pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS))
-        write_csv(os.path.join(out_dir, "comparison.csv"), comparison)
-        ours = comparison[comparison["shallow_water_setting"] == setting.name]
-        st["done"] = (f"largest estimated error of the {setting.name} setting "
-                      f"{100 * ours['shallow_water_error_relative'].max():.2f} %")
+        subs = [dynamics_runs(runs, a) for a in DYNAMICS_ASPECTS]
+        inputs = {"aspects": DYNAMICS_ASPECTS, "runs": subs, "mu_fit": cal["mu"],
+                  "setting": setting, "paper": PAPER, "animation_aspect": ANIMATION_ASPECT,
+                  # the snapshots are read from these files and their sidecars: their bytes
+                  "grain_files": [file_digest(f) for sub in subs for p in sub["path"]
+                                  for f in (p, sidecar_path(p))]}
+        st["done"] = cache.run("dynamics", out_dir, inputs, STAGE_MODULES,
+                               lambda: save_dynamics_results(out_dir, subs, cal["mu"], setting,
+                                                             runner))
 
     with stages.stage("widths", "box-width study at the measured aspects"):
         def shallow_water(aspects):
@@ -193,16 +183,104 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
 
     with stages.stage("continuum", "grains extrapolated to W -> inf, shallow water and mu beside "
                       "them") as st:
-        st["done"] = save_continuum_results(out_dir, grains_dir, setting, n_boot, runner)
+        inputs = {"grains": width_series_files(grains_dir), "setting": setting,
+                  "n_boot": int(n_boot)}
+        st["done"] = cache.run("continuum", out_dir, inputs, STAGE_MODULES,
+                               lambda: save_continuum_results(out_dir, grains_dir, setting,
+                                                              n_boot, runner))
 
     with stages.stage("mu(I)", "mu_s, mu_2 fitted to every width; runout over d/W; dynamics at "
                       f"{', '.join(f'{a:g}' for a in DYNAMICS_ASPECTS)}") as st:
-        from .inertial_report import compute_inertial
-        mi = compute_inertial(out_dir, runs, runner, setting, n_boot, quick, DYNAMICS_ASPECTS,
-                              write_json=write_json, write_csv=write_csv)
+        inputs = {"runs": runs, "setting": setting, "n_boot": int(n_boot), "quick": bool(quick),
+                  "aspects": DYNAMICS_ASPECTS,
+                  # it reads the many-grain limits and the Coulomb dynamics saved above
+                  "files": {name: file_digest(os.path.join(out_dir, name),
+                                              arrays=name.endswith(".npz"))
+                            for name in ["continuum.csv"] + [os.path.basename(
+                                dynamics_path(out_dir, a)) for a in DYNAMICS_ASPECTS]}}
+        mi = cache.run("inertial", out_dir, inputs, STAGE_MODULES,
+                       lambda: save_inertial_results(out_dir, runs, runner, setting, n_boot, quick))
         st["done"] = (f"mu_s = {mi['mu_s']:.3f}, mu_2 = {mi['mu_2']:.3f}"
                       if mi.get("mu_s") is not None else "no grain runs")
-    return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict()}
+    return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict(),
+            "stages_cached": list(cache.hits), "stages_computed": list(cache.misses)}
+
+
+def dynamics_runs(runs, aspect):
+    """The grain runs of the dynamics at ``aspect``: with snapshots, one width."""
+    # the dynamics need snapshots (runs made without them are for runouts only)
+    sub = runs[np.isclose(runs["aspect"], aspect) & runs["snapshots"]] if len(runs) else runs
+    return pick_width(sub)
+
+
+def width_series_files(grains_dir) -> list:
+    """[path, content digest] of every file :func:`grains.continuum.width_runs` reads.
+
+    Each width-series directory's ``ensemble.csv`` and, per listed run, its
+    ``.npz`` and sidecar; not the rest of the directory, where a run still in
+    progress rewrites its checkpoints. A list it cannot read counts whole.
+    """
+    from grains.continuum import RUN_DIRECTORIES
+    from grains.snapshots import sidecar_path
+    out = []
+    for pattern in RUN_DIRECTORIES:
+        for path in sorted(glob.glob(os.path.join(os.fspath(grains_dir), pattern))):
+            csv = os.path.join(path, "ensemble.csv")
+            name = os.path.basename(path)
+            if not os.path.isfile(csv):
+                continue
+            try:
+                files = pd.read_csv(csv)["file"].astype(str).tolist()
+            except (ValueError, KeyError, OSError):
+                out.append([name, tree_digest(path)])
+                continue
+            out.append([f"{name}/ensemble.csv", file_digest(csv)])
+            for f in files:
+                run = os.path.join(path, f)
+                out.extend([os.path.relpath(p, grains_dir), file_digest(p)]
+                           for p in (run, sidecar_path(run)))
+    return out
+
+
+def save_dynamics_results(out_dir, subs, mu_fit, setting, runner) -> str:
+    """The dynamics at :data:`DYNAMICS_ASPECTS` (grain runs ``subs``), the paper's setting's row
+    and the animation's h(x, t), saved; a one-line summary."""
+    calls = [(dynamics, (aspect, sub), dict(cells=setting.cells, mu_fit=mu_fit,
+                                            numerics=setting.numerics))
+             for aspect, sub in zip(DYNAMICS_ASPECTS, subs)]
+    # the paper's own setting, once, as a row beside ours
+    with_paper = setting.name != PAPER.name
+    if with_paper:
+        calls.append((setting_summary, (7.7, PAPER), {}))
+    calls.append((save_animation_profiles, (out_dir, ANIMATION_ASPECT, setting), {}))
+    results = runner.call_all(calls, desc="dynamics")
+    other = results[len(DYNAMICS_ASPECTS)] if with_paper else None
+    rows = []
+    for aspect, sub, d in zip(DYNAMICS_ASPECTS, subs, results):
+        meta = {"aspect": aspect, "grain_files": [os.path.abspath(p) for p in sub["path"]],
+                "grain_t_inf": GRAIN_T_INF,
+                "mu": 0.45, "mu_fit": mu_fit, "cells": setting.cells,
+                "setting": setting.as_dict(),
+                "units": {"lengths": "r0", "times": "t0", "u": "sqrt(g r0)"}}
+        save_npz(dynamics_path(out_dir, aspect), d, meta, DYNAMICS_KIND)
+        paper = ({"runout": (SHALLOW_A77["runout"], GRAINS_A77["runout"]),
+                  "duration": (SHALLOW_A77["duration"], GRAINS_A77["duration"])}
+                 if np.isclose(aspect, 7.7) else {})
+        rows.extend(comparison_rows(d, paper, setting.name,
+                                    other if np.isclose(aspect, 7.7) else None))
+    comparison = pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS))
+    write_csv(os.path.join(out_dir, "comparison.csv"), comparison)
+    ours = comparison[comparison["shallow_water_setting"] == setting.name]
+    return (f"largest estimated error of the {setting.name} setting "
+            f"{100 * ours['shallow_water_error_relative'].max():.2f} %")
+
+
+def save_inertial_results(out_dir, runs, runner, setting, n_boot, quick) -> dict:
+    """Every mu(I) result (:func:`compare.inertial_report.compute_inertial`), saved; mu_s, mu_2."""
+    from .inertial_report import compute_inertial
+    mi = compute_inertial(out_dir, runs, runner, setting, n_boot, quick, DYNAMICS_ASPECTS,
+                          write_json=write_json, write_csv=write_csv)
+    return {"mu_s": mi.get("mu_s"), "mu_2": mi.get("mu_2")}
 
 
 def save_continuum_results(out_dir, grains_dir, setting, n_boot, runner=None) -> str:

@@ -158,6 +158,81 @@ def test_second_run_uses_the_cache(report, monkeypatch):
             n_boot=20, progress=False, workers=1)
 
 
+#: The report's cached stages and their result files (``compare.stagecache``).
+STAGE_FILES = ("dynamics_a7.7.npz", "dynamics_a9.1.npz", "comparison.csv", "animation_a7.7.npz",
+               "continuum.csv", "continuum_mu.csv", "inertial_calibration.json",
+               "inertial_curves.csv", "inertial_dynamics_a7.7.npz")
+
+
+def _raise(*args, **kwargs):
+    raise AssertionError("a cached stage was computed again")
+
+
+def _copy(report, tmp_path):
+    import shutil
+    out, _ = report
+    copy = tmp_path / "out"
+    shutil.copytree(out, copy)
+    return copy, out.parent / "grains"
+
+
+def test_second_run_restores_the_stages_without_computing(report, tmp_path, monkeypatch):
+    import compare.continuum
+    import compare.inertial_report
+    import compare.report
+    from compare.report import compute
+    out, grains = _copy(report, tmp_path)
+    before = {n: (out / n).read_bytes() for n in STAGE_FILES}
+    for n in STAGE_FILES:
+        (out / n).unlink()
+    # the functions that compute the three stages: a hit must not reach any of them
+    monkeypatch.setattr(compare.report, "dynamics", _raise)
+    monkeypatch.setattr(compare.continuum, "compare_continuum", _raise)
+    monkeypatch.setattr(compare.inertial_report, "calibrate_inertial", _raise)
+    info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
+                   progress=False, workers=1)
+    assert info["stages_cached"] == ["dynamics", "continuum", "inertial"]
+    assert info["stages_computed"] == []
+    assert {n: (out / n).read_bytes() for n in STAGE_FILES} == before
+
+
+def _counting(monkeypatch, module, name):
+    calls = []
+    real = getattr(module, name)
+
+    def wrapper(*args, **kwargs):
+        calls.append(name)
+        return real(*args, **kwargs)
+    monkeypatch.setattr(module, name, wrapper)
+    return calls
+
+
+def test_changed_inputs_recompute_the_stages_that_read_them(report, tmp_path, monkeypatch):
+    import compare.inertial_report
+    import compare.report
+    from compare.report import compute
+    from .synthetic import write_synthetic_run
+    out, grains = _copy(report, tmp_path)
+    dyn = _counting(monkeypatch, compare.report, "dynamics")
+    mi = _counting(monkeypatch, compare.inertial_report, "calibrate_inertial")
+    # more bootstrap resamples: the mu(I) calibration again, not the dynamics
+    info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains), n_boot=21,
+                   progress=False, workers=1)
+    assert "inertial" in info["stages_computed"] and "dynamics" in info["stages_cached"]
+    assert mi and not dyn
+    # one grain run rewritten (another seed's packing): every stage that reads it
+    grains_copy = tmp_path / "grains"
+    import shutil
+    shutil.copytree(grains, grains_copy)
+    (path,) = [p for p in os.listdir(grains_copy) if p.startswith("a7.7") and p.endswith("s0.npz")]
+    write_synthetic_run(str(grains_copy / path), aspect=7.7, seed=5)
+    info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains_copy), n_boot=21,
+                   progress=False, workers=1)
+    # the many-grain limit reads only the width-series directories (none here): still a hit
+    assert info["stages_computed"] == ["dynamics", "inertial"] and dyn
+    assert info["stages_cached"] == ["continuum"]
+
+
 def test_stages_are_printed_with_elapsed_time_unless_quiet(tmp_path, capsys):
     from compare.progress import Stages
     st = Stages()

@@ -41,7 +41,11 @@ MC, 1e-2 h0    1.85 0.92 0.44 0.23 0.12             1.00
 
 So at 2000 cells the front is within 1 % for MUSCL-MC down to the 1e-2 h0
 contour; the thin tip (1e-3 h0) lags 2.1 % (MC) and 7.5 % (first order),
-the slow convergence of every first-order dry front. The tests assert the
+the slow convergence of every first-order dry front: a lag of a fixed 7-10
+cells, which six tip reconstructions did not remove (docs/shallow.md). The
+MC 1e-3 values at 4000 and 8000 cells are helped by the prelayer eps = 1e-7
+(the contour sits on its Stoker shelf); on a dry bed they are 0.76 and 0.37
+(benchmarks/dry_tip.py). The tests assert the
 convergence, the 1 % at 2000 cells for MC at 1e-2 h0, and that the slope and
 friction add nothing to the front in the moving frame (the incline's front
 is the flat Ritter front with gravity g_n, same grid, within 0.2 %).

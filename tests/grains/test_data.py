@@ -24,7 +24,9 @@ EXTRA = os.path.join(DATA, "extra_a7.7_w40")
 #: every width study (width_a{A}_w{W}: aspect A in a W d box; the reference 30 d runs are
 #: the sweep's or the ensemble's)
 WIDTH_DIRS = sorted(glob.glob(os.path.join(DATA, "width_a*_w*")))
-ALL_DIRS = [ENSEMBLE, SWEEP, EXTRA] + WIDTH_DIRS
+#: width series at another solver-iteration count (iter{N}_a{A}_w{W})
+ITER_DIRS = sorted(glob.glob(os.path.join(DATA, "iter*_a*_w*")))
+ALL_DIRS = [ENSEMBLE, SWEEP, EXTRA] + WIDTH_DIRS + ITER_DIRS
 #: The sweep directory holds these aspects; 7.7 and 9.1 come from ENSEMBLE (same width).
 SWEEP_ASPECTS = {2, 3, 4, 6, 12, 15}
 #: Stored positions are float32: recomputed lengths agree to this [r0].
@@ -59,7 +61,7 @@ def test_ensembles_cover_the_issue():
     assert set(w40["width"]) == {40.0} and set(w60["width"]) == {60.0}
     assert set(w40["aspect"]) == set(w60["aspect"]) == {4.0}
     assert len(w40) >= 3 and len(w60) >= 2
-    for df in [ens, sweep, _csv(EXTRA)] + [_csv(d) for d in WIDTH_DIRS]:
+    for df in [ens, sweep, _csv(EXTRA)] + [_csv(d) for d in WIDTH_DIRS + ITER_DIRS]:
         assert tuple(df.columns) == COLUMNS
         assert df["runout"].notna().all() and (df["runout"] > 0).all()
 
@@ -71,6 +73,25 @@ def test_width_study_directories_hold_what_their_names_say(directory):
     assert len(df) >= 2
     assert set(df["aspect"]) == {float(aspect)} and set(df["width"]) == {float(width)}
     assert df["seed"].is_unique
+
+
+@pytest.mark.parametrize("directory", ITER_DIRS)
+def test_iteration_series_directories_hold_what_their_names_say(directory):
+    iterations, rest = os.path.basename(directory)[len("iter"):].split("_a")
+    aspect, width = rest.split("_w")
+    df = _csv(directory)
+    assert len(df) >= 2 and df["seed"].is_unique
+    assert set(df["aspect"]) == {float(aspect)} and set(df["width"]) == {float(width)}
+    for name in df["file"]:
+        with open(os.path.join(directory, name[:-4] + ".json"), encoding="utf-8") as fh:
+            meta = json.load(fh)
+        assert meta["params"]["iterations"] == int(iterations)
+        if "copied_from" in meta:   # a run of another study with the same parameters and seed
+            source = os.path.join(DATA, meta["copied_from"].split(" ")[0])
+            with open(source, encoding="utf-8") as fh:
+                original = json.load(fh)
+            assert original["params"] == meta["params"]
+            assert original["npz_sha256"] == meta["npz_sha256"]
 
 
 @pytest.mark.parametrize("directory", ALL_DIRS)

@@ -12,7 +12,6 @@ of the contiguous mass; :data:`compare.dynamics.GRAIN_T_INF`); ``duration``
 """
 from __future__ import annotations
 
-import glob
 import json
 import os
 
@@ -20,10 +19,10 @@ import numpy as np
 import pandas as pd
 
 from grains.continuum import REFERENCE_ITERATIONS
+from grains.snapshots import finished_runs
 
 from .coarse import coarse_grain
 
-SIDECAR_FORMAT = "grains-run"
 #: Columns of the ensemble table built from the sidecars.
 COLUMNS = ("aspect", "aspect_measured", "seed", "width", "grains", "r0_d", "t0",
            "packing_fraction", "runout", "runout_thick", "final_height", "duration",
@@ -99,19 +98,10 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
     rows, seen = [], set()
     exclude = tuple(exclude or ())
     if data_dir and os.path.isdir(data_dir):
-        for side in sorted(glob.glob(os.path.join(data_dir, "**", "*.json"), recursive=True)):
+        for side, meta in finished_runs(data_dir):
             if exclude and _excluded(side, data_dir, exclude):
                 continue
-            try:
-                with open(side, encoding="utf-8") as fh:
-                    meta = json.load(fh)
-            except (OSError, json.JSONDecodeError):
-                continue
-            if not isinstance(meta, dict) or meta.get("format") != SIDECAR_FORMAT:
-                continue
             npz = side[:-5] + ".npz"
-            if not os.path.exists(npz):
-                continue
             key = json.dumps(meta.get("params", {}), sort_keys=True) + str(meta.get("aspect"))
             if key in seen:
                 continue

@@ -39,7 +39,7 @@ import tempfile
 import numpy as np
 import pandas as pd
 
-from infra.files import atomic_write_bytes
+from infra.files import atomic_write_bytes, sha256_file
 
 #: The repository's own packages: imports of these are followed.
 PACKAGES = ("compare", "shallow", "grains", "infra")
@@ -151,10 +151,7 @@ def file_digest(path, arrays=False) -> str:
             for name in sorted(f.files):
                 h.update(name.encode() + b"\0" + _array_digest(f[name]).encode())
         return h.hexdigest()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+    return sha256_file(path)
 
 
 def _array_digest(a) -> str:

@@ -22,7 +22,6 @@ A run stored twice with the same parameters counts once.
 from __future__ import annotations
 
 import glob
-import json
 import os
 
 from scipy.spatial import cKDTree
@@ -33,6 +32,7 @@ from scipy import stats
 
 from .numerics import VARIANTS
 from .params import RunParams
+from .snapshots import finished_runs
 
 #: Columns of :func:`packing_rows`.
 COLUMNS = ("iterations", "dt", "preparation", "other", "aspect", "width", "seed", "h0_d",
@@ -61,16 +61,7 @@ def packing_rows(data_dir) -> pd.DataFrame:
     """One row per stored run: its numerics, column height h0/d and packing fraction."""
     data_dir = os.fspath(data_dir)
     rows, seen = [], set()
-    for side in sorted(glob.glob(os.path.join(data_dir, "**", "*.json"), recursive=True)):
-        if ".partial" in side:
-            continue
-        try:
-            with open(side, encoding="utf-8") as fh:
-                meta = json.load(fh)
-        except (OSError, json.JSONDecodeError):
-            continue
-        if not isinstance(meta, dict) or meta.get("format") != "grains-run":
-            continue
+    for side, meta in finished_runs(data_dir):
         params = RunParams.from_dict(meta["params"])
         if _key(params) in seen:
             continue

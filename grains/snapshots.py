@@ -33,6 +33,28 @@ OPTIONAL_SERIES = ("speed_max", "speed_99")
 POSITION_DTYPE = np.float32
 
 
+def finished_runs(data_dir):
+    """Yield ``(sidecar path, metadata)`` of every finished run under ``data_dir``.
+
+    Recursively, in path order: a ``*.json`` of format ``grains-run`` outside
+    any unfinished ``*.partial`` directory, whose ``.npz`` exists. Unreadable
+    and other JSON files are skipped.
+    """
+    import glob
+
+    for side in sorted(glob.glob(os.path.join(os.fspath(data_dir), "**", "*.json"),
+                                 recursive=True)):
+        if ".partial" in side or not os.path.exists(side[:-5] + ".npz"):
+            continue
+        try:
+            with open(side, encoding="utf-8") as fh:
+                meta = json.load(fh)
+        except (OSError, json.JSONDecodeError):
+            continue
+        if isinstance(meta, dict) and meta.get("format") == "grains-run":
+            yield side, meta
+
+
 def sidecar_path(npz_path) -> str:
     """Return the sidecar path ``OUT.json`` of ``OUT.npz``."""
     root, _ = os.path.splitext(os.fspath(npz_path))

@@ -151,7 +151,8 @@ def _new_state(params: RunParams, out) -> RunState:
         if os.path.exists(wd):
             shutil.rmtree(wd)
         os.makedirs(wd)
-        state.writer = FrameWriter(wd, len(scene.bodies), params.velocity_dtype)
+        # a layered rain starts with its first batch: frames hold every grain of the run
+        state.writer = FrameWriter(wd, params.expected_grains, params.velocity_dtype)
     return state
 
 

@@ -97,6 +97,9 @@ class FrameWriter:
 
     def append(self, x, y, vx, vy) -> None:
         """Append one frame."""
+        sizes = {len(a) for a in (x, y, vx, vy)}
+        if sizes != {self.n_grains}:
+            raise ValueError(f"frame of {sorted(sizes)} grains, the writer holds {self.n_grains}")
         if not self._files:
             self._open()
         for name, arr in zip(FIELDS, (x, y, vx, vy)):

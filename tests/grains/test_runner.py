@@ -63,3 +63,16 @@ def test_optional_effects_run(tiny_params):
     for change in ({"rough_floor": True}, {"rolling_resistance": 0.05}, {"sleeping": True}):
         meta = run(dataclasses.replace(tiny_params, **change))
         assert np.isfinite(meta["runout"])
+
+
+def test_layered_run_stores_every_grain_in_its_frames(tmp_path, tiny_params):
+    # the layered rain starts with one batch; its frames must still hold the whole column
+    import dataclasses
+
+    params = dataclasses.replace(tiny_params, preparation="layers", snapshots=False)
+    meta = run(params, out=tmp_path / "l.npz")
+    r = load_run(tmp_path / "l.npz")
+    assert meta["grains"] == len(r.radius) == params.expected_grains
+    assert r.x.shape == (2, params.expected_grains)
+    settled = r.y[0] - r.radius
+    assert settled.min() >= -0.05 and np.all(np.abs(r.x[0]) <= params.r0 + 0.05)

@@ -109,3 +109,12 @@ def test_consistent_checksum_but_wrong_shapes_raise(tmp_path):
         json.dump(meta, fh)
     with pytest.raises(ValueError, match="bad.npz"):
         load_run(bad)
+
+
+def test_frame_writer_refuses_a_frame_of_another_size(tmp_path):
+    from grains.snapshots import FrameWriter
+
+    w = FrameWriter(str(tmp_path), 3, "float32")
+    w.append(np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
+    with pytest.raises(ValueError, match="writer holds 3"):
+        w.append(np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4))

@@ -18,7 +18,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from grains.continuum import REFERENCE_ITERATIONS
+from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 from grains.snapshots import finished_runs
 
 from .coarse import coarse_grain
@@ -26,7 +26,7 @@ from .coarse import coarse_grain
 #: Columns of the ensemble table built from the sidecars.
 COLUMNS = ("aspect", "aspect_measured", "seed", "width", "grains", "r0_d", "t0",
            "packing_fraction", "runout", "runout_thick", "final_height", "duration",
-           "duration_99", "stray_grains", "iterations", "snapshots", "path")
+           "duration_99", "stray_grains", "iterations", "preparation", "snapshots", "path")
 
 
 def default_data_dir() -> str:
@@ -83,7 +83,8 @@ def column_aspect(runs: pd.DataFrame) -> np.ndarray:
 
 
 def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
-              iterations: int | None = REFERENCE_ITERATIONS) -> pd.DataFrame:
+              iterations: int | None = REFERENCE_ITERATIONS,
+              preparation: str | None = REFERENCE_PREPARATION) -> pd.DataFrame:
     """Every finished grain reference run under ``data_dir`` (recursively), one row each.
 
     A run is an ``OUT.json`` sidecar of format ``grains-run`` beside its
@@ -92,8 +93,10 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
     repeated with identical parameters (same aspect, width, seed and every
     numerical parameter, e.g. a study's baseline) is kept once (the first in
     path order). Only runs made with ``iterations`` contact-solver iterations
-    are kept (the reference series; ``None``: all), so that no comparison mixes
-    two numerics. Returns an empty table with :data:`COLUMNS` if there are none.
+    are kept (the reference series; ``None``: all), and only columns prepared
+    by ``preparation`` (``"cloud"``, the reference, or ``"layers"``; ``None``:
+    all), so that no comparison mixes two numerics. Returns an empty table
+    with :data:`COLUMNS` if there are none.
     """
     rows, seen = [], set()
     exclude = tuple(exclude or ())
@@ -111,6 +114,9 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
             row["iterations"] = meta.get("params", {}).get("iterations")
             if iterations is not None and row["iterations"] != int(iterations):
                 continue
+            row["preparation"] = meta.get("params", {}).get("preparation", "cloud")
+            if preparation is not None and row["preparation"] != str(preparation):
+                continue
             # runs without snapshots hold only the initial and final states
             row["snapshots"] = bool(meta.get("params", {}).get("snapshots", True))
             row["path"] = npz
@@ -119,7 +125,7 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
     for c in COLUMNS:
         if c == "snapshots":
             table[c] = table[c].astype(bool)
-        elif c != "path":
+        elif c not in ("path", "preparation"):
             table[c] = pd.to_numeric(table[c], errors="coerce")
     return table
 

@@ -153,6 +153,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--iterations", type=int, default=None,
                    help="the width series made with this many contact-solver iterations "
                         "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
+    c.add_argument("--preparation", choices=("cloud", "layers"), default="cloud",
+                   help="the width series whose columns were prepared this way (default cloud, "
+                        "the reference; layers: the layered-rain series iter{N}_layers_a*_w*)")
     c.add_argument("--json", action="store_true")
 
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
@@ -284,7 +287,8 @@ def _cmd_continuum(args) -> int:
     iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
     if iterations < 1:
         raise ValueError(f"iterations must be >= 1, got {iterations}")
-    result = continuum(width_runs(args.directory, iterations), bootstrap=args.bootstrap)
+    result = continuum(width_runs(args.directory, iterations, args.preparation),
+                       bootstrap=args.bootstrap)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
     return 0
 

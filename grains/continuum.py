@@ -64,7 +64,8 @@ BOOTSTRAP_SEED = 20061215
 #: Leave-one-width-out errors this close (relative to the data's scale) tie.
 TIE = 1e-9
 #: Directories of stored runs that hold width-series runs (``compare`` reads the same).
-#: ``iter{N}_a{a}_w{W}`` holds runs made with N solver iterations (not the default).
+#: ``iter{N}_a{a}_w{W}`` holds runs made with N solver iterations (not the default),
+#: ``iter{N}_layers_a{a}_w{W}`` the same with the layered rain.
 RUN_DIRECTORIES = ("sweep_w*", "ensemble_*_w*", "width_a*_w*", "extra_a*_w*", "iter*_a*_w*")
 _P_GRID = np.arange(P_MIN, P_MAX + 0.5 * P_STEP, P_STEP)
 
@@ -74,21 +75,29 @@ _P_GRID = np.arange(P_MIN, P_MAX + 0.5 * P_STEP, P_STEP)
 #: settle with 10 (docs/grains.md), so the wide boxes need more and a series
 #: must never mix the two: :func:`width_runs` keeps one value.
 REFERENCE_ITERATIONS = 10
+#: Column preparation of the reference width series (``grains.params.PREPARATIONS``):
+#: the rain cloud. A layered-rain series (``iter{N}_layers_a*_w*``) is analysed
+#: with ``preparation="layers"`` and never mixed with it.
+REFERENCE_PREPARATION = "cloud"
 
 
-def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS) -> pd.DataFrame:
+def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
+               preparation: str | None = REFERENCE_PREPARATION) -> pd.DataFrame:
     """Every stored run with its width: one row per run (columns of ``ensemble.csv``).
 
     Reads ``ensemble.csv`` of every directory matching :data:`RUN_DIRECTORIES`
     in ``data_dir``; a run listed twice (same aspect, width, seed, iterations)
-    is kept once. Adds ``iterations`` (the contact solver's, from each run's
-    metadata) and ``runout_thick_r0``.
+    is kept once. Adds ``iterations`` (the contact solver's) and
+    ``preparation`` (from each run's metadata) and ``runout_thick_r0``.
 
     Parameters
     ----------
     iterations : int or None
         Keep only runs made with this many solver iterations (a width series
         at one numerics); ``None`` keeps all, with the column telling them apart.
+    preparation : str or None
+        Keep only runs whose column was prepared this way (``"cloud"`` or
+        ``"layers"``); ``None`` keeps all.
     """
     frames = []
     for pattern in RUN_DIRECTORIES:
@@ -101,18 +110,24 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS) -> pd.Da
     if not frames:
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
-    iters, thick = [], []
+    iters, preps, thick = [], [], []
     for d, f in zip(runs["directory"], runs["file"]):
         run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
         iters.append(int(run.meta["params"]["iterations"]))
+        preps.append(str(run.meta["params"].get("preparation", "cloud")))
         thick.append(thick_front_r0(run))
     runs["iterations"] = iters
+    runs["preparation"] = preps
     runs["runout_thick_r0"] = thick
     if iterations is not None:
         runs = runs[runs["iterations"] == int(iterations)]
-        if len(runs) == 0:
-            raise ValueError(f"no stored runs with {iterations} solver iterations under {data_dir}")
-    return runs.drop_duplicates(["aspect", "width", "seed", "iterations"]).reset_index(drop=True)
+    if preparation is not None:
+        runs = runs[runs["preparation"] == str(preparation)]
+    if len(runs) == 0:
+        raise ValueError(f"no stored runs with {iterations} solver iterations and preparation "
+                         f"{preparation} under {data_dir}")
+    return runs.drop_duplicates(["aspect", "width", "seed", "iterations",
+                                 "preparation"]).reset_index(drop=True)
 
 
 def thick_front_r0(run, thickness_r0: float = THICK_R0) -> float:
@@ -264,10 +279,11 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
         "limits": {q: limit(...)}}}``; aspects with fewer widths are listed
         under ``"too_few_widths"``.
     """
-    if "iterations" in runs and runs["iterations"].nunique() > 1:
-        raise ValueError("runs made with different solver iterations "
-                         f"({sorted(int(i) for i in runs['iterations'].unique())}): "
-                         "a width series must be at one numerics")
+    for name, what in (("iterations", "solver iterations"), ("preparation", "preparations")):
+        if name in runs and runs[name].nunique() > 1:
+            raise ValueError(f"runs made with different {what} "
+                             f"({sorted(str(i) for i in runs[name].unique())}): "
+                             "a width series must be at one numerics")
     out, skipped = {}, {}
     for aspect, at in runs.groupby("aspect"):
         widths = sorted(float(w) for w in at["width"].unique())
@@ -288,6 +304,7 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
         out[float(aspect)] = {"widths": widths, "per_width": per_width, "limits": limits}
     return {"aspects": out, "too_few_widths": skipped,
             "iterations": int(runs["iterations"].iloc[0]) if "iterations" in runs else None,
+            "preparation": str(runs["preparation"].iloc[0]) if "preparation" in runs else None,
             "rule": "form with the smallest leave-one-width-out error; interval: bootstrap "
                     f"over seeds within widths ({bootstrap} resamples, {CONFIDENCE:.0%}), "
                     "form re-chosen on every resample"}
@@ -297,7 +314,9 @@ def to_markdown(result: dict) -> str:
     """Tables of :func:`continuum` (lengths r0, times t0)."""
     lines = []
     if result.get("iterations") is not None:
-        lines += [f"Width series at {result['iterations']} contact-solver iterations.", ""]
+        prep = result.get("preparation")
+        lines += [f"Width series at {result['iterations']} contact-solver iterations"
+                  + (f", {prep} preparation." if prep else "."), ""]
     for aspect, res in result["aspects"].items():
         lines += [f"### a = {aspect:g}", "",
                   "| W [d] | seeds | N | runout | runout (front > 0.1 r0) | t_inf (99 %) | h_inf "

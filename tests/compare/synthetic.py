@@ -32,7 +32,7 @@ def stretch(t, rate):
 
 
 def write_synthetic_run(path, aspect=2.0, r0_d=5.0, seed=0, n_snap=12, t_end=2.2, rate=0.18,
-                        gap_frame=None, dt=0.02, iterations=10):
+                        gap_frame=None, dt=0.02, iterations=10, preparation=None):
     """A tiny fake grain run: a column of half-width ``r0_d`` d spread by x -> s(t) x.
 
     y is compressed by 1/s (area kept); vx = rate x0, vy = -rate y0 / s^2.
@@ -73,6 +73,8 @@ def write_synthetic_run(path, aspect=2.0, r0_d=5.0, seed=0, n_snap=12, t_end=2.2
             "stray_grains": 0, "params": {"aspect": aspect, "seed": seed, "width": 2 * r0_d,
                                           "front_gap": 0.5, "dt": dt,
                                           "iterations": iterations}}
+    if preparation is not None:   # older runs' params have no preparation: the cloud
+        meta["params"]["preparation"] = preparation
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     write_run(path, frames, r, {"times": times_t0, "front_t": times_t0, "front": fronts,
                                 "front_thick": fronts}, meta)

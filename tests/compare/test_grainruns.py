@@ -36,6 +36,14 @@ def test_find_runs_never_mixes_solver_iterations(tmp_path):
     assert sorted(find_runs(tmp_path, iterations=None)["iterations"]) == [10, 10, 30]
 
 
+def test_find_runs_never_mixes_preparations(tmp_path):
+    write_ensemble(tmp_path / "ens", aspects=(2.0,), seeds=(0, 1))
+    write_synthetic_run(tmp_path / "lay" / "a2_w10_s0.npz", aspect=2.0, preparation="layers")
+    assert list(find_runs(tmp_path)["preparation"]) == ["cloud", "cloud"]
+    assert list(find_runs(tmp_path, preparation="layers")["preparation"]) == ["layers"]
+    assert len(find_runs(tmp_path, preparation=None)) == 3
+
+
 def test_find_runs_of_missing_directory_is_empty(tmp_path):
     t = find_runs(tmp_path / "nothing")
     assert len(t) == 0 and "runout" in t.columns

@@ -101,11 +101,25 @@ def test_a_series_never_mixes_solver_iterations():
     assert gc.continuum(one, bootstrap=20)["iterations"] == 10
 
 
+def test_a_series_never_mixes_preparations():
+    rows = [{"aspect": 4.0, "width": w, "seed": s, "grains": 100 * w, "runout": 10 - 30 / w,
+             "duration_99": 8.0, "final_height": 1.0, "aspect_measured": 4.0,
+             "runout_thick_r0": 9 - 30 / w, "iterations": 30,
+             "preparation": "layers" if w == WIDTHS[0] else "cloud"}
+            for w in WIDTHS for s in range(2)]
+    with pytest.raises(ValueError, match="preparations"):
+        gc.continuum(pd.DataFrame(rows), bootstrap=20)
+    assert gc.continuum(pd.DataFrame(rows[2:]), bootstrap=20)["preparation"] == "cloud"
+
+
 def test_stored_runs_are_selected_by_solver_iterations():
     ref = gc.width_runs(DATA)
     assert set(ref["iterations"]) == {gc.REFERENCE_ITERATIONS}
+    assert set(ref["preparation"]) == {gc.REFERENCE_PREPARATION}
     with pytest.raises(ValueError, match="7 solver iterations"):
         gc.width_runs(DATA, iterations=7)
+    everything = gc.width_runs(DATA, iterations=None, preparation=None)
+    assert len(everything) >= len(ref)
 
 
 def test_cli_on_the_stored_data():

@@ -4,6 +4,7 @@ import glob
 import json
 import math
 import os
+import re
 
 import numpy as np
 import pandas as pd
@@ -77,8 +78,10 @@ def test_width_study_directories_hold_what_their_names_say(directory):
 
 @pytest.mark.parametrize("directory", ITER_DIRS)
 def test_iteration_series_directories_hold_what_their_names_say(directory):
-    iterations, rest = os.path.basename(directory)[len("iter"):].split("_a")
-    aspect, width = rest.split("_w")
+    name = re.fullmatch(r"iter(\d+)(?:_(cloud|layers))?_a([\d.]+)_w([\d.]+)",
+                        os.path.basename(directory))
+    assert name, f"{directory}: not iter{{N}}[_layers]_a{{A}}_w{{W}}"
+    iterations, preparation, aspect, width = name.groups()
     df = _csv(directory)
     assert len(df) >= 2 and df["seed"].is_unique
     assert set(df["aspect"]) == {float(aspect)} and set(df["width"]) == {float(width)}
@@ -86,6 +89,7 @@ def test_iteration_series_directories_hold_what_their_names_say(directory):
         with open(os.path.join(directory, name[:-4] + ".json"), encoding="utf-8") as fh:
             meta = json.load(fh)
         assert meta["params"]["iterations"] == int(iterations)
+        assert meta["params"].get("preparation", "cloud") == (preparation or "cloud")
         if "copied_from" in meta:   # a run of another study with the same parameters and seed
             source = os.path.join(DATA, meta["copied_from"].split(" ")[0])
             with open(source, encoding="utf-8") as fh:

@@ -37,6 +37,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import RESULTS, machine_load, table  # noqa: E402
 
+from grains.checkpoint import dumps  # noqa: E402
 from grains.collapse import begin_collapse  # noqa: E402
 from grains.params import RunParams  # noqa: E402
 from grains.prepare import advance_preparation, start_preparation  # noqa: E402
@@ -74,7 +75,7 @@ def _threaded_pickle(scene) -> bytes:
 
     space_cls.__getstate__ = threaded
     try:
-        return pickle.dumps(scene)
+        return dumps(scene)
     finally:
         space_cls.__getstate__ = plain
 
@@ -90,7 +91,9 @@ def _engine_copy(blobs: dict, engine: str, n: int):
 
 def bare_stepping(scene, dt: float, steps: int, engines, repeats: int = 3) -> dict:
     """Median wall seconds per step of ``steps`` bare steps from the same state, per engine."""
-    blobs = {False: pickle.dumps(scene)}
+    # grains.checkpoint.dumps: pymunk's own pickle is quadratic in the grains
+    # (over an hour at 30 000), the same bytes in linear time
+    blobs = {False: dumps(scene)}
     if any("threads" in e for e in engines):
         blobs[True] = _threaded_pickle(scene)
     n = len(scene.bodies)

@@ -30,7 +30,11 @@ Surrogate
     surrogate is good to a few per cent only, so the fit is repeated on a local
     4 x 4 grid (steps :data:`LOCAL_STEP`) about the coarse fit, the window moved
     and the fit repeated if it lands on the window's edge; the bootstrap runs on
-    the local surrogate. The solver is then run at the fit at every run's own
+    the local surrogate. The coarse table only says where the local window goes
+    (and gives the I0 profile), so it runs on half the model's cells and twice its
+    cell size (:meth:`InertialRunout.coarse`, :data:`COARSE_SCALE`): a quarter of
+    the cost of its 400 runs, which on the full grid were half the solver time of
+    the calibration. The solver is then run at the fit at every run's own
     measured aspect: ``surrogate_error`` is the largest relative difference at
     the group nodes, and the reported misfits use the solver's runs. Delta = 0 is
     Coulomb friction at mu_s and is run as Coulomb (identical to round-off,
@@ -74,6 +78,8 @@ DELTA_GRID = (0.0, 0.3, 0.7, 1.2, 2.0)
 #: Local refinement: 4 x 4 nodes spaced by these steps around the coarse fit.
 LOCAL_STEP = (0.03, 0.06)
 LOCAL_OFFSETS = (-1.5, -0.5, 0.5, 1.5)
+#: The coarse table's resolution, relative to the model's (cells times this, cell size over it).
+COARSE_SCALE = 0.5
 #: Refinements at most (a fit on the local window's edge moves the window).
 MAX_REFINE = 3
 MU_S_BOUNDS = (0.1, 1.0)
@@ -145,6 +151,11 @@ class InertialRunout:
             self._memo.update(zip(todo, values))
             self.evaluations += len(todo)
         return np.array([self._memo[k] for k in keys], float)
+
+    def coarse(self, scale=COARSE_SCALE) -> "InertialRunout":
+        """The same model on ``scale`` times the cells and 1/``scale`` the cell size (the
+        coarse table's, :data:`COARSE_SCALE`), on the same runner; memoised apart."""
+        return InertialRunout(self.cells.scaled(scale), self.numerics, self.runner, self.h_i)
 
     def describe(self) -> dict:
         n = self.numerics
@@ -268,7 +279,8 @@ def _at_bound(x, bounds):
 
 
 def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n_boot=400,
-                       seed=0, mu_s_grid=MU_S_GRID, delta_grid=DELTA_GRID, mu_grid=MU_GRID) -> dict:
+                       seed=0, mu_s_grid=MU_S_GRID, delta_grid=DELTA_GRID, mu_grid=MU_GRID,
+                       coarse_model=None) -> dict:
     """Fit mu_s, mu_2 of mu(I) to grain runouts of every width (see the module docstring).
 
     Parameters
@@ -288,6 +300,10 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
     seed : int
     mu_s_grid, delta_grid, mu_grid : sequences of float
         Surrogate nodes (mu(I); Coulomb).
+    coarse_model : object, optional
+        The model of the coarse table (the I0 profile and where the local window
+        goes); default ``model.coarse()`` where the model has it (half the cells),
+        else ``model``.
 
     Returns
     -------
@@ -305,7 +321,8 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         (list: one row per width and aspect), ``per_width`` (rms log misfit of each
         model over each width's runs), ``i0_profile``, ``i0_consistent``,
         ``i0_identified``, ``verdict``, ``n_runs``, ``widths``, ``aspects``,
-        ``numerics``, ``evaluations``.
+        ``numerics``, ``evaluations`` (solver runs of the model), ``coarse_numerics``,
+        ``coarse_evaluations`` (those of the coarse table's model; 0 if it is the model).
     """
     if int(n_boot) < 1:
         raise ValueError(f"n_boot: must be >= 1, got {n_boot!r}")
@@ -314,17 +331,19 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
     ms, dl = _grid_check(mu_s_grid, delta_grid)
     mus = np.asarray(mu_grid, float)
     model = InertialRunout() if model is None else model
+    if coarse_model is None:
+        coarse_model = model.coarse() if hasattr(model, "coarse") else model
     groups = groups_of(runs)
     data = _Data(groups)
     n_runs = int(sum(len(g["index"]) for g in groups))
 
-    def splines_at(i0, gm, gd):
-        t = inertial_tables(groups, model, i0, gm, gd, check=False)
+    def splines_at(i0, gm, gd, on=model):
+        t = inertial_tables(groups, on, i0, gm, gd, check=False)
         return [RectBivariateSpline(gm, gd, t[k], kx=3, ky=3) for k in range(len(groups))]
 
     profile = []
     for i0 in sorted(set([float(I0)] + [float(v) for v in i0_profile])):
-        m_s, dd, j = _fit_inertial(splines_at(i0, ms, dl), data, ms, dl)
+        m_s, dd, j = _fit_inertial(splines_at(i0, ms, dl, coarse_model), data, ms, dl)
         profile.append({"I0": i0, "mu_s": m_s, "mu_2": m_s + dd, "objective_surrogate": j,
                         "surrogate": "coarse"})
     coarse = next(p for p in profile if p["I0"] == float(I0))
@@ -481,7 +500,11 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
         "grid": {"mu_s": [float(v) for v in ms], "delta": [float(v) for v in dl],
                  "coulomb_mu": [float(v) for v in mus]},
         "numerics": model.describe() if hasattr(model, "describe") else None,
+        "coarse_numerics": (coarse_model.describe() if hasattr(coarse_model, "describe")
+                            else None),
         "evaluations": getattr(model, "evaluations", None),
+        "coarse_evaluations": (getattr(coarse_model, "evaluations", None)
+                               if coarse_model is not model else 0),
     }
     out["verdict"] = verdict(out)
     return out

@@ -147,7 +147,9 @@ def update(h, hu, geom, phys, eff, work, ledger, dt, rain_depth, front_threshold
     faces = work.faces
     stays = work.stays
     if eff.friction and not eff.external:
-        settle(h, hu, geom, phys, eff, faces, stays, (dt, dt), rain_depth, True)
+        # np.bool_: a runtime flag, so that both schemes share one compiled settle (a
+        # literal True or False compiles it once each)
+        settle(h, hu, geom, phys, eff, faces, stays, (dt, dt), rain_depth, np.bool_(True))
         changed, negative = mass(h, geom, dt, faces.Fh)
     else:
         fill(stays, False)

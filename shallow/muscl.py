@@ -32,6 +32,7 @@ copy of the state); any clipping that remains is ledgered, as in first order.
 :func:`muscl_step` is one step with the same contract as
 :func:`shallow.kernel.first_order_step`; the time loop is :mod:`shallow.loop`.
 """
+import numpy as np
 from numba import njit
 
 from . import ledger as L
@@ -202,7 +203,9 @@ def muscl_step(h, hu, geom, phys, ctl, eff, work, mw, ledger, counters, t, dt):
     ledger[L.FALLBACKS] += fb
     stays = work.stays
     if eff.friction and not eff.external:
-        settle(h, hu, geom, phys, eff, faces, stays, (dt, half), 0.0, False)
+        # np.bool_: a runtime flag, so that both schemes share one compiled settle (a
+        # literal True or False compiles it once each)
+        settle(h, hu, geom, phys, eff, faces, stays, (dt, half), 0.0, np.bool_(False))
     else:
         fill(stays, False)
     changed, negative = conservative_update(h, hu, geom, phys, faces, mw.h_half, dt)

@@ -44,10 +44,10 @@ held faces, s_max / w, and the faces the regular formulas could not decide."""
 def face_flux(solver_id, L, R, gK, h_dry):
     """The registered solver ``solver_id`` (see shallow.riemann.SOLVERS) at one face,
     between the cell states L, R = (h, hu, u, sqrt h, c): (Fh, Fhu, smax, fallback)."""
-    if solver_id == 0:
-        return roe_flux_cells(L, R, gK, h_dry, True)
-    if solver_id == 1:
-        return roe_flux_cells(L, R, gK, h_dry, False)
+    if solver_id == 0 or solver_id == 1:
+        # one inlined Roe for both ids: the fix is a runtime switch (a literal True and
+        # False would inline and compile Roe twice)
+        return roe_flux_cells(L, R, gK, h_dry, solver_id == 0)
     Fh, Fhu, smax = hlle_flux_cells(L, R, gK, h_dry)
     return Fh, Fhu, smax, 0
 
@@ -169,7 +169,7 @@ def _interior(cells, plus, minus, inv_face_width, rule, out):
         _roe_faces((lo, hi, kind), cells, plus, minus, inv_face_width, rule, out)
 
 
-@njit(inline="always", **JIT)
+@njit(**PASS)
 def _face(j, L, R, averages_l, averages_r, inv_face_width, rule, out):
     """Face j by the full solver between the cell states L and R; the holding rule
     sees the cell averages ``averages_l``, ``averages_r`` = (h, hu). Returns the
@@ -250,7 +250,8 @@ def face_fluxes(cells, plus, minus, inv_face_width, rule, out):
     s = 1.0 if rule.left_open else -1.0
     inner = (hm[0], hum[0], um[0], sqm[0], sqrt_gK * sqm[0])
     ghost = (hm[0], s * hum[0], s * um[0], sqm[0], sqrt_gK * sqm[0])
-    fallbacks += _face(0, ghost, inner, (h[0], s * hu[0]), (h[0], hu[0]), inv_face_width,
+    # face 0 as an int64, not the literal 0: a literal would compile _face a second time
+    fallbacks += _face(np.int64(0), ghost, inner, (h[0], s * hu[0]), (h[0], hu[0]), inv_face_width,
                        rule, out)
     s = 1.0 if rule.right_open else -1.0
     m = n - 1

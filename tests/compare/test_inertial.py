@@ -90,6 +90,70 @@ def test_i0_profile_shows_whether_the_data_identify_it():
     assert 0.279 in out["i0_consistent"]
 
 
+class Recording(StandIn):
+    """A stand-in that keeps the points it was asked for, its runouts scaled by ``bias``."""
+
+    def __init__(self, bias=1.0):
+        super().__init__()
+        self.bias = bias
+        self.points = []
+
+    def many(self, points):
+        self.points.extend(points)
+        return self.bias * super().many(points)
+
+
+def test_the_coarse_table_runs_on_the_coarse_model_only():
+    """Issue 14: the coarse 5 x 5 table (and the I0 profile) only places the local window,
+    so it may run on a cheaper model; a 5 % bias there leaves the fit where it was."""
+    from compare.inertial import DELTA_GRID, MU_S_GRID
+    runs = fake_runs(0.35, 0.9, scatter=(0.995, 1.005))
+    model, coarse = Recording(), Recording(bias=1.05)
+    out = calibrate_inertial(runs, model, i0_profile=(0.1,), n_boot=5, coarse_model=coarse)
+    groups = len(groups_of(runs))
+    assert len(coarse.points) == 2 * groups * len(MU_S_GRID) * len(DELTA_GRID)   # two I0s
+    assert {(round(p[1], 9), round(p[2] - p[1], 9)) for p in coarse.points} == \
+        {(m, round(d, 9)) for m in MU_S_GRID for d in DELTA_GRID}
+    coarse_nodes = [(p[1], p[2]) for p in model.points
+                    if np.any(np.isclose(p[1], MU_S_GRID)) and p[2] > p[1]
+                    and np.any(np.isclose(p[2] - p[1], DELTA_GRID[1:]))]
+    assert coarse_nodes == []           # no mu(I) node of the coarse grid asked of the model
+    assert out["mu_s"] == pytest.approx(0.35, abs=5e-3)
+    assert out["mu_2"] == pytest.approx(0.9, abs=2e-2)
+    reference = calibrate_inertial(runs, StandIn(), i0_profile=(), n_boot=5)
+    assert out["mu_s"] == pytest.approx(reference["mu_s"], abs=2e-3)
+    assert out["coarse_evaluations"] == len(coarse.points)
+
+
+def test_the_coarse_model_defaults_to_the_models_own_coarse():
+    class WithCoarse(Recording):
+        def coarse(self):
+            self.child = Recording()
+            return self.child
+
+    model = WithCoarse()
+    calibrate_inertial(fake_runs(0.35, 0.9), model, i0_profile=(), n_boot=5)
+    assert len(model.child.points) > 0 and model.child.points[0][1] == 0.1
+    plain = Recording()                 # no coarse(): the coarse table runs on the model
+    out = calibrate_inertial(fake_runs(0.35, 0.9), plain, i0_profile=(), n_boot=5)
+    assert out["coarse_evaluations"] == 0
+
+
+def test_inertial_runout_coarse_is_half_the_cells_on_the_same_runner():
+    from compare.accuracy import ACCURATE
+    from compare.inertial import COARSE_SCALE, InertialRunout
+    runner = type("R", (), {"numerics": ACCURATE.numerics})()
+    model = InertialRunout(ACCURATE.sweep, runner=runner)
+    coarse = model.coarse()
+    assert COARSE_SCALE == 0.5
+    assert coarse.cells.cells == ACCURATE.sweep.cells // 2
+    assert coarse.cells.dx == pytest.approx(2 * ACCURATE.sweep.dx)
+    assert coarse.runner is runner and coarse.numerics == model.numerics
+    assert coarse.h_i == model.h_i and coarse._memo is not model._memo
+    p = coarse.point(7.7, 0.3, 0.6, 0.279, 2 / 30)
+    assert p["cells"] < model.point(7.7, 0.3, 0.6, 0.279, 2 / 30)["cells"]
+
+
 def test_verdict_is_made_from_the_numbers():
     t = [{"aspect": 2.0, "width": 30.0, "runs": 3},
          {"aspect": 7.7, "width": 30.0, "runs": 3}, {"aspect": 7.7, "width": 60.0, "runs": 3},

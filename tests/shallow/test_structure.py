@@ -87,3 +87,98 @@ def test_the_private_name_check_can_fail():
 
 def test_muscl_uses_no_private_name_of_another_module():
     assert private_uses((PACKAGE / "muscl.py").read_text()) == []
+
+
+# -- one compiled specialisation per kernel function (compile time) ----------------------------
+def compiled_calls():
+    """(callee, inline callee?, argument kinds) of every call between compiled functions.
+
+    A kind is the constant's repr for a literal int or bool argument (numba types
+    it as a literal and compiles a specialisation for it), else "runtime".
+    """
+    decorated = {}
+    bodies = []
+    for module in COMPILED:
+        path = PACKAGE / (module.replace(".", "/") + ".py")
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.FunctionDef):
+                continue
+            for dec in node.decorator_list:
+                if isinstance(dec, ast.Call) and getattr(dec.func, "id", None) == "njit":
+                    inline = any(k.arg == "inline" and getattr(k.value, "value", None) == "always"
+                                 for k in dec.keywords)
+                    decorated[node.name] = inline
+                    bodies.append(node)
+    for body in bodies:
+        for call in ast.walk(body):
+            if isinstance(call, ast.Call) and getattr(call.func, "id", None) in decorated:
+                kinds = tuple(repr(a.value) if isinstance(a, ast.Constant)
+                              and isinstance(a.value, (bool, int)) else "runtime"
+                              for a in call.args)
+                yield call.func.id, decorated[call.func.id], kinds
+
+
+def mixed_literals(calls):
+    """{callee: positions} where call sites pass different literals, or a literal and a
+    runtime value: each distinct literal is one more compiled specialisation (an inline
+    callee's body is typed once per literal and passes it on)."""
+    seen = {}
+    for name, _, kinds in calls:
+        for i, kind in enumerate(kinds):
+            seen.setdefault((name, i), set()).add(kind)
+    out = {}
+    for (name, i), kinds in seen.items():
+        if len(kinds) > 1 and kinds != {"runtime"}:
+            out.setdefault(name, []).append(i)
+    return out
+
+
+def test_the_literal_check_can_fail():
+    calls = [("settle", False, ("runtime", "True")), ("settle", False, ("runtime", "False")),
+             ("_face", False, ("0",)), ("_face", False, ("runtime",)), ("fill", False, ("False",))]
+    assert mixed_literals(calls) == {"settle": [1], "_face": [0]}
+
+
+def test_no_compiled_function_is_specialised_on_a_literal_more_than_once():
+    """A literal True/False or int argument compiles its own copy of the callee: settle
+    (True at first order, False in MUSCL), _face (face 0 against j) and Roe (the entropy
+    fix True/False) were each compiled twice, a third of the compile time. Issue 14."""
+    calls = list(compiled_calls())
+    assert {"settle", "_face", "roe_flux_cells", "face_fluxes"} <= {c[0] for c in calls}
+    assert mixed_literals(calls) == {}
+
+
+@pytest.mark.slow
+def test_the_report_numerics_compile_each_kernel_function_once(tmp_path):
+    """In a fresh numba cache, the report's two numerics (MUSCL-MC and the paper's first
+    order) and its scenes (axisymmetric, no rain, mu(I)) compile one signature per
+    dispatcher (a second one would be compiled, and paid for, in every fresh clone)."""
+    import json
+    import os
+    import subprocess
+    import sys
+    code = (
+        "import json, numba, sys\n"
+        "import shallow\n"
+        "from shallow.effects import InertialFriction\n"
+        "from shallow.problems.column import solve_column\n"
+        "from compare.accuracy import ACCURATE, PAPER\n"
+        "for p in (dict(aspect=2.0, cells=50), dict(aspect=2.0, cells=50, geometry='axisymmetric'),\n"
+        "          dict(aspect=2.0, cells=50, rain=False),\n"
+        "          dict(aspect=2.0, cells=50, friction=InertialFriction(0.3, 0.6, 0.279, 0.05))):\n"
+        "    for n in (ACCURATE.numerics, PAPER.numerics):\n"
+        "        solve_column(p, n)\n"
+        "out = {}\n"
+        "for name, m in list(sys.modules.items()):\n"
+        "    if name.startswith('shallow'):\n"
+        "        for k, v in vars(m).items():\n"
+        "            if isinstance(v, numba.core.registry.CPUDispatcher) and v.py_func.__module__ == name:\n"
+        "                out[name + '.' + k] = len(v.signatures)\n"
+        "print(json.dumps(out))\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                          check=True)
+    counts = json.loads(done.stdout.strip().splitlines()[-1])
+    assert counts["shallow.loop.advance"] == 1
+    assert sum(counts.values()) >= 30                  # the loop's callees were compiled here
+    assert {k: v for k, v in counts.items() if v > 1} == {}

@@ -1,0 +1,246 @@
+"""What a cold report costs, stage by stage: CPU seconds, wall seconds, solver runs.
+
+Runs ``compare.report.build_report`` in this process (``--workers 1``, the
+default: then every CPU second is this process's and the per-stage CPU is
+exact; with more workers the pool's CPU is added from psutil) in a fresh
+temporary numba cache (``NUMBA_CACHE_DIR``, so the kernels compile as in a
+fresh clone), a fresh temporary output directory and a fresh sweep/stage
+cache, and prints per stage:
+
+* wall and CPU seconds (user + system of this process and its workers);
+* the solver runs it computed (new point files in the cache) and their CPU
+  per run;
+* the work of those runs, cells x steps summed (machine-independent: the
+  same runs give the same number in any session, where CPU seconds on a
+  shared machine move by 20 %);
+* for the kernels stage, the numba dispatcher signatures compiled.
+
+``--install`` first times what a fresh clone pays before that: ``git clone``
+of this repository into a temporary directory, ``python -m venv
+--system-site-packages`` and ``pip install --no-deps -e .``
+there (pip fetches setuptools for its isolated build; the dependencies are taken
+from this Python's site-packages: a machine without them also downloads and
+installs numpy, scipy, numba, pandas, matplotlib and pymunk, not timed here).
+
+Run: ``nice -n 5 python benchmarks/report_cost.py [--grains DIR] [--workers 1]
+[--install] [--keep DIR]`` (about 10 minutes of CPU on one core).
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def _cpu_children_live():
+    """CPU seconds of this process's live child processes (the report's workers)."""
+    try:
+        import psutil
+    except ImportError:  # pragma: no cover
+        return 0.0
+    total = 0.0
+    for child in psutil.Process().children(recursive=True):
+        try:
+            t = child.cpu_times()
+            total += t.user + t.system
+        except psutil.Error:
+            pass
+    return total
+
+
+def cpu_now() -> float:
+    """CPU seconds of this process, its finished children and its live workers."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime + _cpu_children_live()
+
+
+def point_files(cache_dir) -> int:
+    """Solver points stored in the sweep cache (one ``.npz`` per computed point)."""
+    return len(glob.glob(os.path.join(cache_dir, "*.npz"))) if cache_dir else 0
+
+
+def compiled_signatures() -> dict:
+    """{dispatcher: number of compiled signatures} over the numba dispatchers of ``shallow``."""
+    import numba
+    out = {}
+    for name, module in list(sys.modules.items()):
+        if not (name == "shallow" or name.startswith("shallow.")) or module is None:
+            continue
+        for attr, value in vars(module).items():
+            if (isinstance(value, numba.core.registry.CPUDispatcher)
+                    and value.py_func.__module__ == name):
+                out[f"{name}.{attr}"] = len(value.signatures)
+    return out
+
+
+def _aspect(scene) -> float:
+    """h0 / r0 of a column scene (the rain's fall height plus the initial layer)."""
+    initial = scene.initial
+    height = getattr(initial, "height", float("nan"))
+    fall = scene.rain.fall_height if scene.rain is not None else 0.0
+    return (fall + height) / getattr(initial, "radius", 1.0)
+
+
+def time_install(keep=None):
+    """(rows, clone dir): wall and CPU of clone, venv and ``pip install -e .`` (children's CPU)."""
+    work = keep or tempfile.mkdtemp(prefix="report-cost-install-")
+    clone = os.path.join(work, "clone")
+    venv = os.path.join(work, "venv")
+    steps = [("git clone", ["git", "clone", "--quiet", ROOT, clone], None),
+             ("python -m venv --system-site-packages",
+              [sys.executable, "-m", "venv", "--system-site-packages", venv], None),
+             ("pip install --no-deps -e .",
+              [os.path.join(venv, "bin", "python"), "-m", "pip", "install", "--quiet",
+               "--no-deps", "-e", "."], clone)]
+    rows = []
+    for name, cmd, cwd in steps:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        w0 = time.perf_counter()
+        subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - w0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        rows.append((name, wall, cpu, "-", "-", "-"))
+    return rows, clone
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
+    p.add_argument("--workers", type=int, default=1, help="report processes (default 1)")
+    p.add_argument("--install", action="store_true",
+                   help="also time a fresh clone's git clone, venv and pip install -e .")
+    p.add_argument("--keep", default=None,
+                   help="put the report (and the install) here and keep it (default: a "
+                        "temporary directory)")
+    p.add_argument("--quick", action="store_true", help="the report's --quick (a smoke test)")
+    p.add_argument("--runs-csv", default=None,
+                   help="write one row per computed solver run (stage, parameters, cells, steps, "
+                        "CPU s) to this CSV (in-process runs only: --workers 1)")
+    p.add_argument("--warm-kernels", action="store_true",
+                   help="use numba's usual cache (kernels as compiled before), not a fresh one")
+    args = p.parse_args(argv)
+
+    rows = []
+    if args.install:
+        install_rows, _ = time_install(os.path.join(args.keep, "install") if args.keep else None)
+        rows.extend(install_rows)
+
+    work = args.keep or tempfile.mkdtemp(prefix="report-cost-")
+    os.makedirs(work, exist_ok=True)
+    if not args.warm_kernels:
+        # before shallow is imported: its numba caches then live (empty) under this directory
+        os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="numba-", dir=work)
+    out_dir = os.path.join(work, "report")
+    cache_dir = os.path.join(work, "cache")
+    load0 = os.getloadavg()[0]
+
+    c0, w0 = cpu_now(), time.perf_counter()
+    import compare.report as report
+    from compare.progress import Stages
+    rows.append(("imports (compare, shallow, grains, infra)", time.perf_counter() - w0,
+                 cpu_now() - c0, "-", "-", "-"))
+
+    stage_rows = []
+    current = [None]
+    signatures = {}
+
+    class CostStages(Stages):
+        """Stages that also record CPU seconds and the solver points each stage computed."""
+
+        def stage(self, name, what=""):
+            inner = super().stage(name, what)
+
+            class _Ctx:
+                def __enter__(ctx):
+                    current[0] = name
+                    ctx.c, ctx.n, ctx.w = cpu_now(), runs_so_far(), time.perf_counter()
+                    ctx.k = len(run_log)
+                    return inner.__enter__()
+
+                def __exit__(ctx, *exc):
+                    result = inner.__exit__(*exc)
+                    runs = runs_so_far() - ctx.n
+                    cpu = cpu_now() - ctx.c
+                    work = (sum(r["cells"] * r["steps"] for r in run_log[ctx.k:]) / 1e9
+                            if args.workers == 1 else float("nan"))
+                    stage_rows.append((name, time.perf_counter() - ctx.w, cpu, runs,
+                                       cpu / runs if runs else float("nan"), work))
+                    if name == "kernels":
+                        signatures.update(compiled_signatures())
+                    return result
+            return _Ctx()
+
+    report.Stages = CostStages
+    run_log = []
+    import shallow.solver as solver
+    solver_run = solver.run
+
+    def logged_run(scene, numerics=None, *a, **k):
+        """shallow.solver.run, counted and timed (solve_column looks it up at each call)."""
+        c = time.process_time()
+        res = solver_run(scene, numerics, *a, **k)
+        law = scene.basal_friction
+        run_log.append({"stage": current[0], "geometry": scene.grid.geometry,
+                        "cells": scene.grid.cells, "length": scene.grid.length,
+                        "aspect": _aspect(scene),
+                        "mu": getattr(law, "mu_s", getattr(law, "mu", None)),
+                        "mu_2": getattr(law, "mu_2", None), "d": getattr(law, "grain_size", None),
+                        "rain": scene.rain is not None, "order": res.numerics.order,
+                        "steps": res.steps, "t": res.t, "stopped": res.stopped,
+                        "cpu_s": time.process_time() - c})
+        return res
+    solver.run = logged_run
+
+    def runs_so_far():
+        # in this process: every solver run; with workers: the points they stored
+        return len(run_log) if args.workers == 1 else point_files(cache_dir)
+    c1, w1 = cpu_now(), time.perf_counter()
+    info = report.build_report(out_dir, quick=args.quick, workers=args.workers,
+                               grains_dir=args.grains,
+                               cache_dir=cache_dir, progress=True)
+    total_cpu, total_wall = cpu_now() - c1, time.perf_counter() - w1
+    at_end = compiled_signatures()
+    rows.extend(stage_rows)
+    if args.runs_csv:
+        import pandas as pd
+        pd.DataFrame(run_log).to_csv(args.runs_csv, index=False)
+    accounted = sum(r[2] for r in stage_rows)
+    rows.append(("rest (report.md, between stages)", total_wall - sum(r[1] for r in stage_rows),
+                 total_cpu - accounted, "-", "-", "-"))
+    runs = sum(r[3] for r in stage_rows)
+    rows.append(("report, in all", total_wall, total_cpu, runs, "-",
+                 sum(r[5] for r in stage_rows)))
+
+    sys.path.insert(0, HERE)
+    from _common import table
+    print(f"cold report{' (--quick)' if args.quick else ''}: fresh numba cache ({'no' if args.warm_kernels else 'yes'}), fresh "
+          f"output and stage cache, {args.workers} worker(s), grains "
+          f"{args.grains or 'data/grains'} ({info['grain_runs']} usable runs); load average "
+          f"{load0:.2f} at the start, {os.getloadavg()[0]:.2f} at the end")
+    print(table(rows, ["stage", "wall s", "CPU s", "solver runs", "CPU s / run",
+                       "G cell-steps"]))
+    print("G cell-steps: cells x steps summed over the stage's solver runs (10^9; the work, "
+          "the same in any session; the CPU seconds per cell-step vary by 20 % between "
+          "sessions on these shared cores)")
+    if signatures:
+        compiled = {k: v for k, v in signatures.items() if v}
+        print(f"kernels: {sum(compiled.values())} signatures over {len(compiled)} compiled "
+              f"dispatchers of shallow (after the kernels stage)")
+    if at_end != signatures:
+        later = {k: v - signatures.get(k, 0) for k, v in at_end.items() if v != signatures.get(k, 0)}
+        print(f"compiled after the kernels stage (in this process): {later}")
+    print(f"the report: {info['report']}")
+
+
+if __name__ == "__main__":
+    main()

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+from grains.params import RunParams
 from grains.snapshots import finished_runs
 
 from .coarse import coarse_grain
@@ -114,7 +115,7 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
             row["iterations"] = meta.get("params", {}).get("iterations")
             if iterations is not None and row["iterations"] != int(iterations):
                 continue
-            row["preparation"] = meta.get("params", {}).get("preparation", "cloud")
+            row["preparation"] = meta.get("params", {}).get("preparation", RunParams.preparation)
             if preparation is not None and row["preparation"] != str(preparation):
                 continue
             # runs without snapshots hold only the initial and final states

@@ -10,6 +10,7 @@ import math
 import sys
 
 from .errors import InstabilityError
+from .params import PREPARATIONS, RunParams
 
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
@@ -54,7 +55,7 @@ def _add_physics(p):
     p.add_argument("--rolling-resistance", type=float, default=0.0,
                    help="optional effect: rolling-resistance coefficient (default 0 = off)")
     p.add_argument("--sleeping", action="store_true", help="optional effect: pymunk sleeping")
-    p.add_argument("--preparation", choices=("cloud", "layers"), default="cloud",
+    p.add_argument("--preparation", choices=PREPARATIONS, default=RunParams.preparation,
                    help="column preparation: the whole rain cloud at once (default, the "
                         "reference) or layers released just above the pile (numerics variant)")
 
@@ -153,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--iterations", type=int, default=None,
                    help="the width series made with this many contact-solver iterations "
                         "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
-    c.add_argument("--preparation", choices=("cloud", "layers"), default="cloud",
+    c.add_argument("--preparation", choices=PREPARATIONS, default=RunParams.preparation,
                    help="the width series whose columns were prepared this way (default cloud, "
                         "the reference; layers: the layered-rain series iter{N}_layers_a*_w*)")
     c.add_argument("--json", action="store_true")

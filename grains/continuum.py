@@ -47,6 +47,7 @@ import numpy as np
 import pandas as pd
 
 from .deposit import DepositMeasure
+from .params import RunParams
 from .snapshots import load_run
 
 #: Quantities extrapolated (CSV columns of an ensemble, and ``runout_thick_r0``).
@@ -78,7 +79,7 @@ REFERENCE_ITERATIONS = 10
 #: Column preparation of the reference width series (``grains.params.PREPARATIONS``):
 #: the rain cloud. A layered-rain series (``iter{N}_layers_a*_w*``) is analysed
 #: with ``preparation="layers"`` and never mixed with it.
-REFERENCE_PREPARATION = "cloud"
+REFERENCE_PREPARATION = RunParams.preparation
 
 
 def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
@@ -114,7 +115,7 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
     for d, f in zip(runs["directory"], runs["file"]):
         run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
         iters.append(int(run.meta["params"]["iterations"]))
-        preps.append(str(run.meta["params"].get("preparation", "cloud")))
+        preps.append(str(run.meta["params"].get("preparation", RunParams.preparation)))
         thick.append(thick_front_r0(run))
     runs["iterations"] = iters
     runs["preparation"] = preps

@@ -56,8 +56,9 @@ def _add_physics(p):
                    help="optional effect: rolling-resistance coefficient (default 0 = off)")
     p.add_argument("--sleeping", action="store_true", help="optional effect: pymunk sleeping")
     p.add_argument("--preparation", choices=PREPARATIONS, default=RunParams.preparation,
-                   help="column preparation: the whole rain cloud at once (default, the "
-                        "reference) or layers released just above the pile (numerics variant)")
+                   help="column preparation: the whole rain cloud at once (default) or "
+                        "batches released just above the pile (the width series' reference "
+                        "since 18 Dec 2026, docs/grains.md)")
 
 
 def _physics_kw(args) -> dict:
@@ -121,13 +122,16 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--seeds", type=int, default=3)
     n.add_argument("--variants", default="baseline,half_dt,triple_iterations",
                    help="comma list from: baseline,half_dt,triple_iterations,rough_floor,"
-                        "rolling_resistance,sleeping,layers")
+                        "rolling_resistance,sleeping,layers,cloud")
     n.add_argument("--workers", type=int, default=1)
     n.add_argument("--out", required=True, help="output CSV (run files go to CSV_runs/)")
     n.add_argument("--keep-runs", action="store_true", help="keep the run files")
     n.add_argument("--iterations", type=int, default=None,
                    help="the baseline's contact-solver iterations (default 10; "
                         "triple_iterations triples it)")
+    n.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                   help=f"the baseline's column preparation (default {RunParams.preparation}; "
+                        "the layers and cloud variants switch it)")
     n.add_argument("--resume", action="store_true")
     n.add_argument("--no-progress", action="store_true")
 
@@ -254,7 +258,7 @@ def _cmd_numerics(args) -> int:
         raise ValueError(f"iterations must be >= 1, got {args.iterations}")
     run_study(args.aspect, args.width, range(args.seeds), variants, args.out, args.workers,
               keep_runs=args.keep_runs, resume=args.resume, progress=not args.no_progress,
-              iterations=args.iterations)
+              iterations=args.iterations, preparation=args.preparation)
     print(f"wrote {args.out}")
     return 0
 

@@ -26,13 +26,18 @@ VARIANTS = {
         p, rolling_resistance=ROLLING_RESISTANCE_VARIANT),
     "sleeping": lambda p: dataclasses.replace(p, sleeping=True),
     "layers": lambda p: dataclasses.replace(p, preparation="layers"),
+    "cloud": lambda p: dataclasses.replace(p, preparation="cloud"),
 }
 
 
-def study_tasks(aspect, width, seeds, variants, run_dir, iterations=None) -> list:
+def study_tasks(aspect, width, seeds, variants, run_dir, iterations=None,
+                preparation=None) -> list:
     """Return the tasks (label = (variant,)) of a study.
 
-    ``iterations``: the baseline's contact-solver iterations (default: RunParams')."""
+    ``iterations`` and ``preparation``: the baseline's contact-solver iterations and
+    column preparation (default: RunParams'). A variant that would repeat the
+    baseline (``layers`` on a layered baseline) is refused: its rows would claim a
+    difference that is not there."""
     unknown = [v for v in variants if v not in VARIANTS]
     if unknown:
         raise ValueError(f"variants: unknown {', '.join(unknown)} (known: {', '.join(VARIANTS)})")
@@ -44,22 +49,28 @@ def study_tasks(aspect, width, seeds, variants, run_dir, iterations=None) -> lis
             base = RunParams(aspect=aspect, width=width, seed=seed, snapshots=False,
                              velocity_dtype="float16",
                              iterations=RunParams.iterations if iterations is None
-                             else int(iterations))
+                             else int(iterations),
+                             preparation=RunParams.preparation if preparation is None
+                             else preparation)
             params = VARIANTS[variant](base)
+            if variant != "baseline" and params == base:
+                raise ValueError(f"variants: {variant} is the baseline itself here "
+                                 f"(preparation {base.preparation}, {base.iterations} "
+                                 "iterations)")
             out = os.path.join(run_dir, variant + "_" + run_file_name(params))
             tasks.append(Task((variant,), params, out))
     return tasks
 
 
 def run_study(aspect, width, seeds, variants, csv_path, workers=1, keep_runs=False,
-              resume=False, progress=True, iterations=None) -> list:
+              resume=False, progress=True, iterations=None, preparation=None) -> list:
     """Run the study and write ``csv_path`` (column ``variant`` first); return rows."""
     csv_path = os.fspath(csv_path)
     if not csv_path.endswith(".csv"):
         raise ValueError(f"output path {csv_path} must end in .csv")
     run_dir = csv_path[:-4] + "_runs"
     os.makedirs(run_dir, exist_ok=True)
-    tasks = study_tasks(aspect, width, list(seeds), variants, run_dir, iterations)
+    tasks = study_tasks(aspect, width, list(seeds), variants, run_dir, iterations, preparation)
     rows = run_tasks(tasks, workers, csv_path, label_names=("variant",), resume=resume,
                      progress=progress)
     if not keep_runs:

@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from grains.numerics import compare_variants, run_study, study_tasks
+from grains.params import RunParams
 
 from .conftest import DATA
 
@@ -35,6 +36,23 @@ def test_study_tasks_change_one_thing():
                         iterations=30)
     its = {t.label[0]: t.params.iterations for t in tasks}
     assert its == {"baseline": 30, "half_dt": 30, "triple_iterations": 90, "layers": 30}
+
+
+def test_study_on_a_layered_baseline_varies_the_preparation_back_to_the_cloud():
+    tasks = study_tasks(7.7, 90.0, [0, 1], ["half_dt", "cloud"], "/tmp", iterations=30,
+                        preparation="layers")
+    preps = {(t.label[0], t.params.seed): t.params.preparation for t in tasks}
+    assert preps == {("baseline", 0): "layers", ("baseline", 1): "layers",
+                     ("half_dt", 0): "layers", ("half_dt", 1): "layers",
+                     ("cloud", 0): "cloud", ("cloud", 1): "cloud"}
+    # the cloud variant is the RunParams default apart from the iterations
+    cloud = [t.params for t in tasks if t.label == ("cloud",)][0]
+    assert cloud == RunParams(aspect=7.7, width=90.0, seed=0, snapshots=False,
+                              velocity_dtype="float16", iterations=30)
+    with pytest.raises(ValueError, match="layers is the baseline itself"):
+        study_tasks(7.7, 90.0, [0], ["layers"], "/tmp", preparation="layers")
+    with pytest.raises(ValueError, match="cloud is the baseline itself"):
+        study_tasks(7.7, 90.0, [0], ["cloud"], "/tmp")
 
 
 def test_stored_evidence_dt_and_iterations_within_seed_scatter():

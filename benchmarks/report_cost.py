@@ -22,8 +22,11 @@ there (pip fetches setuptools for its isolated build; the dependencies are taken
 from this Python's site-packages: a machine without them also downloads and
 installs numpy, scipy, numba, pandas, matplotlib and pymunk, not timed here).
 
+``--inertial`` measures the report with its mu(I) stage (``python -m compare
+report --inertial``; the default report leaves it out since issue 14).
+
 Run: ``nice -n 5 python benchmarks/report_cost.py [--grains DIR] [--workers 1]
-[--install] [--keep DIR]`` (about 10 minutes of CPU on one core).
+[--inertial] [--install] [--keep DIR]`` (about 10 minutes of CPU on one core).
 """
 from __future__ import annotations
 
@@ -123,6 +126,9 @@ def main(argv=None):
                    help="put the report (and the install) here and keep it (default: a "
                         "temporary directory)")
     p.add_argument("--quick", action="store_true", help="the report's --quick (a smoke test)")
+    p.add_argument("--inertial", action="store_true",
+                   help="the report's --inertial: with the mu(I) stage (default: without, as "
+                        "python -m compare report)")
     p.add_argument("--runs-csv", default=None,
                    help="write one row per computed solver run (stage, parameters, cells, steps, "
                         "CPU s) to this CSV (in-process runs only: --workers 1)")
@@ -207,7 +213,7 @@ def main(argv=None):
     c1, w1 = cpu_now(), time.perf_counter()
     info = report.build_report(out_dir, quick=args.quick, workers=args.workers,
                                grains_dir=args.grains,
-                               cache_dir=cache_dir, progress=True)
+                               cache_dir=cache_dir, progress=True, inertial=args.inertial)
     total_cpu, total_wall = cpu_now() - c1, time.perf_counter() - w1
     at_end = compiled_signatures()
     rows.extend(stage_rows)
@@ -223,7 +229,8 @@ def main(argv=None):
 
     sys.path.insert(0, HERE)
     from _common import table
-    print(f"cold report{' (--quick)' if args.quick else ''}: fresh numba cache ({'no' if args.warm_kernels else 'yes'}), fresh "
+    flags = "".join(f" --{f}" for f in ("quick", "inertial") if getattr(args, f))
+    print(f"cold report{f' ({flags.strip()})' if flags else ' (no mu(I) stage)'}: fresh numba cache ({'no' if args.warm_kernels else 'yes'}), fresh "
           f"output and stage cache, {args.workers} worker(s), grains "
           f"{args.grains or 'data/grains'} ({info['grain_runs']} usable runs); load average "
           f"{load0:.2f} at the start, {os.getloadavg()[0]:.2f} at the end")

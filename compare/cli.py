@@ -47,7 +47,8 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("report", help="the main job: sweeps, comparisons, figures 1-7, report.md",
                        description="Run the shallow-water sweeps (cached), read the grain data, "
                                    "write figures 1-7 (PNG), laws.csv, comparison.csv, "
-                                   "accuracy.csv and report.md. Stages and progress on stderr.")
+                                   "accuracy.csv and report.md (the mu(I) fit only with "
+                                   "--inertial). Stages and progress on stderr.")
     r.add_argument("--out", required=True, help="output directory")
     r.add_argument("--quick", action="store_true", help="fewer aspect ratios and h_i values")
     r.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
@@ -60,6 +61,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
     r.add_argument("--cache", default=None, help="sweep cache directory (default: OUT/cache)")
     r.add_argument("--bootstrap", type=_positive_int, default=400, help="bootstrap resamples")
+    r.add_argument("--inertial", action="store_true",
+                   help="also fit mu(I) rheology (mu_s, mu_2) to every grain run of every width: "
+                        "its section in report.md, 4 figures and inertial_*.json/csv/npz. Left "
+                        "out by default: its runouts carry up to 2 %% discretisation error (the "
+                        "rest <= 0.5 %%) and some of its runs are cut at 60 t0 while still "
+                        "creeping; it is about 40 %% of a cold report's solver work")
     r.add_argument("--quiet", action="store_true", help="no stage lines or progress bars")
     r.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
 
@@ -325,7 +332,7 @@ def _report(args):
     from .report import build_report
     out = build_report(args.out, quick=args.quick, setting=args.setting, workers=args.workers,
                        grains_dir=args.grains, cache_dir=args.cache, n_boot=args.bootstrap,
-                       progress=not args.quiet)
+                       progress=not args.quiet, inertial=args.inertial)
     if args.json:
         print(json.dumps(out, default=float))
     else:

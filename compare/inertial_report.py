@@ -1,7 +1,10 @@
 """The report's mu(I) results: the calibration, the runout over d/W, the dynamics.
 
-Computed here and saved; :mod:`compare.figures.fig_inertial` and the report
-read the files only.
+Computed here and saved, only by a report run with ``--inertial`` (the default
+report leaves the stage out: its runouts carry up to 2 % discretisation error and
+some of its runs are cut at 60 t0 while creeping; :func:`remove_inertial_results`
+clears an earlier run's files); :mod:`compare.figures.fig_inertial` and the
+report read the files only.
 
 ``inertial_calibration.json``
     :func:`compare.inertial.calibrate_inertial` over every grain run of every width.
@@ -41,6 +44,50 @@ from .misfit import l1_distance
 #: Box widths [d] of the mu(I) curve over d/W (W -> inf: Coulomb at mu_s).
 CURVE_WIDTHS = (15.0, 20.0, 25.0, 30.0, 40.0, 60.0, 90.0, 150.0, 300.0, 1000.0)
 INERTIAL_DYNAMICS_KIND = "compare-inertial-dynamics"
+#: The stage's calibration file: its presence says a directory holds mu(I) results (every
+#: other mu(I) file and figure is read only when it is there, :func:`has_inertial`).
+INERTIAL_CALIBRATION = "inertial_calibration.json"
+#: The stage's tables (the dynamics are ``inertial_dynamics_a<A>.npz``, one per aspect).
+INERTIAL_TABLES = (INERTIAL_CALIBRATION, "inertial_curves.csv")
+
+
+def has_inertial(results_dir) -> bool:
+    """Whether ``results_dir`` holds the mu(I) stage's results (a report run with it)."""
+    return os.path.exists(os.path.join(results_dir, INERTIAL_CALIBRATION))
+
+
+def inertial_files(results_dir) -> list:
+    """Paths of the mu(I) results and figures present in ``results_dir``, the calibration first.
+
+    The tables, every ``inertial_dynamics_a<A>.npz`` and the PNG files of
+    :data:`compare.figures.INERTIAL_FIGURES`.
+    """
+    import glob
+
+    from .figures import INERTIAL_FIGURES
+    names = list(INERTIAL_TABLES) + sorted(
+        os.path.basename(p) for p in glob.glob(os.path.join(glob.escape(os.fspath(results_dir)),
+                                                             "inertial_dynamics_a*.npz")))
+    names += list(INERTIAL_FIGURES)
+    paths = [os.path.join(results_dir, n) for n in names]
+    return [p for p in paths if os.path.lexists(p)]
+
+
+def remove_inertial_results(results_dir) -> list:
+    """Delete the mu(I) results and figures of an earlier run from ``results_dir``; their paths.
+
+    Each ``unlink`` is atomic and the calibration goes first: every reader finds
+    the other files through it (:func:`has_inertial`), so a removal cut short
+    leaves nothing that a report or ``compare figures`` would show.
+    """
+    removed = []
+    for path in inertial_files(results_dir):
+        try:
+            os.unlink(path)
+        except FileNotFoundError:       # gone meanwhile: what we wanted
+            continue
+        removed.append(path)
+    return removed
 
 
 def inertial_dynamics_path(results_dir, aspect) -> str:
@@ -180,12 +227,12 @@ def compute_inertial(out_dir, runs, runner, setting, n_boot=400, quick=False, as
                                  i0_profile=i0_profile)
     except ValueError as exc:       # no runs, or none with a box width
         cal = {"mu_s": None, "note": str(exc)}
-        write_json(os.path.join(out_dir, "inertial_calibration.json"), cal)
+        write_json(os.path.join(out_dir, INERTIAL_CALIBRATION), cal)
         return cal
     cal["setting"] = setting.as_dict()
-    write_json(os.path.join(out_dir, "inertial_calibration.json"), cal)
+    write_json(os.path.join(out_dir, INERTIAL_CALIBRATION), cal)
     cal["limit"] = limit_rows(out_dir, cal, model)
-    write_json(os.path.join(out_dir, "inertial_calibration.json"), cal)
+    write_json(os.path.join(out_dir, INERTIAL_CALIBRATION), cal)
     write_csv(os.path.join(out_dir, "inertial_curves.csv"), curves(cal, runs, model))
     calls = []
     for aspect in aspects:

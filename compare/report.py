@@ -17,14 +17,26 @@ elapsed time on stderr (:mod:`compare.progress`; ``progress=False`` is quiet):
    (``animation_a7.7.npz``); the box-width study (``width_study.csv``); the
    grains' many-grain limit beside shallow water (``continuum.csv``,
    ``continuum_mu.csv``, ``continuum_runs.csv``, ``continuum_fits.json``;
-   :mod:`compare.continuum`).
+   :mod:`compare.continuum`); with ``inertial=True`` (``--inertial``) also mu(I)
+   fitted to every grain run (``inertial_calibration.json``,
+   ``inertial_curves.csv``, ``inertial_dynamics_a*.npz``;
+   :mod:`compare.inertial_report`).
 2. draw (:func:`draw`): every figure is drawn from those files only, then
    ``report.md`` is written from them (:mod:`compare.reportmd`).
+
+The mu(I) stage is left out by default (issue 14): every other shallow-water
+runout of the report is held to an estimated error of 0.5 %, while the mu(I)
+runouts carry up to 2 % and some of its runs end at the 60 t0 time limit still
+creeping; it was about 40 % of a cold report's solver work. Without it the
+report says so in one line, draws none of its figures, and removes an earlier
+``--inertial`` run's mu(I) files from ``out_dir``.
 
 The dynamics, the many-grain limit and the mu(I) stage are deterministic and
 dear; their files are cached in ``cache_dir/stages`` under a hash of
 everything they read and of the code they run (:mod:`compare.stagecache`),
-so a second report with nothing changed restores them instead of computing.
+so a second report with nothing changed restores them instead of computing
+(the mu(I) entry only in a report that runs the stage: the cache is asked for
+a stage only when it runs).
 
 The output directory is checked to be creatable and writable before any
 computation (:func:`ensure_out_dir`); every file is written atomically.
@@ -51,9 +63,10 @@ from .calibrate import calibrate
 from .dynamics import (COMPARISON_COLUMNS, GRAIN_T_INF, comparison_rows, dynamics, pick_width,
                        setting_summary)
 from .extrafits import extra_fits
-from .figures import FIGURES
+from .figures import FIGURES, INERTIAL_FIGURES
 from .figures.saved import DYNAMICS_KIND, dynamics_path
 from .grainruns import default_data_dir, find_runs, reference_width
+from .inertial_report import has_inertial, remove_inertial_results
 from .widths import width_study
 from .laws import fit_laws
 from .progress import Stages
@@ -77,7 +90,7 @@ def write_json(path, obj) -> None:
 
 
 def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None,
-            cache_dir=None, n_boot=400, progress=True, stages=None) -> dict:
+            cache_dir=None, n_boot=400, progress=True, stages=None, inertial=False) -> dict:
     """Stage 1: compute and save every result the figures and report read.
 
     Parameters
@@ -99,6 +112,9 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
     progress : bool
         Stage lines and progress bars on stderr (ignored if ``stages`` is given).
     stages : compare.progress.Stages, optional
+    inertial : bool
+        Also run the mu(I) stage (``--inertial``; see the module docstring). Without it
+        the mu(I) results and figures an earlier run left in ``out_dir`` are removed.
 
     Returns
     -------
@@ -110,20 +126,28 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
     if int(workers) < 1:
         raise ValueError(f"workers: must be >= 1, got {workers}")
     ensure_out_dir(out_dir)
+    if not inertial:
+        # Removed, not merely left unread: the directory then holds one run's results, so
+        # every reader of it agrees with report.md (``compare figures`` redraws what the
+        # directory holds; a person opening it would otherwise find mu(I) files computed
+        # from other data and code beside this run's, with nothing saying they are stale).
+        # At the start, before any work, so a run cut short cannot leave them behind either.
+        remove_inertial_results(out_dir)
     cache_dir = cache_dir or os.path.join(out_dir, "cache")
     grains_dir = default_data_dir() if grains_dir is None else grains_dir
     stages = stages or Stages(quiet=not progress)
     stages.warm_up([setting.numerics, PAPER.numerics])
     runner = Runner(setting.numerics, cache_dir, int(workers), stages)
     try:
-        info = _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner)
+        info = _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner,
+                        bool(inertial))
     finally:
         runner.close()
     info["timings"] = dict(stages.timings)
     return info
 
 
-def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dict:
+def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner, inertial) -> dict:
     cells = setting.sweep
     cache = StageCache(runner.cache_dir)
     with stages.stage("grains", f"reading the runs in {grains_dir}") as st:
@@ -189,6 +213,18 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
                                lambda: save_continuum_results(out_dir, grains_dir, setting,
                                                               n_boot, runner))
 
+    if inertial:
+        _inertial_stage(out_dir, quick, setting, n_boot, stages, runner, runs, cache)
+    return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict(),
+            "stages_cached": list(cache.hits), "stages_computed": list(cache.misses)}
+
+
+def _inertial_stage(out_dir, quick, setting, n_boot, stages, runner, runs, cache) -> None:
+    """The mu(I) stage (only with ``inertial``): from the stage cache or computed.
+
+    Its cache key is the one it always had; the default report never asks the
+    cache for it, so a stored mu(I) entry is restored only when the stage runs.
+    """
     with stages.stage("mu(I)", "mu_s, mu_2 fitted to every width; runout over d/W; dynamics at "
                       f"{', '.join(f'{a:g}' for a in DYNAMICS_ASPECTS)}") as st:
         inputs = {"runs": runs, "setting": setting, "n_boot": int(n_boot), "quick": bool(quick),
@@ -202,8 +238,6 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner) -> dic
                        lambda: save_inertial_results(out_dir, runs, runner, setting, n_boot, quick))
         st["done"] = (f"mu_s = {mi['mu_s']:.3f}, mu_2 = {mi['mu_2']:.3f}"
                       if mi.get("mu_s") is not None else "no grain runs")
-    return {"grain_runs": int(len(runs)), "mu": cal["mu"], "setting": setting.as_dict(),
-            "stages_cached": list(cache.hits), "stages_computed": list(cache.misses)}
 
 
 def dynamics_runs(runs, aspect):
@@ -316,13 +350,19 @@ def ensure_out_dir(out_dir) -> None:
         raise ValueError(f"out: cannot write in {out_dir} ({exc.strerror or exc})") from None
 
 
-def draw(out_dir, progress=True, stages=None, workers=1) -> list:
-    """Stage 2: every figure from the saved results (on ``workers`` processes); the PNG paths."""
+def draw(out_dir, progress=True, stages=None, workers=1, inertial=None) -> list:
+    """Stage 2: every figure from the saved results (on ``workers`` processes); the PNG paths.
+
+    ``inertial``: also the mu(I) figures (:data:`compare.figures.INERTIAL_FIGURES`);
+    None (``python -m compare figures``) draws them if ``out_dir`` holds the mu(I) results.
+    """
     if not os.path.exists(os.path.join(out_dir, "sweep_main.csv")):
         raise ValueError(f"out: {out_dir} holds no report results (run python -m compare report)")
     from .animate import STRIP_NAME, write_strip
     stages = stages or Stages(quiet=not progress)
-    calls = [(plot, (out_dir, os.path.join(out_dir, name)), {}) for name, plot in FIGURES.items()]
+    inertial = has_inertial(out_dir) if inertial is None else inertial
+    figures = {**FIGURES, **(INERTIAL_FIGURES if inertial else {})}
+    calls = [(plot, (out_dir, os.path.join(out_dir, name)), {}) for name, plot in figures.items()]
     calls.append((write_strip, (out_dir, os.path.join(out_dir, STRIP_NAME), ANIMATION_ASPECT), {}))
     with stages.stage("figures", f"{len(calls)} PNG files from the saved results") as st:
         runner = Runner(None, None, workers, stages)
@@ -335,8 +375,11 @@ def draw(out_dir, progress=True, stages=None, workers=1) -> list:
 
 
 def build_report(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None,
-                 cache_dir=None, n_boot=400, progress=True) -> dict:
+                 cache_dir=None, n_boot=400, progress=True, inertial=False) -> dict:
     """Compute, draw and write ``report.md`` (see the module docstring).
+
+    ``inertial`` (``--inertial``) adds the mu(I) stage, its four figures and its
+    section; without it ``report.md`` says in one line that it was left out.
 
     Returns
     -------
@@ -347,10 +390,10 @@ def build_report(out_dir, quick=False, setting="accurate", workers=1, grains_dir
     from .reportmd import write_report
     stages = Stages(quiet=not progress)
     info = compute(out_dir, quick, setting, workers, grains_dir, cache_dir, n_boot,
-                   stages=stages)
-    figures = draw(out_dir, stages=stages, workers=workers)
+                   stages=stages, inertial=inertial)
+    figures = draw(out_dir, stages=stages, workers=workers, inertial=inertial)
     report = write_report(out_dir, wall_s=stages.elapsed(), timings=dict(stages.timings),
-                          quick=quick, setting=info["setting"])
+                          quick=quick, setting=info["setting"], inertial=inertial)
     stages.say(f"wrote {report} ({stages.elapsed():.1f} s in all)")
     return {"report": report, "figures": figures,
             "tables": [os.path.join(out_dir, n) for n in ("laws.csv", "comparison.csv",

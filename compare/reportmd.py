@@ -122,8 +122,11 @@ def _cells_text(numerics: dict) -> str:
     return f"{numerics.get('cells')} cells"
 
 
-def accuracy_section(out_dir, comp, setting) -> str:
-    """The numerical setting, the headline numbers with their errors, the sweep check."""
+def accuracy_section(out_dir, comp, setting, inertial=True) -> str:
+    """The numerical setting, the headline numbers with their errors, the sweep check.
+
+    ``inertial``: the report holds mu(I) results (their points are not in the check).
+    """
     lines = [f"Every shallow-water number below is computed on the `{setting.get('setting')}` "
              f"setting: {setting.get('description')} ({setting.get('scheme')}, CFL "
              f"{_f(setting.get('cfl'))}). Each headline number carries its estimated "
@@ -189,8 +192,8 @@ def accuracy_section(out_dir, comp, setting) -> str:
                           f"({worst_runout['geometry']} a = {worst_runout['aspect']:g})"
                           + (": above 0.5 %, the sweep runouts there carry up to that error."
                              if worst_runout["error_relative"] > 0.005 else
-                             ", within 0.5 % (this check is Coulomb at μ = 0.45; the μ(I) "
-                             "points are not in it).")]
+                             (", within 0.5 % (this check is Coulomb at μ = 0.45; the μ(I) "
+                              "points are not in it)." if inertial else ", within 0.5 %."))]
             lines += [f"The largest of all is {_pct_abs(worst['error_relative'])} "
                       f"({worst['quantity']}, {worst['geometry']} a = {worst['aspect']:g})"
                       + (": above 0.5 %, so that sweep quantity carries up to that error "
@@ -199,9 +202,18 @@ def accuracy_section(out_dir, comp, setting) -> str:
     return "\n".join(lines)
 
 
-def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
-    """Write ``out_dir/report.md`` from the saved results; returns its path."""
+def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=None) -> str:
+    """Write ``out_dir/report.md`` from the saved results; returns its path.
+
+    ``inertial``: with the mu(I) section (the report ran ``--inertial``); without it one
+    line says the section was left out, why, and how to include it. None: with it if
+    ``out_dir`` holds the mu(I) results.
+    """
     from shallow.storage import atomic_write_bytes
+
+    from .inertial_report import has_inertial
+    from .reportmd_inertial import LEFT_OUT
+    inertial = has_inertial(out_dir) if inertial is None else inertial
     listed = read_csv(out_dir, "grains_runs.csv")
     runs = listed[listed["usable"].astype(bool)] if len(listed) else listed
     cal = read_json(out_dir, "calibration.json") or {}
@@ -217,6 +229,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
     lines.append("Units: lengths r0, times t0 = √(2 r0/g), velocities √(g r0). Friction μ = 0.45, "
                  "K = 1, h_i = 0.1 r0 unless stated.")
     lines.append("")
+    if not inertial:
+        lines += [LEFT_OUT, ""]
     if not have:
         lines += ["> **No grain data.** No grain runs were found "
                   f"(looked in `{cal.get('note', 'data/grains')}`). Every grain column below is "
@@ -236,7 +250,7 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
                   + (f" {skipped} listed run(s) never came to rest and are not used." if skipped else ""),
                   ""]
     lines += ["## Numerical accuracy (`comparison.csv`, `accuracy.csv`)", "",
-              accuracy_section(out_dir, comp, setting), ""]
+              accuracy_section(out_dir, comp, setting, inertial), ""]
     # Figure 1
     p = main[main.geometry == "planar"]
     nr = extra[extra.kind == "norain"]
@@ -307,9 +321,10 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None) -> str:
               "uses the width with most seeds.", "", width_section(out_dir), ""]
     lines += ["## The many-grain limit: shallow water against the grains as W → ∞ "
               "(`continuum.csv`)", "", continuum_section(out_dir), ""]
-    from .reportmd_inertial import inertial_section
-    lines += ["## μ(I) calibrated against the grains at every width "
-              "(`inertial_calibration.json`)", "", inertial_section(out_dir), ""]
+    if inertial:
+        from .reportmd_inertial import inertial_section
+        lines += ["## μ(I) calibrated against the grains at every width "
+                  "(`inertial_calibration.json`)", "", inertial_section(out_dir), ""]
     # Figure 7
     pl = p.sort_values("aspect")
     eq30 = pl[np.isclose(pl.aspect, 30.0)]

@@ -6,6 +6,12 @@ import pandas as pd
 
 from .figures.saved import read_json
 
+#: report.md's one line in a report without the mu(I) stage (the default, issue 14).
+LEFT_OUT = ("μ(I) rheology is left out of this report: its runouts carry up to 2 % "
+            "discretisation error (against the 0.5 % every other runout here is held to) and "
+            "some of its runs are cut at the 60 t0 time limit while still creeping; it is about "
+            "40 % of a cold report's solver work. `python -m compare report --inertial` "
+            "includes it.")
 _STATE = {"explained": "explained", "partly": "explained only in part",
           "not explained": "not explained", "no data": "not testable (no data)"}
 

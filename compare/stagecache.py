@@ -2,8 +2,8 @@
 
 A stage here is a function that writes result files into the report's
 directory and returns a small JSON-able summary (the dynamics, the
-many-grain limit, the mu(I) calibration). :meth:`StageCache.run` keys it by
-a sha256 over
+many-grain limit, with ``--inertial`` the mu(I) calibration). :meth:`StageCache.run`
+keys it by a sha256 over
 
 * the stage's name and its ``inputs``: tables, arrays, settings, numbers and
   the content of the files it reads (:func:`fingerprint`, :func:`file_digest`:

@@ -1,6 +1,9 @@
 """Figures drawn from saved results (never from a computation).
 
-``FIGURES`` maps a PNG name to ``plot(results_dir, out_path) -> path``.
+``FIGURES`` maps a PNG name to ``plot(results_dir, out_path) -> path``: the
+figures of every report. ``INERTIAL_FIGURES`` (the same form) are the mu(I)
+stage's, drawn only by a report run with ``--inertial`` (or, in ``python -m
+compare figures``, from a directory that holds that stage's results).
 """
 from . import extra, fig1_runout, fig2_deposits, fig3_front, fig4_duration, fig7_energy
 from . import fig56_profiles, fig_continuum, fig_inertial
@@ -16,7 +19,7 @@ FIGURES = {
     "extra_prefactor_vs_mu.png": extra.plot_mu,
     "extra_runout_vs_h_i.png": extra.plot_h_i,
     "figure_continuum.png": fig_continuum.plot,
-    **fig_inertial.FIGURES,
 }
+INERTIAL_FIGURES = dict(fig_inertial.FIGURES)
 
-__all__ = ["FIGURES"]
+__all__ = ["FIGURES", "INERTIAL_FIGURES"]

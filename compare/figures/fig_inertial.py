@@ -184,7 +184,7 @@ def plot_u(results_dir, out) -> str:
     return plot_profiles(results_dir, out, "u")
 
 
-#: PNG name -> plot function (added to :data:`compare.figures.FIGURES`).
+#: PNG name -> plot function (:data:`compare.figures.INERTIAL_FIGURES`).
 FIGURES = {"inertial_runout_vs_width.png": plot_width,
            "figure3_front_inertial.png": plot_front,
            "figure5_height_profiles_inertial.png": plot_h,

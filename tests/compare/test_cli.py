@@ -27,6 +27,29 @@ def test_help(command, capsys):
     assert exc.value.code == 0 and "usage" in capsys.readouterr().out
 
 
+def test_report_help_lists_inertial(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["report", "--help"])
+    out = capsys.readouterr().out
+    # the option's own line (the description mentions the flag too)
+    (line,) = [x for x in out.splitlines() if x.strip().startswith("--inertial")]
+    assert exc.value.code == 0 and "mu(I)" in line
+
+
+@pytest.mark.parametrize("flags,inertial", [([], False), (["--inertial"], True)])
+def test_report_runs_the_mu_i_stage_only_with_inertial(flags, inertial, monkeypatch, capsys):
+    import compare.report
+    seen = {}
+
+    def fake_build_report(out_dir, **kwargs):
+        seen.update(kwargs)
+        return {"report": os.path.join(out_dir, "report.md"), "figures": [], "grain_runs": 0,
+                "wall_s": 0.0}
+    monkeypatch.setattr(compare.report, "build_report", fake_build_report)
+    assert main(["report", "--out", "somewhere", "--quiet", *flags]) == 0
+    assert seen["inertial"] is inertial
+
+
 def test_calibrate_json(tmp_path, capsys):
     write_ensemble(tmp_path / "g", aspects=(2.0,), seeds=(0, 1))
     assert main(["calibrate", "--grains", str(tmp_path / "g"), "--cells", "100",

@@ -1,4 +1,9 @@
-"""The report end to end on a reduced set (quick sweeps, coarse grids, synthetic grains)."""
+"""The report end to end on a reduced set (quick sweeps, coarse grids, synthetic grains).
+
+``report`` is a report with ``--inertial`` (every stage); ``default_report`` the default
+one, without the mu(I) stage, built on a copy of the first's cache (its solver points, and
+a stored mu(I) stage entry it must not restore), so it costs little more than the figures.
+"""
 import json
 import os
 import stat
@@ -8,7 +13,7 @@ import pandas as pd
 import pytest
 
 from compare.accuracy import ACCURATE, Setting
-from compare.figures import FIGURES
+from compare.figures import FIGURES, INERTIAL_FIGURES
 from compare.report import build_report, ensure_out_dir
 
 from .synthetic import write_ensemble
@@ -19,6 +24,13 @@ TINY = Setting("tiny", ACCURATE.numerics, cells=200, sweep_cells=100, sweep_dx=0
                description="test grids")
 
 
+#: The mu(I) stage's result files in a report with ``--inertial`` (two aspects).
+INERTIAL_RESULTS = ("inertial_calibration.json", "inertial_curves.csv",
+                    "inertial_dynamics_a7.7.npz", "inertial_dynamics_a9.1.npz")
+#: report.md's mu(I) section heading.
+INERTIAL_HEADING = "## μ(I) calibrated against the grains at every width"
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     root = tmp_path_factory.mktemp("report")
@@ -27,16 +39,125 @@ def report(tmp_path_factory):
     old = os.umask(0o022)
     try:
         info = build_report(str(out), quick=True, setting=TINY, grains_dir=str(root / "grains"),
-                            n_boot=20, progress=False, workers=1)
+                            n_boot=20, progress=False, workers=1, inertial=True)
     finally:
         os.umask(old)
     return out, info
 
 
+@pytest.fixture(scope="module")
+def default_report(report, tmp_path_factory):
+    import shutil
+    inertial_out, _ = report
+    root = tmp_path_factory.mktemp("default")
+    shutil.copytree(inertial_out / "cache", root / "cache")
+    out = root / "out"
+    info = build_report(str(out), quick=True, setting=TINY,
+                        grains_dir=str(inertial_out.parent / "grains"), n_boot=20,
+                        progress=False, workers=1, cache_dir=str(root / "cache"))
+    return out, info
+
+
+def _mu_i_files(out):
+    """Every file of ``out`` (not the cache) that belongs to the mu(I) stage."""
+    return sorted(n for n in os.listdir(out) if n.startswith("inertial") or "_inertial" in n)
+
+
+def _assert_no_mu_i(out, info_figures):
+    """No mu(I) file, figure, section or mention in report.md but the one left-out line."""
+    assert _mu_i_files(out) == []
+    assert sorted(os.path.basename(p) for p in info_figures) == sorted(
+        list(FIGURES) + ["animation_a7.7_strip.png"])
+    text = (out / "report.md").read_text()
+    assert INERTIAL_HEADING not in text and "inertial_" not in text
+    said = [line for line in text.splitlines() if "μ(I)" in line or "mu(I)" in line]
+    assert len(said) == 1, said
+    for words in ("left out", "2 %", "60 t0", "creeping", "40 %",
+                  "`python -m compare report --inertial`"):
+        assert words in said[0], words
+
+
+def test_default_report_leaves_the_mu_i_stage_out(default_report):
+    out, info = default_report
+    _assert_no_mu_i(out, info["figures"])
+    assert "mu(I)" not in info["timings"]
+    for name in list(FIGURES) + ["animation_a7.7_strip.png"]:
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_inertial_report_has_the_mu_i_files_figures_and_section(report):
+    out, info = report
+    for name in INERTIAL_RESULTS + tuple(INERTIAL_FIGURES):
+        assert (out / name).stat().st_size > 0, name
+    assert {os.path.basename(p) for p in info["figures"]} >= set(INERTIAL_FIGURES)
+    assert "mu(I)" in info["timings"]
+    text = (out / "report.md").read_text()
+    assert text.count(INERTIAL_HEADING) == 1
+    for name in INERTIAL_FIGURES:
+        assert f"]({name})" in text
+    assert "left out of this report" not in text and "--inertial" not in text
+
+
+def test_the_other_results_are_the_same_with_and_without_mu_i(report, default_report):
+    # the stage is last and writes only its own files: everything else is byte-identical
+    # (the dynamics' files come from the shared stage cache; the calibration, sweeps, laws,
+    # accuracy check and width study are computed again in the default report)
+    with_mi, _ = report
+    without, _ = default_report
+    for name in ("calibration.json", "comparison.csv", "laws.csv", "accuracy.csv",
+                 "extra_fits.csv", "width_study.csv", "continuum.csv", "sweep_main.csv",
+                 "grains_runs.csv"):
+        if name.startswith("sweep_"):
+            # wall_s is the run's own time; the rest is the result
+            a, b = (pd.read_csv(d / name).drop(columns="wall_s") for d in (with_mi, without))
+            pd.testing.assert_frame_equal(a, b)
+        else:
+            assert (with_mi / name).read_bytes() == (without / name).read_bytes(), name
+
+
+def test_default_report_in_a_directory_of_an_earlier_inertial_run_does_not_show_it(
+        report, tmp_path, capsys):
+    from compare.cli import main
+    out, grains = _copy(report, tmp_path)
+    assert set(INERTIAL_RESULTS) | set(INERTIAL_FIGURES) <= set(_mu_i_files(out))
+    info = build_report(str(out), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
+                        progress=False, workers=1)
+    _assert_no_mu_i(out, info["figures"])
+    # ... and redrawing that directory (python -m compare figures) draws no mu(I) figure
+    assert main(["figures", "--out", str(out)]) == 0
+    drawn = capsys.readouterr().out.split()
+    assert sorted(os.path.basename(p) for p in drawn) == sorted(
+        list(FIGURES) + ["animation_a7.7_strip.png"])
+    assert _mu_i_files(out) == []
+
+
+def test_a_cached_mu_i_entry_is_restored_only_with_inertial(report, tmp_path, monkeypatch):
+    import shutil
+
+    import compare.inertial_report
+    from compare.report import compute
+    out, _ = report
+    grains, fresh, cache = out.parent / "grains", tmp_path / "fresh", tmp_path / "cache"
+    shutil.copytree(out / "cache", cache)
+    # the cache holds a mu(I) entry whose key the default report's inputs would match
+    assert any(n.startswith("inertial-") for n in os.listdir(cache / "stages"))
+    monkeypatch.setattr(compare.inertial_report, "calibrate_inertial", _raise)
+    info = compute(str(fresh), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
+                   progress=False, workers=1, cache_dir=str(cache))
+    assert info["stages_cached"] == ["dynamics", "continuum"] and info["stages_computed"] == []
+    assert _mu_i_files(fresh) == []
+    # asked for, the same entry is restored (not computed: calibrate_inertial would raise)
+    info = compute(str(fresh), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
+                   progress=False, workers=1, cache_dir=str(cache), inertial=True)
+    assert info["stages_cached"] == ["dynamics", "continuum", "inertial"]
+    assert all((fresh / n).read_bytes() == (out / n).read_bytes()
+               for n in INERTIAL_RESULTS if n.endswith((".json", ".csv")))
+
+
 def test_every_figure_is_a_png(report):
     out, info = report
-    assert len(info["figures"]) == len(FIGURES) + 1 >= 10
-    for name in list(FIGURES) + ["animation_a7.7_strip.png"]:
+    assert len(info["figures"]) == len(FIGURES) + len(INERTIAL_FIGURES) + 1 >= 14
+    for name in list(FIGURES) + list(INERTIAL_FIGURES) + ["animation_a7.7_strip.png"]:
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
 
@@ -130,7 +251,7 @@ def test_calibration_and_report_text(report):
     assert cal["numerics"]["dx_max"] == TINY.sweep_dx
     assert cal["setting"]["setting"] == "tiny"
     text = (out / "report.md").read_text()
-    for name in list(FIGURES) + ["animation_a7.7_strip.png"]:
+    for name in list(FIGURES) + list(INERTIAL_FIGURES) + ["animation_a7.7_strip.png"]:
         assert f"]({name})" in text
     assert "No grain data" not in text
     assert "laws.csv" in text and "comparison.csv" in text and "accuracy.csv" in text
@@ -155,7 +276,7 @@ def test_second_run_uses_the_cache(report, monkeypatch):
     # from the cache: none reaches the solver (workers=1 runs them in this process)
     monkeypatch.setattr(shallow.sweep, "_compute_point", no_solver)
     compute(str(out), quick=True, setting=TINY, grains_dir=str(out.parent / "grains"),
-            n_boot=20, progress=False, workers=1)
+            n_boot=20, progress=False, workers=1, inertial=True)
 
 
 #: The report's cached stages and their result files (``compare.stagecache``).
@@ -190,7 +311,7 @@ def test_second_run_restores_the_stages_without_computing(report, tmp_path, monk
     monkeypatch.setattr(compare.continuum, "compare_continuum", _raise)
     monkeypatch.setattr(compare.inertial_report, "calibrate_inertial", _raise)
     info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
-                   progress=False, workers=1)
+                   progress=False, workers=1, inertial=True)
     assert info["stages_cached"] == ["dynamics", "continuum", "inertial"]
     assert info["stages_computed"] == []
     assert {n: (out / n).read_bytes() for n in STAGE_FILES} == before
@@ -217,7 +338,7 @@ def test_changed_inputs_recompute_the_stages_that_read_them(report, tmp_path, mo
     mi = _counting(monkeypatch, compare.inertial_report, "calibrate_inertial")
     # more bootstrap resamples: the mu(I) calibration again, not the dynamics
     info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains), n_boot=21,
-                   progress=False, workers=1)
+                   progress=False, workers=1, inertial=True)
     assert "inertial" in info["stages_computed"] and "dynamics" in info["stages_cached"]
     assert mi and not dyn
     # one grain run rewritten (another seed's packing): every stage that reads it
@@ -227,7 +348,7 @@ def test_changed_inputs_recompute_the_stages_that_read_them(report, tmp_path, mo
     (path,) = [p for p in os.listdir(grains_copy) if p.startswith("a7.7") and p.endswith("s0.npz")]
     write_synthetic_run(str(grains_copy / path), aspect=7.7, seed=5)
     info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains_copy), n_boot=21,
-                   progress=False, workers=1)
+                   progress=False, workers=1, inertial=True)
     # the many-grain limit reads only the width-series directories (none here): still a hit
     assert info["stages_computed"] == ["dynamics", "inertial"] and dyn
     assert info["stages_cached"] == ["continuum"]

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
-from grains.params import RunParams
+from grains.params import PREPARATION_BEFORE_FIELD
 from grains.snapshots import finished_runs
 
 from .coarse import coarse_grain
@@ -115,7 +115,8 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
             row["iterations"] = meta.get("params", {}).get("iterations")
             if iterations is not None and row["iterations"] != int(iterations):
                 continue
-            row["preparation"] = meta.get("params", {}).get("preparation", RunParams.preparation)
+            row["preparation"] = meta.get("params", {}).get("preparation",
+                                                            PREPARATION_BEFORE_FIELD)
             if preparation is not None and row["preparation"] != str(preparation):
                 continue
             # runs without snapshots hold only the initial and final states

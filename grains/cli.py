@@ -158,9 +158,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--iterations", type=int, default=None,
                    help="the width series made with this many contact-solver iterations "
                         "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
-    c.add_argument("--preparation", choices=PREPARATIONS, default=RunParams.preparation,
-                   help="the width series whose columns were prepared this way (default cloud, "
-                        "the reference; layers: the layered-rain series iter{N}_layers_a*_w*)")
+    c.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                   help="the width series whose columns were prepared this way (default: the "
+                        "reference series, grains.continuum.REFERENCE_PREPARATION; layers: the "
+                        "layered-rain series iter{N}_layers_a*_w*)")
     c.add_argument("--json", action="store_true")
 
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
@@ -287,12 +288,13 @@ def _cmd_continuum(args) -> int:
 
     if args.bootstrap < 10:
         raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
-    from .continuum import REFERENCE_ITERATIONS
+    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
     iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
     if iterations < 1:
         raise ValueError(f"iterations must be >= 1, got {iterations}")
-    result = continuum(width_runs(args.directory, iterations, args.preparation),
+    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
+    result = continuum(width_runs(args.directory, iterations, preparation),
                        bootstrap=args.bootstrap)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
     return 0

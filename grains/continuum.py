@@ -47,7 +47,7 @@ import numpy as np
 import pandas as pd
 
 from .deposit import DepositMeasure
-from .params import RunParams
+from .params import PREPARATION_BEFORE_FIELD
 from .snapshots import load_run
 
 #: Quantities extrapolated (CSV columns of an ensemble, and ``runout_thick_r0``).
@@ -77,9 +77,12 @@ _P_GRID = np.arange(P_MIN, P_MAX + 0.5 * P_STEP, P_STEP)
 #: must never mix the two: :func:`width_runs` keeps one value.
 REFERENCE_ITERATIONS = 10
 #: Column preparation of the reference width series (``grains.params.PREPARATIONS``):
-#: the rain cloud. A layered-rain series (``iter{N}_layers_a*_w*``) is analysed
-#: with ``preparation="layers"`` and never mixed with it.
-REFERENCE_PREPARATION = RunParams.preparation
+#: still the rain cloud of the stored 10-iteration series. Since 18 Dec 2026 the
+#: wide boxes are re-made with the layered rain (``iter{N}_layers_a*_w*``,
+#: docs/grains.md, "Choice: the layered rain"); this switches to ``"layers"``
+#: with :data:`REFERENCE_ITERATIONS` once those series are complete. A series
+#: never mixes preparations: :func:`width_runs` keeps one.
+REFERENCE_PREPARATION = "cloud"
 
 
 def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
@@ -115,7 +118,7 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
     for d, f in zip(runs["directory"], runs["file"]):
         run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
         iters.append(int(run.meta["params"]["iterations"]))
-        preps.append(str(run.meta["params"].get("preparation", RunParams.preparation)))
+        preps.append(str(run.meta["params"].get("preparation", PREPARATION_BEFORE_FIELD)))
         thick.append(thick_front_r0(run))
     runs["iterations"] = iters
     runs["preparation"] = preps

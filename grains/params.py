@@ -20,6 +20,9 @@ PACKING_GUESS = 0.805
 VELOCITY_DTYPES = ("float32", "float16")
 #: Column preparations (see :mod:`grains.prepare`).
 PREPARATIONS = ("cloud", "layers")
+#: The preparation of every run stored before the field existed: a parameter dict
+#: without ``preparation`` is read as this, whatever :class:`RunParams` defaults to.
+PREPARATION_BEFORE_FIELD = "cloud"
 
 
 def _finite(value) -> bool:
@@ -202,6 +205,10 @@ class RunParams:
 
     @classmethod
     def from_dict(cls, data: dict) -> "RunParams":
-        """Build parameters from a dict, ignoring unknown keys."""
+        """Build parameters from a dict, ignoring unknown keys.
+
+        A dict without ``preparation`` predates that field: :data:`PREPARATION_BEFORE_FIELD`.
+        """
         names = {f.name for f in fields(cls)}
+        data = {"preparation": PREPARATION_BEFORE_FIELD, **data}
         return cls(**{k: v for k, v in data.items() if k in names})

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from grains.params import MIN_WIDTH, RunParams
+from grains.params import MIN_WIDTH, PREPARATION_BEFORE_FIELD, PREPARATIONS, RunParams
 
 
 def test_defaults_are_the_documented_ones():
@@ -48,3 +48,17 @@ def test_frozen_and_round_trip():
 def test_too_many_grains_is_refused():
     with pytest.raises(ValueError, match="aspect"):
         RunParams(aspect=1e4)
+
+
+def test_a_stored_dict_without_a_preparation_is_read_as_the_one_before_the_field():
+    # old sidecars have no "preparation": they were all the cloud, and stay so even
+    # where the default preparation is another (a subclass defaulting to the layers)
+    @dataclasses.dataclass(frozen=True)
+    class LayeredByDefault(RunParams):
+        preparation: str = "layers"
+
+    stored = {k: v for k, v in RunParams(aspect=4).to_dict().items() if k != "preparation"}
+    assert PREPARATION_BEFORE_FIELD == "cloud" and PREPARATION_BEFORE_FIELD in PREPARATIONS
+    assert LayeredByDefault(aspect=4).preparation == "layers"
+    assert LayeredByDefault.from_dict(stored).preparation == PREPARATION_BEFORE_FIELD
+    assert LayeredByDefault.from_dict({**stored, "preparation": "layers"}).preparation == "layers"

@@ -202,6 +202,18 @@ def accuracy_section(out_dir, comp, setting, inertial=True) -> str:
     return "\n".join(lines)
 
 
+def _numerics_text(runs) -> str:
+    """The grain runs' contact-solver iterations and column preparation, as a phrase."""
+    def values(column):
+        if column not in runs:
+            return "unrecorded"
+        return " and ".join(str(v) for v in sorted(set(runs[column].dropna())))
+    return (f"made with {values('iterations')} contact-solver iterations and the "
+            f"{values('preparation')} preparation (the reference series, "
+            "`grains.continuum.REFERENCE_ITERATIONS` and `REFERENCE_PREPARATION`; "
+            "the many-grain series being re-made are in docs/grains.md)")
+
+
 def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=None) -> str:
     """Write ``out_dir/report.md`` from the saved results; returns its path.
 
@@ -242,7 +254,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
         lines += [f"Grain reference: {len(runs)} pymunk runs ("
                   + ", ".join(f"a = {a:g}: {n} seed(s)" for a, n in by.items())
                   + f"), r0 = {_f(runs['r0_d'].iloc[0])} d, packing fraction "
-                  f"{_f(runs['packing_fraction'].mean())}. Figures 3, 5 and 6 use one width per aspect (the "
+                  f"{_f(runs['packing_fraction'].mean())}, {_numerics_text(runs)}. "
+                  "Figures 3, 5 and 6 use one width per aspect (the "
                   "one with most seeds). t∞ of a grain run is its `duration_99` (99 % of the "
                   "contiguous mass at rest), the closest to the paper's front-stop time; "
                   "`duration` (every grain at rest, including late surface creep) is listed "

@@ -254,6 +254,9 @@ def test_calibration_and_report_text(report):
     for name in list(FIGURES) + list(INERTIAL_FIGURES) + ["animation_a7.7_strip.png"]:
         assert f"]({name})" in text
     assert "No grain data" not in text
+    # the grain reference's numerics are stated (the synthetic sidecars, like the oldest
+    # stored runs, record 10 iterations and no preparation: the cloud)
+    assert "made with 10 contact-solver iterations and the cloud preparation" in text
     assert "laws.csv" in text and "comparison.csv" in text and "accuracy.csv" in text
     assert "the paper's setting" in text and " ± " in text
     # the synthetic runs share one width: the width table is written, empty, and says so

@@ -57,8 +57,8 @@ def _add_physics(p):
     p.add_argument("--sleeping", action="store_true", help="optional effect: pymunk sleeping")
     p.add_argument("--preparation", choices=PREPARATIONS, default=RunParams.preparation,
                    help="column preparation: the whole rain cloud at once (default) or "
-                        "batches released just above the pile (the width series' reference "
-                        "since 18 Dec 2026, docs/grains.md)")
+                        "batches released just above the pile (the preparation the width "
+                        "series are being re-made with, docs/grains.md)")
 
 
 def _physics_kw(args) -> dict:

@@ -12,7 +12,7 @@ import shutil
 import numpy as np
 
 from .ensemble import Task, run_file_name, run_tasks
-from .params import RunParams
+from .params import PREPARATIONS, RunParams
 
 #: Rolling-resistance coefficient of the ``rolling_resistance`` variant.
 ROLLING_RESISTANCE_VARIANT = 0.02
@@ -25,8 +25,9 @@ VARIANTS = {
     "rolling_resistance": lambda p: dataclasses.replace(
         p, rolling_resistance=ROLLING_RESISTANCE_VARIANT),
     "sleeping": lambda p: dataclasses.replace(p, sleeping=True),
-    "layers": lambda p: dataclasses.replace(p, preparation="layers"),
-    "cloud": lambda p: dataclasses.replace(p, preparation="cloud"),
+    # one variant per preparation, named after it (``layers``, ``cloud``)
+    **{prep: (lambda p, prep=prep: dataclasses.replace(p, preparation=prep))
+       for prep in PREPARATIONS},
 }
 
 

@@ -13,6 +13,7 @@ import pytest
 from grains.deposit import DepositMeasure
 from grains.ensemble import COLUMNS
 from grains.manifest import verify_manifest
+from grains.params import PREPARATION_BEFORE_FIELD
 from grains.snapshots import load_run
 
 from .conftest import DATA
@@ -89,7 +90,8 @@ def test_iteration_series_directories_hold_what_their_names_say(directory):
         with open(os.path.join(directory, name[:-4] + ".json"), encoding="utf-8") as fh:
             meta = json.load(fh)
         assert meta["params"]["iterations"] == int(iterations)
-        assert meta["params"].get("preparation", "cloud") == (preparation or "cloud")
+        assert (meta["params"].get("preparation", PREPARATION_BEFORE_FIELD)
+                == (preparation or PREPARATION_BEFORE_FIELD))
         if "copied_from" in meta:   # a run of another study with the same parameters and seed
             source = os.path.join(DATA, meta["copied_from"].split(" ")[0])
             with open(source, encoding="utf-8") as fh:

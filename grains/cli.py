@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,thresholds,packing,settle-probe,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,fronts,thresholds,packing,settle-probe,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -164,6 +164,27 @@ def build_parser() -> argparse.ArgumentParser:
                         "layered-rain series iter{N}_layers_a*_w*)")
     c.add_argument("--json", action="store_true")
 
+    fr = sub.add_parser("fronts", help="the deposit's front at fixed thicknesses, and its limit",
+                        description="The runout of the final deposit's front at a ladder of "
+                                    "thicknesses, fixed in r0 and in d, per width, and each "
+                                    "one's W -> inf limit (the forms and bootstrap of "
+                                    "`continuum`). Shows which part of the deposit profile "
+                                    "has reached its many-grain shape.")
+    fr.add_argument("directory", nargs="?", default="data/grains",
+                    help="data directory (default data/grains)")
+    fr.add_argument("--thicknesses-r0", default=None, metavar="LIST",
+                    help="thicknesses [r0] (default 0.05,0.1,0.2,0.3,0.5)")
+    fr.add_argument("--thicknesses-d", default=None, metavar="LIST",
+                    help="thicknesses [d] (default 1,2,3)")
+    fr.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
+    fr.add_argument("--iterations", type=int, default=None,
+                    help="the width series at this many contact-solver iterations "
+                         "(default grains.continuum.REFERENCE_ITERATIONS)")
+    fr.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                    help="the width series of this preparation "
+                         "(default grains.continuum.REFERENCE_PREPARATION)")
+    fr.add_argument("--json", action="store_true")
+
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
                        description="Re-apply the gap rule, the thick-front threshold and the "
                                    "rest speed, over ranges in grain units and fixed in r0, to "
@@ -300,6 +321,26 @@ def _cmd_continuum(args) -> int:
     return 0
 
 
+def _cmd_fronts(args) -> int:
+    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, width_runs
+    from .fronts import (THICKNESSES_D, THICKNESSES_R0, add_fronts, fronts,
+                         parse_thicknesses, to_markdown)
+
+    if args.bootstrap < 10:
+        raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
+    th_r0 = THICKNESSES_R0 if args.thicknesses_r0 is None else parse_thicknesses(args.thicknesses_r0)
+    th_d = THICKNESSES_D if args.thicknesses_d is None else parse_thicknesses(args.thicknesses_d)
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    if iterations < 1:
+        raise ValueError(f"iterations must be >= 1, got {iterations}")
+    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
+    runs = add_fronts(width_runs(args.directory, iterations, preparation), args.directory,
+                      th_r0, th_d)
+    result = fronts(runs, th_r0, th_d, bootstrap=args.bootstrap)
+    print(json.dumps(result, indent=1) if args.json else to_markdown(result))
+    return 0
+
+
 def _cmd_thresholds(args) -> int:
     from .continuum import width_runs
     from .thresholds import sensitivity, to_markdown
@@ -390,7 +431,7 @@ def _cmd_manifest(args) -> int:
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
-            "thresholds": _cmd_thresholds, "packing": _cmd_packing,
+            "fronts": _cmd_fronts, "thresholds": _cmd_thresholds, "packing": _cmd_packing,
             "settle-probe": _cmd_settle_probe,
             "manifest": _cmd_manifest}
 

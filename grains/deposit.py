@@ -202,18 +202,31 @@ class DepositMeasure:
         self.left = float(np.min(xm - rm))
         self.right = float(np.max(xm + rm))
         self.front = 0.5 * (self.right - self.left)
-        edges = _profile_edges(xm, rm)
-        top = height_profile(xm, ym, rm, edges)
-        thick = np.nonzero(top >= thickness)[0]
-        if len(thick):
-            self.thick_left = min(float(edges[thick[0]]), 0.0)
-            self.thick_right = max(float(edges[thick[-1] + 1]), 0.0)
-        else:
-            self.thick_left = self.thick_right = 0.0
+        self._edges = _profile_edges(xm, rm)
+        self._top = height_profile(xm, ym, rm, self._edges)
+        self.thick_left, self.thick_right = self.thick_edges_at(thickness)
         self.thick_front = 0.5 * (self.thick_right - self.thick_left)
         centre = np.array([-CENTRAL_HALF_WIDTH, 0.0, CENTRAL_HALF_WIDTH])
         self.central_height = float(height_profile(xm, ym, rm, centre).mean())
         self.strays = int(np.count_nonzero(~m))
+
+
+    def thick_edges_at(self, thickness):
+        """(left, right) outer edges of the outermost bins >= ``thickness`` high [d].
+
+        The same contiguous mass and height profile for every thickness, so a
+        ladder of thicknesses costs one cluster search. (0, 0) if no bin is thick.
+        """
+        thick = np.nonzero(self._top >= thickness)[0]
+        if not len(thick):
+            return 0.0, 0.0
+        return (min(float(self._edges[thick[0]]), 0.0),
+                max(float(self._edges[thick[-1] + 1]), 0.0))
+
+    def thick_front_at(self, thickness):
+        """Folded front [d] of the profile thicker than ``thickness`` [d]."""
+        left, right = self.thick_edges_at(thickness)
+        return 0.5 * (right - left)
 
 
 def front_edges(x, y, radius, gap=DEFAULT_GAP):

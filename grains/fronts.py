@@ -1,0 +1,159 @@
+"""The deposit's front at a ladder of thicknesses, and each one's many-grain limit.
+
+A front is where the final deposit's height profile (the contiguous mass,
+:class:`grains.deposit.DepositMeasure`, 1 d bins) last reaches a thickness
+``h``; the runout at ``h`` is ``(front - r0) / r0``. The gap-rule runout is the
+limit ``h -> 0`` of this family at the grain scale: the edge of the last grain
+still in contact.
+
+The thickness can be fixed in grain diameters (``h = k d``) or in the paper's
+unit (``h = theta r0``, i.e. ``theta W / 2`` d in a box W d wide). At a fixed
+deposit shape in r0 (the many-grain limit that a depth-averaged model
+describes) the fronts at a fixed ``theta`` converge as W grows, while a front
+at a fixed ``k`` d samples a thinner and thinner part of the profile,
+``h / r0 = 2 k / W``. Whether a front converges therefore says which part of
+the deposit has reached its many-grain shape, and the ladder shows it
+thickness by thickness (docs/grains.md, "The fronts at fixed thickness").
+
+Each front is extrapolated with :func:`grains.continuum.continuum` (forms in
+d/W, leave-one-width-out choice, bootstrap over seeds), nothing else: no
+thickness is chosen here, every one asked for is reported.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pandas as pd
+
+from .continuum import continuum
+from .deposit import DepositMeasure
+from .snapshots import load_run
+
+#: Thicknesses fixed in the paper's unit [r0] (0.05 r0 is 0.75 d in a 30 d box).
+THICKNESSES_R0 = (0.05, 0.1, 0.2, 0.3, 0.5)
+#: Thicknesses fixed in grain diameters [d].
+THICKNESSES_D = (1.0, 2.0, 3.0)
+#: Column of the gap-rule runout (the ensemble's ``runout``).
+GAP_RULE = "runout"
+
+
+def front_name(thickness: float, unit: str) -> str:
+    """Column name of the front at ``thickness`` [``unit``], e.g. ``front_0.1r0``."""
+    if unit not in ("r0", "d"):
+        raise ValueError(f"unit must be 'r0' or 'd', got {unit!r}")
+    if not thickness > 0:
+        raise ValueError(f"thickness must be > 0, got {thickness!r}")
+    return f"front_{thickness:g}{unit}"
+
+
+def run_fronts(run, thicknesses_r0=THICKNESSES_R0, thicknesses_d=THICKNESSES_D) -> dict:
+    """Runouts [r0] of one run's final deposit at every thickness asked for.
+
+    Parameters
+    ----------
+    run : grains.snapshots.Run or path
+        A stored run (its last frame is the deposit).
+    thicknesses_r0, thicknesses_d : sequence of float
+        Thicknesses [r0] and [d].
+
+    Returns
+    -------
+    dict
+        ``{front_name(h, unit): runout [r0]}``.
+    """
+    if isinstance(run, (str, os.PathLike)):
+        run = load_run(run)
+    r0 = float(run.meta["r0_d"])
+    m = DepositMeasure(run.x[-1].astype(float), run.y[-1].astype(float),
+                       run.radius.astype(float), run.meta["params"]["front_gap"])
+    out = {}
+    for unit, scale, values in (("r0", r0, thicknesses_r0), ("d", 1.0, thicknesses_d)):
+        for h in values:
+            out[front_name(h, unit)] = (m.thick_front_at(h * scale) - r0) / r0
+    return out
+
+
+def add_fronts(runs: pd.DataFrame, data_dir, thicknesses_r0=THICKNESSES_R0,
+               thicknesses_d=THICKNESSES_D) -> pd.DataFrame:
+    """``runs`` (:func:`grains.continuum.width_runs`) with a column per front."""
+    rows = [run_fronts(os.path.join(os.fspath(data_dir), d, f), thicknesses_r0, thicknesses_d)
+            for d, f in zip(runs["directory"], runs["file"])]
+    return pd.concat([runs.reset_index(drop=True), pd.DataFrame(rows)], axis=1)
+
+
+def fronts(runs: pd.DataFrame, thicknesses_r0=THICKNESSES_R0, thicknesses_d=THICKNESSES_D,
+           bootstrap: int | None = None) -> dict:
+    """Per aspect, every front's per-width mean and scatter and its W -> inf limit.
+
+    ``runs`` must hold the front columns (:func:`add_fronts`). Returns the
+    :func:`grains.continuum.continuum` result with the gap-rule runout and the
+    fronts as its quantities, plus ``ladder``: per quantity its thickness,
+    unit and, per width, the thickness in the other unit.
+    """
+    ladder = {GAP_RULE: {"thickness": None, "unit": "gap rule"}}
+    for unit, values in (("d", thicknesses_d), ("r0", thicknesses_r0)):
+        for h in values:
+            ladder[front_name(h, unit)] = {"thickness": float(h), "unit": unit}
+    kwargs = {} if bootstrap is None else {"bootstrap": bootstrap}
+    result = continuum(runs, quantities=tuple(ladder), **kwargs)
+    for res in result["aspects"].values():
+        res["thickness_in_other_unit"] = {
+            name: {w: (spec["thickness"] * w / 2.0 if spec["unit"] == "r0"
+                       else spec["thickness"] * 2.0 / w)
+                   for w in res["widths"]}
+            for name, spec in ladder.items() if spec["thickness"] is not None}
+    result["ladder"] = ladder
+    return result
+
+
+def to_markdown(result: dict) -> str:
+    """One table per aspect: a row per front, the widths' means, the limit."""
+    lines = []
+    if result.get("iterations") is not None:
+        lines += [f"Width series at {result['iterations']} contact-solver iterations, "
+                  f"{result.get('preparation')} preparation. Runouts [r0] of the front where "
+                  "the final deposit is at least h thick; h in d is a thinner and thinner "
+                  "part of the profile in r0 as W grows (h/r0 = 2 h_d / W).", ""]
+    for aspect, res in result["aspects"].items():
+        widths = res["widths"]
+        lines += [f"### a = {aspect:g}", "",
+                  "| front | " + " | ".join(f"{w:g} d" for w in widths)
+                  + " | limit W → ∞ | 95 % interval | ± % | form |",
+                  "|---|" + "---|" * len(widths) + "---|---|---|---|"]
+        for name, spec in result["ladder"].items():
+            if spec["thickness"] is None:
+                label = "gap rule"
+            elif spec["unit"] == "d":
+                label = f"h ≥ {spec['thickness']:g} d"
+            else:
+                label = f"h ≥ {spec['thickness']:g} r0"
+            cells = []
+            for w in widths:
+                v = res["per_width"][w][name]
+                cell = f"{v['mean']:.2f}" + (f" ± {v['std']:.2f}" if v["std"] is not None else "")
+                cells.append(cell)
+            lim = res["limits"][name]
+            form = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "") + (
+                " (p at its bound: not fixed)" if lim["p_at_bound"] else "")
+            lines.append(f"| {label} | " + " | ".join(cells)
+                         + f" | {lim['limit']:.2f} | [{lim['interval'][0]:.2f}, "
+                           f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "
+                           f"| {form} |")
+        lines.append("")
+    if result["too_few_widths"]:
+        lines.append("Aspects with fewer than three widths (no limit): " + ", ".join(
+            f"{a:g} ({', '.join(f'{w:g}' for w in ws)} d)"
+            for a, ws in result["too_few_widths"].items()))
+    return "\n".join(lines)
+
+
+def parse_thicknesses(text: str) -> tuple:
+    """``"0.1,0.2"`` -> (0.1, 0.2); every value > 0, else ValueError."""
+    try:
+        values = tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise ValueError(f"thicknesses must be numbers separated by commas, got {text!r}") from None
+    if not values or not all(np.isfinite(v) and v > 0 for v in values):
+        raise ValueError(f"thicknesses must be finite and > 0, got {text!r}")
+    return values

@@ -1,0 +1,114 @@
+"""The fronts at fixed thickness: exact on built deposits, the ladder's limits, the CLI."""
+
+import json
+import types
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from grains import deposit
+from grains import fronts as gf
+
+from .conftest import run_cli
+
+
+def _stacks(heights):
+    """Columns of touching unit grains, symmetric about x = 0: bin k holds heights[k] grains.
+
+    Bins are [k, k + 1) on the right and mirrored on the left, so the profile's
+    top in bin k is exactly heights[k] d.
+    """
+    xs, ys = [], []
+    for k, n in enumerate(heights):
+        for side in (1.0, -1.0):
+            for j in range(n):
+                xs.append(side * (k + 0.5))
+                ys.append(j + 0.5)
+    x = np.array(xs)
+    return x, np.array(ys), np.full(len(x), 0.5)
+
+
+def _run(heights, r0):
+    x, y, r = _stacks(heights)
+    return types.SimpleNamespace(meta={"r0_d": r0, "params": {"front_gap": 0.5}},
+                                 x=x[None], y=y[None], radius=r)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.integers(1, 12), min_size=1, max_size=25), st.floats(0.5, 12.5))
+def test_the_front_at_a_thickness_is_the_edge_of_the_last_bin_that_thick(heights, h):
+    x, y, r = _stacks(heights)
+    m = deposit.DepositMeasure(x, y, r)
+    thick = [k for k, n in enumerate(heights) if n >= h]
+    expect = float(thick[-1] + 1) if thick else 0.0
+    assert m.thick_front_at(h) == expect
+    # one implementation: the measure's own thick front is the ladder's rung
+    assert deposit.DepositMeasure(x, y, r, thickness=h).thick_front == expect
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.integers(1, 12), min_size=1, max_size=25),
+       st.lists(st.floats(0.1, 13.0), min_size=2, max_size=6))
+def test_a_thicker_front_is_never_further_out(heights, hs):
+    m = deposit.DepositMeasure(*_stacks(heights))
+    fronts = [m.thick_front_at(h) for h in sorted(hs)]
+    assert all(a >= b for a, b in zip(fronts, fronts[1:]))
+    assert fronts[0] <= m.front
+
+
+def test_run_fronts_in_r0_and_in_d():
+    # a wedge: 10 grains high at the centre, one less per bin outwards
+    heights = list(range(10, 0, -1))
+    out = gf.run_fronts(_run(heights, r0=4.0), thicknesses_r0=(0.5, 2.0), thicknesses_d=(3.0,))
+    # 0.5 r0 = 2 d: the last bin >= 2 high is bin 8, edge 9 -> (9 - 4) / 4; 2 r0 = 8 d:
+    # bin 2, edge 3, inside r0
+    assert out == {"front_0.5r0": 1.25, "front_2r0": -0.25, "front_3d": 1.0}
+
+
+def test_front_names_and_parsing():
+    assert gf.front_name(0.1, "r0") == "front_0.1r0"
+    assert gf.front_name(2.0, "d") == "front_2d"
+    with pytest.raises(ValueError):
+        gf.front_name(0.1, "mm")
+    with pytest.raises(ValueError):
+        gf.front_name(0.0, "d")
+    assert gf.parse_thicknesses("0.1, 0.3") == (0.1, 0.3)
+    for bad in ("", "x", "0.1,-1", "nan"):
+        with pytest.raises(ValueError):
+            gf.parse_thicknesses(bad)
+
+
+def test_each_front_gets_its_own_limit_and_its_other_unit():
+    rng = np.random.default_rng(1)
+    w = np.repeat([30.0, 40.0, 60.0, 90.0], 3)
+    runs = pd.DataFrame({"aspect": 4.0, "width": w, "seed": np.tile([0, 1, 2], 4),
+                         "grains": 100.0, "iterations": 30, "preparation": "layers",
+                         "runout": 9.0 - 60.0 / w + rng.normal(0, 1e-3, len(w)),
+                         "front_0.2r0": np.full(len(w), 6.0) + rng.normal(0, 1e-3, len(w)),
+                         "front_2d": 8.0 - 30.0 / w + rng.normal(0, 1e-3, len(w))})
+    res = gf.fronts(runs, thicknesses_r0=(0.2,), thicknesses_d=(2.0,), bootstrap=20)
+    a = res["aspects"][4.0]
+    assert a["limits"]["runout"]["limit"] == pytest.approx(9.0, abs=0.02)
+    assert a["limits"]["front_0.2r0"]["limit"] == pytest.approx(6.0, abs=0.01)
+    assert a["limits"]["front_2d"]["limit"] == pytest.approx(8.0, abs=0.02)
+    # 0.2 r0 is 0.2 W / 2 d; 2 d is 4 / W r0
+    assert a["thickness_in_other_unit"]["front_0.2r0"][90.0] == pytest.approx(9.0)
+    assert a["thickness_in_other_unit"]["front_2d"][40.0] == pytest.approx(0.1)
+    assert set(res["ladder"]) == {"runout", "front_0.2r0", "front_2d"}
+    text = gf.to_markdown(res)
+    assert "h ≥ 0.2 r0" in text and "h ≥ 2 d" in text and "gap rule" in text
+
+
+def test_cli_bad_thicknesses_are_one_line():
+    for bad in ("abc", "0.1,-2"):
+        res = run_cli("fronts", "--thicknesses-r0", bad)
+        assert res.returncode == 2 and res.stderr.count("\n") == 1, res.stderr
+        assert "thicknesses" in res.stderr
+
+
+def test_cli_help_lists_the_ladder():
+    res = run_cli("fronts", "--help")
+    assert res.returncode == 0 and "--thicknesses-r0" in res.stdout

@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,fronts,thresholds,packing,settle-probe,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,fronts,thresholds,packing,settle-probe,park,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -222,6 +222,17 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--out", default=None, help="also write the table as CSV here")
     sp.add_argument("--json", action="store_true")
 
+    pk2 = sub.add_parser("park", help="pack unfinished runs into committable files",
+                         description="Pack the work directory (checkpoint and frames) of every "
+                                     "unfinished run under DIRECTORY into OUT.npz.parked.tar.gz, "
+                                     "a file git keeps (the work directories are ignored), so a "
+                                     "run longer than a session can be committed and continued "
+                                     "elsewhere: --resume restores a parked run whose work "
+                                     "directory is missing, and the finished run deletes it. "
+                                     "Safe while the runs are running.")
+    pk2.add_argument("directory")
+    pk2.add_argument("--json", action="store_true")
+
     m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
     m.add_argument("directory")
     m.add_argument("--verify", action="store_true", help="verify instead of writing")
@@ -417,6 +428,20 @@ def pd_markdown(records) -> str:
     return "\n".join(lines)
 
 
+def _cmd_park(args) -> int:
+    from .parking import park
+
+    parked = park(args.directory)
+    if args.json:
+        print(json.dumps(parked))
+    else:
+        for p in parked:
+            print(f"{p['parked']} ({p['bytes'] / 1e6:.1f} MB)")
+        if not parked:
+            print(f"no unfinished run under {args.directory}")
+    return 0
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -432,7 +457,7 @@ def _cmd_manifest(args) -> int:
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
             "fronts": _cmd_fronts, "thresholds": _cmd_thresholds, "packing": _cmd_packing,
-            "settle-probe": _cmd_settle_probe,
+            "settle-probe": _cmd_settle_probe, "park": _cmd_park,
             "manifest": _cmd_manifest}
 
 

@@ -4,6 +4,7 @@ import json
 import os
 
 from .atomic import sha256_file, write_json
+from .parking import PARKED_SUFFIX
 
 MANIFEST_NAME = "MANIFEST.json"
 
@@ -12,7 +13,8 @@ def _files(directory):
     for root, dirs, files in os.walk(directory):
         dirs[:] = sorted(d for d in dirs if not d.endswith(".partial"))
         for name in sorted(files):
-            if name == MANIFEST_NAME or name.startswith("."):
+            # parked unfinished runs are transient, like their work directories
+            if name == MANIFEST_NAME or name.startswith(".") or name.endswith(PARKED_SUFFIX):
                 continue
             path = os.path.join(root, name)
             yield os.path.relpath(path, directory).replace(os.sep, "/"), path

@@ -34,6 +34,7 @@ from tqdm import tqdm
 
 from .atomic import check_writable
 from .checkpoint import CHECKPOINT_NAME, load_checkpoint, save_checkpoint
+from .parking import discard_parked, unpark_run
 from .collapse import begin_collapse, monitor, steps_per_monitor, summarise
 from .errors import CheckpointError, GrainsInputError, InstabilityError
 from .params import RunParams
@@ -163,6 +164,10 @@ def _load_state(params: RunParams, out) -> RunState:
         raise CheckpointError(f"corrupted checkpoint {path}: not a run state")
     if state.params != params:
         raise CheckpointError(f"checkpoint {path} was written with different parameters")
+    # the writer's directory was pickled as the path the run had then: re-point it,
+    # so a work directory moved or restored elsewhere (a parked run) writes where it is
+    if state.writer is not None:
+        state.writer.directory = work_dir(out)
     state.resumed += 1
     return state
 
@@ -280,6 +285,8 @@ def run(params: RunParams, out=None, resume: bool = False, progress: bool = Fals
     kill_after_t0 = _fault_kill_after_t0()
     wall_start = time.perf_counter()
     state = None
+    if resume:
+        unpark_run(out)     # a run parked in a committed file by an earlier session
     if resume and os.path.exists(os.path.join(work_dir(out), CHECKPOINT_NAME)):
         state = _load_state(params, out)
     if state is None:
@@ -315,6 +322,8 @@ def _discard(state: RunState, out) -> None:
         state.writer.close()
     if out is not None and os.path.exists(work_dir(out)):
         shutil.rmtree(work_dir(out))
+    if out is not None:
+        discard_parked(out)     # finished or unstable: nothing is left to resume
 
 
 def result_line(meta: dict) -> dict:

@@ -1,0 +1,115 @@
+"""Parking an unfinished run in one file that git keeps, so it can outlive a session.
+
+A run streams its frames and checkpoints to ``OUT.npz.partial/``
+(:func:`grains.runner.work_dir`), which git ignores: a machine that keeps only
+what is committed loses it, and a run longer than a working session (a 120 d
+box at a = 7.7 takes about 5 h of a core) could then never finish.
+:func:`park_run` packs that directory into ``OUT.npz.parked.tar.gz``
+(:data:`PARKED_SUFFIX`), a file that can be committed; ``--resume``
+(:func:`grains.runner.run`) restores it when the work directory has no
+checkpoint, and a finished run deletes it.
+
+The archive holds the checkpoint, read first, then the frame files: a frame
+file is then at least as long as the checkpoint says, and the frames a live run
+writes after it are dropped on resume (``FrameWriter`` truncates to the
+checkpoint's count), so a run can be parked while it runs. Members are plain
+file names, read back only from archives this module wrote (names are checked,
+nothing outside the work directory is written). gzip's header carries no time,
+so parking the same files twice gives the same bytes.
+"""
+from __future__ import annotations
+
+import glob
+import gzip
+import io
+import os
+import tarfile
+
+from .atomic import atomic_path, atomic_write_bytes
+from .checkpoint import CHECKPOINT_NAME
+
+#: Suffix of a parked run, after the run's ``.npz``.
+PARKED_SUFFIX = ".parked.tar.gz"
+#: Suffix of a run's work directory (:func:`grains.runner.work_dir`).
+WORK_SUFFIX = ".partial"
+
+
+def parked_path(out) -> str:
+    """``OUT.npz.parked.tar.gz`` of the run writing ``out``."""
+    return os.fspath(out) + PARKED_SUFFIX
+
+
+def _work_dir(out) -> str:
+    return os.fspath(out) + WORK_SUFFIX
+
+
+def park_run(out) -> dict:
+    """Pack the work directory of the run writing ``out`` into its parked file.
+
+    Returns ``{"run", "parked", "bytes"}``. Raises ValueError if the run has no
+    checkpoint (nothing to resume from).
+    """
+    wd = _work_dir(out)
+    checkpoint = os.path.join(wd, CHECKPOINT_NAME)
+    if not os.path.isfile(checkpoint):
+        raise ValueError(f"{out}: no checkpoint in {wd} to park")
+    others = sorted(n for n in os.listdir(wd)
+                    if n != CHECKPOINT_NAME and os.path.isfile(os.path.join(wd, n)))
+    target = parked_path(out)
+    with atomic_path(target) as tmp:
+        with open(tmp, "wb") as raw, \
+                gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0) as gz, \
+                tarfile.open(fileobj=gz, mode="w", format=tarfile.PAX_FORMAT) as tar:
+            for name in [CHECKPOINT_NAME] + others:
+                with open(os.path.join(wd, name), "rb") as fh:
+                    data = fh.read()     # the checkpoint first: see the module docstring
+                info = tarfile.TarInfo(name)
+                info.size, info.mtime, info.mode = len(data), 0, 0o644
+                tar.addfile(info, io.BytesIO(data))
+    return {"run": os.fspath(out), "parked": target, "bytes": os.path.getsize(target)}
+
+
+def unpark_run(out) -> bool:
+    """Restore a parked run's work directory if it has no checkpoint; True if restored.
+
+    The parked file is kept (the run may be interrupted again before it is
+    parked anew); a finished run removes it (:func:`discard_parked`).
+    """
+    target = parked_path(out)
+    wd = _work_dir(out)
+    if not os.path.isfile(target) or os.path.isfile(os.path.join(wd, CHECKPOINT_NAME)):
+        return False
+    try:
+        with tarfile.open(target, mode="r:gz") as tar:
+            members = tar.getmembers()
+            names = [m.name for m in members]
+            if (CHECKPOINT_NAME not in names or
+                    any(not m.isfile() or os.path.basename(m.name) != m.name
+                        or m.name in ("", ".", "..") for m in members)):
+                raise ValueError(f"{target}: not a parked run (members {names})")
+            os.makedirs(wd, exist_ok=True)
+            for m in members:
+                atomic_write_bytes(os.path.join(wd, m.name), tar.extractfile(m).read())
+    except (tarfile.TarError, OSError, EOFError) as exc:
+        raise ValueError(f"{target}: cannot restore the parked run: {exc}") from None
+    return True
+
+
+def discard_parked(out) -> None:
+    """Remove the parked file of a finished run, if any."""
+    target = parked_path(out)
+    if os.path.exists(target):
+        os.remove(target)
+
+
+def park(directory) -> list:
+    """Park every unfinished run (a work directory with a checkpoint) under ``directory``.
+
+    Returns one :func:`park_run` dict per run, in path order.
+    """
+    if not os.path.isdir(directory):
+        raise ValueError(f"directory {directory} does not exist")
+    pattern = os.path.join(os.fspath(directory), "**", "*.npz" + WORK_SUFFIX)
+    outs = [p[:-len(WORK_SUFFIX)] for p in sorted(glob.glob(pattern, recursive=True))
+            if os.path.isfile(os.path.join(p, CHECKPOINT_NAME))]
+    return [park_run(out) for out in outs]

@@ -1,4 +1,4 @@
-"""Command line: ``python -m compare report|calibrate|figures|animate ...``.
+"""Command line: ``python -m compare report|calibrate|profiles|figures|animate ...``.
 
 Lengths in r0, times in t0 = sqrt(2 r0/g). Long jobs print their stages
 with elapsed time and progress bars on stderr (``--quiet`` silences them).
@@ -14,6 +14,9 @@ import os
 import sys
 
 from shallow.cli import EXIT_BAD_INPUT, OneLineParser
+
+from grains.fronts import THICKNESSES_R0, parse_thicknesses
+from grains.params import PREPARATIONS
 
 from .accuracy import SETTINGS
 
@@ -102,6 +105,39 @@ def build_parser() -> argparse.ArgumentParser:
                    help="print JSON (keys mu, interval, numerics, aspect_used, ...; with --law "
                         "inertial: mu_s, mu_2, I0, intervals, per_group, coulomb_single, ...)")
 
+    pr = sub.add_parser("profiles", help="the deposit profile, rung by rung: grains per width "
+                                         "and as W -> inf, against shallow water",
+                        description="The runout of the final deposit's front at a ladder of "
+                                    "thicknesses h [r0] (rungs), per box width (seed mean and sd) "
+                                    "and extrapolated to W -> inf (95 % bootstrap interval), "
+                                    "for every aspect with runs at three widths or more, beside "
+                                    "planar shallow water (mu = 0.45) at the columns' measured "
+                                    "aspect (its W -> inf limit for the limit row) with its "
+                                    "half-grid error. Prints one markdown table per aspect; "
+                                    "--out writes profiles.csv and profiles.npz.")
+    pr.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
+    pr.add_argument("--iterations", type=_positive_int, default=None,
+                    help="the width series at this many contact-solver iterations (default "
+                         "grains.continuum.REFERENCE_ITERATIONS)")
+    pr.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                    help="the width series of this column preparation (default "
+                         "grains.continuum.REFERENCE_PREPARATION)")
+    pr.add_argument("--thicknesses", type=_thicknesses, default=None, metavar="LIST",
+                    help="rungs [r0], comma-separated (default "
+                         + ",".join(f"{t:g}" for t in THICKNESSES_R0) + ")")
+    pr.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
+                    help="shallow-water numerics (default 'accurate': MUSCL-Hancock MC, 3200 "
+                         "cells, error from 1600)")
+    pr.add_argument("--bootstrap", type=_positive_int, default=400,
+                    help="bootstrap resamples of the limits (default 400)")
+    pr.add_argument("--workers", type=_positive_int, default=2,
+                    help="processes for the shallow-water runs (default 2)")
+    pr.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
+    pr.add_argument("--out", default=None, help="write profiles.csv and profiles.npz here")
+    pr.add_argument("--json", action="store_true",
+                    help="print JSON (meta, rows: one per aspect, width or 'limit', rung; files)")
+    pr.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
     f = sub.add_parser("figures", help="redraw every figure from the results in --out",
                        description="Redraw the figures from a report directory's saved results.")
     f.add_argument("--out", required=True, help="report directory")
@@ -127,6 +163,14 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
     return p
+
+
+def _thicknesses(text):
+    """Rungs [r0] of ``--thicknesses``: finite numbers > 0, comma-separated."""
+    try:
+        return parse_thicknesses(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _finite(text):
@@ -340,6 +384,44 @@ def _report(args):
               f"{out['wall_s']:.1f} s)")
 
 
+def _profiles(args):
+    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+
+    from .accuracy import get_setting
+    from .grainruns import default_data_dir
+    from .profiles import compare_profiles, save_profiles, to_json, to_markdown
+    from .progress import Stages
+    from .report import ensure_out_dir
+    from .sweeps import Runner
+
+    data = args.grains or default_data_dir()
+    if not os.path.isdir(data):
+        raise ValueError(f"grains: {data} is not a directory")
+    if args.out is not None:
+        ensure_out_dir(args.out)
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
+    setting = get_setting(args.setting)
+    stages = Stages(quiet=args.quiet)
+    stages.warm_up([setting.numerics])
+    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    try:
+        with stages.stage("profiles", f"{iterations} iterations, {preparation}; shallow water "
+                          f"on the {setting.name} setting"):
+            res = compare_profiles(data, iterations, preparation,
+                                   args.thicknesses or THICKNESSES_R0, setting,
+                                   bootstrap=args.bootstrap, runner=runner)
+    finally:
+        runner.close()
+    files = save_profiles(args.out, res) if args.out is not None else None
+    if args.json:
+        print(json.dumps(to_json(res, files), default=float))
+    else:
+        print(to_markdown(res))
+        for path in files or []:
+            print(f"wrote {path}")
+
+
 def _figures(args):
     from .report import draw
     for path in draw(args.out, progress=False):
@@ -390,8 +472,8 @@ def _animate(args):
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    commands = {"calibrate": _calibrate, "report": _report, "figures": _figures,
-                "animate": _animate}
+    commands = {"calibrate": _calibrate, "report": _report, "profiles": _profiles,
+                "figures": _figures, "animate": _animate}
     try:
         commands[args.command](args)
     except ValueError as exc:

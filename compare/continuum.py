@@ -86,6 +86,12 @@ def _summary(summary, r, h) -> dict:
 class ShallowWater:
     """Planar raining column values at (aspect, mu), memoised, with half-grid errors.
 
+    The memo keeps every solved point's summary and its final profile (cell
+    centres r [r0], heights h [r0]), so the deposit profile
+    (:mod:`compare.profiles`) reads its fronts at any thickness from the same
+    solutions (:meth:`profile`, :meth:`fronts`): one instance shared by the
+    report's continuum and profile stages solves each point once.
+
     Parameters
     ----------
     setting : str or compare.accuracy.Setting
@@ -102,14 +108,16 @@ class ShallowWater:
         if runner is not None and runner.numerics != self.setting.numerics:
             raise ValueError("runner: its numerics are not the setting's")
         self._cache = {}
+        self._profiles = {}
 
     @staticmethod
     def _key(aspect, mu, cells) -> tuple:
         # cells: a fixed count or a Resolution (hashable), normalised so both spell one key
         return (round(float(aspect), 12), round(float(mu), 12), resolution(cells))
 
-    def prefetch(self, triples) -> None:
-        """Solve every (aspect, mu, cells) not yet known in one batch on the runner."""
+    def prefetch(self, triples, desc="continuum") -> None:
+        """Solve every (aspect, mu, cells) not yet known in one batch on the runner
+        (``desc`` names its progress bar)."""
         todo = sorted({self._key(*t) for t in triples} - set(self._cache),
                       key=lambda k: (k[0], k[1], k[2].cells, k[2].dx or 0.0))
         if not todo:
@@ -119,9 +127,13 @@ class ShallowWater:
                 self._solve(*key)
             return
         results = self.runner.results([column_point(a, m, n) for a, m, n in todo],
-                                      desc=f"continuum ({len(todo)} runs)")
+                                      desc=f"{desc} ({len(todo)} runs)")
         for key, (row, r, h) in zip(todo, results):
-            self._cache[key] = _summary(row, r, h)
+            self._keep(key, row, r, h)
+
+    def _keep(self, key, summary, r, h) -> None:
+        self._cache[key] = _summary(summary, r, h)
+        self._profiles[key] = (np.asarray(r, float), np.asarray(h, float))
 
     def _solve(self, aspect, mu, cells) -> dict:
         key = self._key(aspect, mu, cells)
@@ -130,8 +142,29 @@ class ShallowWater:
                 self.prefetch([key])
             else:
                 res = solve_column(column_point(aspect, mu, cells), self.setting.numerics)
-                self._cache[key] = _summary(res.summary(), res.r, res.h)
+                self._keep(key, res.summary(), res.r, res.h)
         return self._cache[key]
+
+    def profile(self, aspect, mu=PAPER_MU, cells=None) -> tuple:
+        """Final profile ``(r, h)`` [r0] at (aspect, mu) on ``cells`` (default the setting's)."""
+        key = self._key(aspect, mu, int(cells or self.setting.cells))
+        self._solve(*key)
+        return self._profiles[key]
+
+    def fronts(self, aspect, thicknesses, mu=PAPER_MU, cells=None) -> tuple:
+        """Runouts [r0] of the final layer's front thicker than each of ``thicknesses`` [r0].
+
+        Returns ``(fronts, errors)``, arrays like ``thicknesses``: the front on
+        ``cells`` (default the setting's) and its half-grid estimate
+        (:func:`compare.accuracy.richardson_error` against ``cells // 2``). NaN
+        where no cell is that thick.
+        """
+        cells = int(cells or self.setting.cells)
+        fine = np.array([thick_front_of(*self.profile(aspect, mu, cells), t)
+                         for t in thicknesses], float)
+        coarse = np.array([thick_front_of(*self.profile(aspect, mu, cells // 2), t)
+                           for t in thicknesses], float)
+        return fine, np.asarray(richardson_error(fine, coarse), float)
 
     def needs(self, aspects) -> list:
         """The (aspect, mu, cells) that :meth:`values` and the calibration ask for at ``aspects``."""
@@ -156,6 +189,16 @@ class ShallowWater:
         return {"setting": self.setting.name, "scheme": scheme_name(self.setting.numerics),
                 "cells": int(self.setting.cells), "calibration_cells": int(self.setting.sweep_cells),
                 "calibration_dx_max": self.setting.sweep_dx}
+
+
+def shared_model(model, setting, runner=None) -> ShallowWater:
+    """``model`` if given (ValueError unless it is on ``setting``), else a new :class:`ShallowWater`."""
+    if model is None:
+        return ShallowWater(setting, runner)
+    if model.setting != get_setting(setting):
+        raise ValueError(f"model: its setting {model.setting.name!r} is not "
+                         f"{get_setting(setting).name!r}")
+    return model
 
 
 def fit_mu(aspects, targets, model: ShallowWater, splines=None):
@@ -184,11 +227,13 @@ def _interval(values):
 
 
 def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
-                      runner=None) -> dict:
+                      runner=None, model=None) -> dict:
     """Grains per width and in the limit, shallow water beside them, mu per width and at the limit.
 
     ``runner`` (a :class:`compare.sweeps.Runner` on the setting's numerics)
     runs the shallow-water points in parallel and through its cache.
+    ``model`` (a :class:`ShallowWater` on ``setting``, e.g. shared with the
+    deposit profile of :mod:`compare.profiles`) is used instead of a new one.
 
     Returns
     -------
@@ -213,7 +258,7 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
                          f"{data_dir} (widths per aspect: "
                          + ", ".join(f"a = {a:g}: {w}" for a, w in result["too_few_widths"].items())
                          + ")")
-    model = ShallowWater(setting, runner)
+    model = shared_model(model, setting, runner)
     # every shallow-water point at once: parallel on the runner, cached with the sweeps
     model.prefetch(model.needs(
         [s["aspect_measured"]["mean"] for res in result["aspects"].values()

@@ -17,8 +17,11 @@ elapsed time on stderr (:mod:`compare.progress`; ``progress=False`` is quiet):
    (``animation_a7.7.npz``); the box-width study (``width_study.csv``); the
    grains' many-grain limit beside shallow water (``continuum.csv``,
    ``continuum_mu.csv``, ``continuum_runs.csv``, ``continuum_fits.json``;
-   :mod:`compare.continuum`); with ``inertial=True`` (``--inertial``) also mu(I)
-   fitted to every grain run (``inertial_calibration.json``,
+   :mod:`compare.continuum`); the deposit profile rung by rung, grains per
+   width and in the limit against shallow water (``profiles.csv``,
+   ``profiles.npz``; :mod:`compare.profiles`: it reuses the continuum stage's
+   shallow-water solutions, no solver run of its own); with ``inertial=True``
+   (``--inertial``) also mu(I) fitted to every grain run (``inertial_calibration.json``,
    ``inertial_curves.csv``, ``inertial_dynamics_a*.npz``;
    :mod:`compare.inertial_report`).
 2. draw (:func:`draw`): every figure is drawn from those files only, then
@@ -31,7 +34,8 @@ creeping; it was about 40 % of a cold report's solver work. Without it the
 report says so in one line, draws none of its figures, and removes an earlier
 ``--inertial`` run's mu(I) files from ``out_dir``.
 
-The dynamics, the many-grain limit and the mu(I) stage are deterministic and
+The dynamics, the many-grain limit, the deposit profile and the mu(I) stage are
+deterministic and
 dear; their files are cached in ``cache_dir/stages`` under a hash of
 everything they read and of the code they run (:mod:`compare.stagecache`),
 so a second report with nothing changed restores them instead of computing
@@ -63,8 +67,8 @@ from .calibrate import calibrate
 from .dynamics import (COMPARISON_COLUMNS, GRAIN_T_INF, comparison_rows, dynamics, pick_width,
                        setting_summary)
 from .extrafits import extra_fits
-from .figures import FIGURES, INERTIAL_FIGURES
-from .figures.saved import DYNAMICS_KIND, dynamics_path
+from .figures import FIGURES, INERTIAL_FIGURES, PROFILE_FIGURES
+from .figures.saved import DYNAMICS_KIND, dynamics_path, has_profiles
 from .grainruns import default_data_dir, find_runs, reference_width
 from .inertial_report import has_inertial, remove_inertial_results
 from .widths import width_study
@@ -205,13 +209,24 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner, inerti
             return runner.table([column_point(a, 0.45, cells) for a in aspects], desc="widths")
         write_csv(os.path.join(out_dir, "width_study.csv"), width_study(runs, shallow_water))
 
+    # one shallow-water model for the continuum and profile stages: the second solves nothing
+    from .continuum import ShallowWater
+    model, shared = ShallowWater(setting, runner), {}
+    series = width_series_files(grains_dir)
     with stages.stage("continuum", "grains extrapolated to W -> inf, shallow water and mu beside "
                       "them") as st:
-        inputs = {"grains": width_series_files(grains_dir), "setting": setting,
-                  "n_boot": int(n_boot)}
+        inputs = {"grains": series, "setting": setting, "n_boot": int(n_boot)}
         st["done"] = cache.run("continuum", out_dir, inputs, STAGE_MODULES,
                                lambda: save_continuum_results(out_dir, grains_dir, setting,
-                                                              n_boot, runner))
+                                                              n_boot, runner, model, shared))
+
+    with stages.stage("profiles", "the deposit profile rung by rung, grains per width and as "
+                      "W -> inf, shallow water beside") as st:
+        inputs = {"grains": series, "setting": setting, "n_boot": int(n_boot)}
+        st["done"] = cache.run("profiles", out_dir, inputs, STAGE_MODULES,
+                               lambda: save_profiles_results(out_dir, grains_dir, setting, n_boot,
+                                                             model, shared.get("runs"),
+                                                             shared.get("grains")))
 
     if inertial:
         _inertial_stage(out_dir, quick, setting, n_boot, stages, runner, runs, cache)
@@ -317,17 +332,49 @@ def save_inertial_results(out_dir, runs, runner, setting, n_boot, quick) -> dict
     return {"mu_s": mi.get("mu_s"), "mu_2": mi.get("mu_2")}
 
 
-def save_continuum_results(out_dir, grains_dir, setting, n_boot, runner=None) -> str:
-    """The many-grain limit beside shallow water (:mod:`compare.continuum`); a one-line summary."""
+def save_continuum_results(out_dir, grains_dir, setting, n_boot, runner=None, model=None,
+                           shared=None) -> str:
+    """The many-grain limit beside shallow water (:mod:`compare.continuum`); a one-line summary.
+
+    ``model``: the :class:`compare.continuum.ShallowWater` to solve on (shared with the
+    profile stage); ``shared``: a dict that receives the grain runs read (``runs``) and
+    their limits (``grains``), so the profile stage need not list them or extrapolate the
+    gap rule and the measured aspect again.
+    """
     from .continuum import compare_continuum, save_continuum
     try:
-        res = compare_continuum(grains_dir, setting, bootstrap=n_boot, runner=runner)
+        res = compare_continuum(grains_dir, setting, bootstrap=n_boot, runner=runner,
+                                model=model)
     except ValueError as exc:       # no width series: the files say so, empty
         save_continuum(out_dir, None)
         return f"none ({' '.join(str(exc).split())[:120]})"
+    if shared is not None:
+        shared.update(runs=res["runs"], grains=res["grains"])
     save_continuum(out_dir, res)
     return ", ".join(f"a = {a:g}: {len(r['widths'])} widths"
                      for a, r in res["grains"]["aspects"].items())
+
+
+def save_profiles_results(out_dir, grains_dir, setting, n_boot, model=None, runs=None,
+                          known=None) -> str:
+    """The deposit profile of the reference series against shallow water (:mod:`compare.profiles`),
+    saved; a one-line summary.
+
+    ``model`` (shared with the continuum stage), ``runs`` (the width series that stage
+    read) and ``known`` (its grain limits) spare the solver runs, the listing and the
+    gap-rule and measured-aspect extrapolations; without them the points come from the
+    runner's cache and the rest is computed here.
+    """
+    from .profiles import compare_profiles, save_profiles
+    try:
+        res = compare_profiles(grains_dir, setting=setting, bootstrap=n_boot, model=model,
+                               runs=runs, known=known)
+    except ValueError as exc:       # no width series: the files say so, empty
+        save_profiles(out_dir, None)
+        return f"none ({' '.join(str(exc).split())[:120]})"
+    save_profiles(out_dir, res)
+    return ", ".join(f"a = {a:g}: {len(e['widths'])} widths, {len(res['meta']['ladder_r0'])} rungs"
+                     for a, e in res["envelopes"].items())
 
 
 def ensure_out_dir(out_dir) -> None:
@@ -361,7 +408,9 @@ def draw(out_dir, progress=True, stages=None, workers=1, inertial=None) -> list:
     from .animate import STRIP_NAME, write_strip
     stages = stages or Stages(quiet=not progress)
     inertial = has_inertial(out_dir) if inertial is None else inertial
-    figures = {**FIGURES, **(INERTIAL_FIGURES if inertial else {})}
+    # the deposit profile where its files are (a directory from before it may lack them)
+    figures = {**FIGURES, **(PROFILE_FIGURES if has_profiles(out_dir) else {}),
+               **(INERTIAL_FIGURES if inertial else {})}
     calls = [(plot, (out_dir, os.path.join(out_dir, name)), {}) for name, plot in figures.items()]
     calls.append((write_strip, (out_dir, os.path.join(out_dir, STRIP_NAME), ANIMATION_ASPECT), {}))
     with stages.stage("figures", f"{len(calls)} PNG files from the saved results") as st:

@@ -334,6 +334,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
               "uses the width with most seeds.", "", width_section(out_dir), ""]
     lines += ["## The many-grain limit: shallow water against the grains as W → ∞ "
               "(`continuum.csv`)", "", continuum_section(out_dir), ""]
+    lines += ["## The deposit profile against shallow water (`profiles.csv`)", "",
+              profiles_section(out_dir), ""]
     if inertial:
         from .reportmd_inertial import inertial_section
         lines += ["## μ(I) calibrated against the grains at every width "
@@ -403,7 +405,7 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
               "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `continuum*.csv`, "
-              "`continuum_fits.json`, `calibration.json`, "
+              "`continuum_fits.json`, `profiles.csv`, `profiles.npz`, `calibration.json`, "
               "`grains_runs.csv`, `animation_a7.7.npz`.", ""]
     path = os.path.join(out_dir, "report.md")
     atomic_write_bytes(path, "\n".join(lines).encode())
@@ -645,3 +647,56 @@ def continuum_section(out_dir) -> str:
               markdown_table(pd.DataFrame(mrows)), "", "### Verdict", ""]
     lines += [f"- {s}" for s in continuum_verdict(table, mu)]
     return "\n".join(lines)
+
+
+def profile_status(r) -> str:
+    """``inside`` if shallow water ± its error meets the limit's 95 % interval, else
+    ``above``/``below`` (one row of ``profiles.csv`` at width = inf)."""
+    s, e = float(r["sw"]), float(r["sw_error"])
+    lo, hi = float(r["grain_low"]), float(r["grain_high"])
+    if not np.isfinite(s):
+        return "—"
+    return "inside" if (s + e >= lo and s - e <= hi) else ("above" if s > hi else "below")
+
+
+def profiles_section(out_dir) -> str:
+    """The deposit profile (:mod:`compare.profiles`): the figure and the table at the limit."""
+    from .figures.saved import has_profiles, read_profiles
+    if not has_profiles(out_dir):
+        return "The deposit profile was not computed."
+    table, _, meta = read_profiles(out_dir)
+    if not len(table):
+        return ("![](figure_profiles.png)\n\nNo aspect ratio has grain runs at three box widths "
+                "or more, so there is no deposit profile in the limit to set shallow water "
+                "against.")
+    num = meta.get("numerics") or {}
+    lim = table[~np.isfinite(table["width"])].copy()
+    lim["_gap"] = ~np.isfinite(lim["thickness_r0"])
+    lim = lim.sort_values(["aspect", "_gap", "thickness_r0"], ascending=[True, False, True])
+    rows = [{"a": f"{r['aspect']:g}", "rung": r["rung"],
+             "grain limit W → ∞ [95 %]": f"**{_f(r['grain'], 4)}** [{_f(r['grain_low'], 4)}, "
+                                         f"{_f(r['grain_high'], 4)}] ({r['form']})",
+             "SW ± error": _pm(r["sw"], r["sw_error"]),
+             "SW vs grains": _pct(r["difference"]),
+             "SW against the interval": profile_status(r),
+             "measured a (SW)": f"{r['aspect_used']:.3f}"} for _, r in lim.iterrows()]
+    ladder = ", ".join(f"{h:g}" for h in meta.get("ladder_r0", []))
+    fine = meta.get("fine_ladder_r0") or [float("nan")]
+    text = ["![](figure_profiles.png)", "",
+            "The gap-rule runout keeps growing with the box width while the thick part of the "
+            "deposit converges, so the deposit is compared thickness by thickness. Per aspect "
+            "with runs at three box widths or more (the width series at "
+            f"{meta.get('iterations')} contact-solver iterations, {meta.get('preparation')} "
+            f"preparation, as above), the runout [r0] of the final deposit's front where it is at least "
+            f"h thick, h = {ladder} r0 (`grains.fronts`), is extrapolated to W → ∞ like every "
+            "quantity above (forms in d/W, 95 % bootstrap over seeds, "
+            f"{meta.get('bootstrap')} resamples). Shallow water (μ = "
+            f"{_f(meta.get('paper_mu'))}, {num.get('scheme')}, {num.get('cells')} cells, ± the "
+            "half-grid estimate) runs at the measured aspect's limit, as in the section above "
+            "(the same solutions); its front at h is the farthest cell with at least h, and "
+            "its gap-rule row is its own runout. The figure draws each width's envelope (the "
+            f"seed-mean front at every h from {_f(min(fine))} to {_f(max(fine))} r0), the "
+            "limits with their intervals and shallow water's final profile; `profiles.csv` "
+            "also holds every width's row (grain mean ± sd, shallow water at that width's "
+            "measured aspect).", "", markdown_table(pd.DataFrame(rows))]
+    return "\n".join(text)

@@ -4,9 +4,12 @@
 figures of every report. ``INERTIAL_FIGURES`` (the same form) are the mu(I)
 stage's, drawn only by a report run with ``--inertial`` (or, in ``python -m
 compare figures``, from a directory that holds that stage's results).
+``PROFILE_FIGURES`` are the deposit profile's (:mod:`compare.profiles`), drawn
+where its files are (every report writes them; an older directory may not
+hold them).
 """
 from . import extra, fig1_runout, fig2_deposits, fig3_front, fig4_duration, fig7_energy
-from . import fig56_profiles, fig_continuum, fig_inertial
+from . import fig56_profiles, fig_continuum, fig_inertial, fig_profiles
 
 FIGURES = {
     "figure1_runout_height.png": fig1_runout.plot,
@@ -21,5 +24,6 @@ FIGURES = {
     "figure_continuum.png": fig_continuum.plot,
 }
 INERTIAL_FIGURES = dict(fig_inertial.FIGURES)
+PROFILE_FIGURES = {"figure_profiles.png": fig_profiles.plot}
 
-__all__ = ["FIGURES", "INERTIAL_FIGURES"]
+__all__ = ["FIGURES", "INERTIAL_FIGURES", "PROFILE_FIGURES"]

@@ -74,3 +74,37 @@ def read_continuum(results_dir):
     if fits is None:
         raise ValueError(f"results: {os.path.join(results_dir, CONTINUUM_FITS)} is missing")
     return table(CONTINUUM_TABLE), table(CONTINUUM_MU), table(CONTINUUM_RUNS), fits
+
+
+#: Files of the deposit profile (written by ``compare.profiles.save_profiles``).
+PROFILES_TABLE = "profiles.csv"
+PROFILES_NPZ = "profiles.npz"
+PROFILES_KIND = "compare-profiles"
+
+
+def has_profiles(results_dir) -> bool:
+    """Whether ``results_dir`` holds the deposit profile's files (both of them)."""
+    return all(os.path.exists(os.path.join(results_dir, n)) for n in (PROFILES_TABLE, PROFILES_NPZ))
+
+
+def read_profiles(results_dir):
+    """(table, per-aspect arrays, meta) of the saved deposit profile.
+
+    The arrays are ``{aspect: {"widths": (W,) [d], "envelopes": (W, F) [r0],
+    "fine_ladder": (F,) [r0], "sw_x": r - r0 [r0], "sw_h": h [r0]}}``; an empty
+    table and no aspect if no aspect had a width series. ValueError if a file
+    is missing or damaged.
+    """
+    path = os.path.join(results_dir, PROFILES_TABLE)
+    if not os.path.exists(path):
+        raise ValueError(f"results: {path} is missing (run the compute stage first)")
+    try:
+        table = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        table = pd.DataFrame()
+    arrays, meta = load_npz(os.path.join(results_dir, PROFILES_NPZ), PROFILES_KIND)
+    fine = arrays["fine_ladder"]
+    per = {float(a): {"widths": arrays[f"widths_{i}"], "envelopes": arrays[f"envelopes_{i}"],
+                      "fine_ladder": fine, "sw_x": arrays[f"sw_x_{i}"], "sw_h": arrays[f"sw_h_{i}"]}
+           for i, a in enumerate(arrays["aspects"])}
+    return table, per, meta

@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 from compare.accuracy import ACCURATE, Setting
-from compare.figures import FIGURES, INERTIAL_FIGURES
+from compare.figures import FIGURES, INERTIAL_FIGURES, PROFILE_FIGURES
 from compare.report import build_report, ensure_out_dir
 
 from .synthetic import write_ensemble
@@ -67,7 +67,7 @@ def _assert_no_mu_i(out, info_figures):
     """No mu(I) file, figure, section or mention in report.md but the one left-out line."""
     assert _mu_i_files(out) == []
     assert sorted(os.path.basename(p) for p in info_figures) == sorted(
-        list(FIGURES) + ["animation_a7.7_strip.png"])
+        list(FIGURES) + list(PROFILE_FIGURES) + ["animation_a7.7_strip.png"])
     text = (out / "report.md").read_text()
     assert INERTIAL_HEADING not in text and "inertial_" not in text
     said = [line for line in text.splitlines() if "μ(I)" in line or "mu(I)" in line]
@@ -81,7 +81,7 @@ def test_default_report_leaves_the_mu_i_stage_out(default_report):
     out, info = default_report
     _assert_no_mu_i(out, info["figures"])
     assert "mu(I)" not in info["timings"]
-    for name in list(FIGURES) + ["animation_a7.7_strip.png"]:
+    for name in list(FIGURES) + list(PROFILE_FIGURES) + ["animation_a7.7_strip.png"]:
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
 
 
@@ -105,8 +105,8 @@ def test_the_other_results_are_the_same_with_and_without_mu_i(report, default_re
     with_mi, _ = report
     without, _ = default_report
     for name in ("calibration.json", "comparison.csv", "laws.csv", "accuracy.csv",
-                 "extra_fits.csv", "width_study.csv", "continuum.csv", "sweep_main.csv",
-                 "grains_runs.csv"):
+                 "extra_fits.csv", "width_study.csv", "continuum.csv", "profiles.csv",
+                 "sweep_main.csv", "grains_runs.csv"):
         if name.startswith("sweep_"):
             # wall_s is the run's own time; the rest is the result
             a, b = (pd.read_csv(d / name).drop(columns="wall_s") for d in (with_mi, without))
@@ -127,7 +127,7 @@ def test_default_report_in_a_directory_of_an_earlier_inertial_run_does_not_show_
     assert main(["figures", "--out", str(out)]) == 0
     drawn = capsys.readouterr().out.split()
     assert sorted(os.path.basename(p) for p in drawn) == sorted(
-        list(FIGURES) + ["animation_a7.7_strip.png"])
+        list(FIGURES) + list(PROFILE_FIGURES) + ["animation_a7.7_strip.png"])
     assert _mu_i_files(out) == []
 
 
@@ -144,20 +144,23 @@ def test_a_cached_mu_i_entry_is_restored_only_with_inertial(report, tmp_path, mo
     monkeypatch.setattr(compare.inertial_report, "calibrate_inertial", _raise)
     info = compute(str(fresh), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
                    progress=False, workers=1, cache_dir=str(cache))
-    assert info["stages_cached"] == ["dynamics", "continuum"] and info["stages_computed"] == []
+    assert info["stages_cached"] == ["dynamics", "continuum", "profiles"]
+    assert info["stages_computed"] == []
     assert _mu_i_files(fresh) == []
     # asked for, the same entry is restored (not computed: calibrate_inertial would raise)
     info = compute(str(fresh), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
                    progress=False, workers=1, cache_dir=str(cache), inertial=True)
-    assert info["stages_cached"] == ["dynamics", "continuum", "inertial"]
+    assert info["stages_cached"] == ["dynamics", "continuum", "profiles", "inertial"]
     assert all((fresh / n).read_bytes() == (out / n).read_bytes()
                for n in INERTIAL_RESULTS if n.endswith((".json", ".csv")))
 
 
 def test_every_figure_is_a_png(report):
     out, info = report
-    assert len(info["figures"]) == len(FIGURES) + len(INERTIAL_FIGURES) + 1 >= 14
-    for name in list(FIGURES) + list(INERTIAL_FIGURES) + ["animation_a7.7_strip.png"]:
+    assert len(info["figures"]) == (len(FIGURES) + len(PROFILE_FIGURES) + len(INERTIAL_FIGURES)
+                                    + 1) >= 15
+    for name in (list(FIGURES) + list(PROFILE_FIGURES) + list(INERTIAL_FIGURES)
+                 + ["animation_a7.7_strip.png"]):
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
 
@@ -251,7 +254,8 @@ def test_calibration_and_report_text(report):
     assert cal["numerics"]["dx_max"] == TINY.sweep_dx
     assert cal["setting"]["setting"] == "tiny"
     text = (out / "report.md").read_text()
-    for name in list(FIGURES) + list(INERTIAL_FIGURES) + ["animation_a7.7_strip.png"]:
+    for name in (list(FIGURES) + list(PROFILE_FIGURES) + list(INERTIAL_FIGURES)
+                 + ["animation_a7.7_strip.png"]):
         assert f"]({name})" in text
     assert "No grain data" not in text
     # the grain reference's numerics are stated (the synthetic sidecars, like the oldest
@@ -266,6 +270,10 @@ def test_calibration_and_report_text(report):
     assert "## The many-grain limit" in text
     assert "No aspect ratio has grain runs at three box widths or more" in text
     assert len(pd.read_csv(out / "continuum_mu.csv")) == 0
+    # ... and the deposit profile's files too, with its section saying so
+    assert "## The deposit profile against shallow water" in text
+    assert "there is no deposit profile in the limit" in text
+    assert len(pd.read_csv(out / "profiles.csv")) == 0 and (out / "profiles.npz").exists()
 
 
 def test_second_run_uses_the_cache(report, monkeypatch):
@@ -284,7 +292,8 @@ def test_second_run_uses_the_cache(report, monkeypatch):
 
 #: The report's cached stages and their result files (``compare.stagecache``).
 STAGE_FILES = ("dynamics_a7.7.npz", "dynamics_a9.1.npz", "comparison.csv", "animation_a7.7.npz",
-               "continuum.csv", "continuum_mu.csv", "inertial_calibration.json",
+               "continuum.csv", "continuum_mu.csv", "profiles.csv", "profiles.npz",
+               "inertial_calibration.json",
                "inertial_curves.csv", "inertial_dynamics_a7.7.npz")
 
 
@@ -303,6 +312,7 @@ def _copy(report, tmp_path):
 def test_second_run_restores_the_stages_without_computing(report, tmp_path, monkeypatch):
     import compare.continuum
     import compare.inertial_report
+    import compare.profiles
     import compare.report
     from compare.report import compute
     out, grains = _copy(report, tmp_path)
@@ -312,10 +322,11 @@ def test_second_run_restores_the_stages_without_computing(report, tmp_path, monk
     # the functions that compute the three stages: a hit must not reach any of them
     monkeypatch.setattr(compare.report, "dynamics", _raise)
     monkeypatch.setattr(compare.continuum, "compare_continuum", _raise)
+    monkeypatch.setattr(compare.profiles, "compare_profiles", _raise)
     monkeypatch.setattr(compare.inertial_report, "calibrate_inertial", _raise)
     info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains), n_boot=20,
                    progress=False, workers=1, inertial=True)
-    assert info["stages_cached"] == ["dynamics", "continuum", "inertial"]
+    assert info["stages_cached"] == ["dynamics", "continuum", "profiles", "inertial"]
     assert info["stages_computed"] == []
     assert {n: (out / n).read_bytes() for n in STAGE_FILES} == before
 
@@ -352,9 +363,10 @@ def test_changed_inputs_recompute_the_stages_that_read_them(report, tmp_path, mo
     write_synthetic_run(str(grains_copy / path), aspect=7.7, seed=5)
     info = compute(str(out), quick=True, setting=TINY, grains_dir=str(grains_copy), n_boot=21,
                    progress=False, workers=1, inertial=True)
-    # the many-grain limit reads only the width-series directories (none here): still a hit
+    # the many-grain limit and the deposit profile read only the width-series directories
+    # (none here): still hits
     assert info["stages_computed"] == ["dynamics", "inertial"] and dyn
-    assert info["stages_cached"] == ["continuum"]
+    assert info["stages_cached"] == ["continuum", "profiles"]
 
 
 def test_stages_are_printed_with_elapsed_time_unless_quiet(tmp_path, capsys):

@@ -94,6 +94,17 @@ def build_parser() -> argparse.ArgumentParser:
                         "aspect), a box width in d (e.g. 60), or 'limit' (the W -> inf limits "
                         "of grains.continuum at the aspects with three widths or more; the "
                         "interval carries the extrapolation), which also prints mu per width")
+    c.add_argument("--iterations", type=_positive_int, default=None,
+                   help="with --width limit or a width: the width series at this many "
+                        "contact-solver iterations (default grains.continuum.REFERENCE_ITERATIONS)")
+    c.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                   help="with --width limit or a width: the width series of this column "
+                        "preparation (default grains.continuum.REFERENCE_PREPARATION)")
+    c.add_argument("--fronts", type=_thicknesses, default=None, metavar="LIST",
+                   help="with --width limit: fit mu to the deposit's front at each of these "
+                        "thicknesses [r0] (and to the gap rule), at the limit and per width, "
+                        "instead of to the gap-rule runout alone (compare.profile_mu); a front "
+                        "no mu reaches is reported as such, with the farthest shallow water gets")
     c.add_argument("--law", choices=("coulomb", "inertial"), default="coulomb",
                    help="friction law: 'coulomb' (default, the paper's mu) or 'inertial' (mu(I): "
                         "fits mu_s and mu_2 to the runs of every width and aspect at once, each "
@@ -246,11 +257,23 @@ def _calibrate_width(args):
     stages = Stages(quiet=args.quiet)
     stages.warm_up([setting.numerics])
     runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
     try:
+        if args.fronts is not None:
+            from .profile_mu import profile_mu, to_json, to_markdown
+            with stages.stage("mu per rung", f"{iterations} iterations, {preparation}; "
+                              f"{setting.name} setting"):
+                res = profile_mu(data, args.fronts, iterations, preparation, setting,
+                                 bootstrap=args.bootstrap, seed=args.seed, runner=runner)
+            print(json.dumps(to_json(res), default=float) if args.json else to_markdown(res))
+            return
         with stages.stage("continuum", f"grains extrapolated to W -> inf, mu per width, "
                           f"{setting.name} setting"):
             res = compare_continuum(data, setting, bootstrap=args.bootstrap, seed=args.seed,
-                                    runner=runner)
+                                    runner=runner, iterations=iterations,
+                                    preparation=preparation)
     finally:
         runner.close()
     mu = res["mu"]
@@ -341,10 +364,17 @@ def _calibrate_inertial(args):
 
 
 def _calibrate(args):
+    if args.law == "inertial" and (args.fronts is not None or args.iterations is not None
+                                   or args.preparation is not None):
+        raise ValueError("fronts, iterations, preparation: only with --law coulomb")
     if args.law == "inertial":
         return _calibrate_inertial(args)
     if args.I0 is not None:
         raise ValueError("I0: only with --law inertial")
+    if args.fronts is not None and args.width != "limit":
+        raise ValueError("fronts: only with --width limit")
+    if args.width == "reference" and (args.iterations is not None or args.preparation is not None):
+        raise ValueError("iterations, preparation: only with --width limit or a box width")
     if args.width != "reference":
         return _calibrate_width(args)
 

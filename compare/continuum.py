@@ -45,7 +45,8 @@ import pandas as pd
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize_scalar
 
-from grains.continuum import THICK_R0, continuum, width_runs
+from grains.continuum import (REFERENCE_ITERATIONS, REFERENCE_PREPARATION, THICK_R0, continuum,
+                              width_runs)
 from shallow.problems.column import solve_column
 
 from .accuracy import ACCURATE, get_setting, resolution, richardson_error, scheme_name
@@ -185,6 +186,13 @@ class ShallowWater:
     def runout(self, aspect, mu, cells=None) -> float:
         return self._solve(aspect, mu, cells or self.setting.sweep)["runout"]
 
+    def front(self, aspect, mu, thickness, cells=None) -> float:
+        """Runout [r0] of the final layer's front thicker than ``thickness`` [r0], on
+        ``cells`` (default the calibration resolution, like :meth:`runout`)."""
+        key = self._key(aspect, mu, cells or self.setting.sweep)
+        self._solve(*key)
+        return thick_front_of(*self._profiles[key], thickness)
+
     def describe(self) -> dict:
         return {"setting": self.setting.name, "scheme": scheme_name(self.setting.numerics),
                 "cells": int(self.setting.cells), "calibration_cells": int(self.setting.sweep_cells),
@@ -227,13 +235,16 @@ def _interval(values):
 
 
 def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
-                      runner=None, model=None) -> dict:
+                      runner=None, model=None, iterations=REFERENCE_ITERATIONS,
+                      preparation=REFERENCE_PREPARATION) -> dict:
     """Grains per width and in the limit, shallow water beside them, mu per width and at the limit.
 
     ``runner`` (a :class:`compare.sweeps.Runner` on the setting's numerics)
     runs the shallow-water points in parallel and through its cache.
     ``model`` (a :class:`ShallowWater` on ``setting``, e.g. shared with the
     deposit profile of :mod:`compare.profiles`) is used instead of a new one.
+    ``iterations`` and ``preparation`` choose the width series (default the
+    reference, :data:`grains.continuum.REFERENCE_ITERATIONS` / ``REFERENCE_PREPARATION``).
 
     Returns
     -------
@@ -251,7 +262,7 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
     ValueError
         No stored run, or no aspect with runs at three widths or more.
     """
-    runs = width_runs(data_dir)
+    runs = width_runs(data_dir, iterations, preparation)
     result = continuum(runs, bootstrap=bootstrap, keep_samples=True)
     if not result["aspects"]:
         raise ValueError(f"grains: no aspect ratio has runs at three box widths or more in "

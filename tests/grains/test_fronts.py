@@ -1,6 +1,5 @@
 """The fronts at fixed thickness: exact on built deposits, the ladder's limits, the CLI."""
 
-import json
 import types
 
 import numpy as np
@@ -12,7 +11,6 @@ from hypothesis import strategies as st
 from grains import deposit
 from grains import fronts as gf
 
-from .conftest import run_cli
 
 
 def _stacks(heights):
@@ -102,13 +100,16 @@ def test_each_front_gets_its_own_limit_and_its_other_unit():
     assert "h ≥ 0.2 r0" in text and "h ≥ 2 d" in text and "gap rule" in text
 
 
-def test_cli_bad_thicknesses_are_one_line():
+def test_cli_bad_thicknesses_are_one_line(capsys):
+    from grains.cli import main
     for bad in ("abc", "0.1,-2"):
-        res = run_cli("fronts", "--thicknesses-r0", bad)
-        assert res.returncode == 2 and res.stderr.count("\n") == 1, res.stderr
-        assert "thicknesses" in res.stderr
+        assert main(["fronts", "--thicknesses-r0", bad]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "thicknesses" in err, err
 
 
-def test_cli_help_lists_the_ladder():
-    res = run_cli("fronts", "--help")
-    assert res.returncode == 0 and "--thicknesses-r0" in res.stdout
+def test_cli_help_lists_the_ladder(capsys):
+    from grains.cli import main
+    with pytest.raises(SystemExit) as exc:
+        main(["fronts", "--help"])
+    assert exc.value.code == 0 and "--thicknesses-r0" in capsys.readouterr().out

@@ -41,6 +41,16 @@ def _floats(text):
     return values
 
 
+def _add_series_arguments(p, when="") -> None:
+    """--iterations and --preparation: which stored grain width series a command reads."""
+    p.add_argument("--iterations", type=_positive_int, default=None,
+                   help=when + "the width series at this many contact-solver iterations "
+                        "(default grains.continuum.REFERENCE_ITERATIONS)")
+    p.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                   help=when + "the width series of this column preparation "
+                        "(default grains.continuum.REFERENCE_PREPARATION)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="python -m compare",
                       description="Grains against shallow water: the paper's figures, laws, "
@@ -94,12 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "aspect), a box width in d (e.g. 60), or 'limit' (the W -> inf limits "
                         "of grains.continuum at the aspects with three widths or more; the "
                         "interval carries the extrapolation), which also prints mu per width")
-    c.add_argument("--iterations", type=_positive_int, default=None,
-                   help="with --width limit or a width: the width series at this many "
-                        "contact-solver iterations (default grains.continuum.REFERENCE_ITERATIONS)")
-    c.add_argument("--preparation", choices=PREPARATIONS, default=None,
-                   help="with --width limit or a width: the width series of this column "
-                        "preparation (default grains.continuum.REFERENCE_PREPARATION)")
+    _add_series_arguments(c, "with --width limit or a width: ")
     c.add_argument("--fronts", type=_thicknesses, default=None, metavar="LIST",
                    help="with --width limit: fit mu to the deposit's front at each of these "
                         "thicknesses [r0] (and to the gap rule), at the limit and per width, "
@@ -127,12 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
                                     "half-grid error. Prints one markdown table per aspect; "
                                     "--out writes profiles.csv and profiles.npz.")
     pr.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
-    pr.add_argument("--iterations", type=_positive_int, default=None,
-                    help="the width series at this many contact-solver iterations (default "
-                         "grains.continuum.REFERENCE_ITERATIONS)")
-    pr.add_argument("--preparation", choices=PREPARATIONS, default=None,
-                    help="the width series of this column preparation (default "
-                         "grains.continuum.REFERENCE_PREPARATION)")
+    _add_series_arguments(pr)
     pr.add_argument("--thicknesses", type=_thicknesses, default=None, metavar="LIST",
                     help="rungs [r0], comma-separated (default "
                          + ",".join(f"{t:g}" for t in THICKNESSES_R0) + ")")

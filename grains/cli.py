@@ -152,17 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "against d/W per aspect (linear, power, quadratic forms; "
                                    "chosen by leave-one-width-out error) and extrapolate to "
                                    "W -> inf with a bootstrap interval over seeds.")
-    c.add_argument("directory", nargs="?", default="data/grains",
-                   help="data directory (default data/grains)")
-    c.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
-    c.add_argument("--iterations", type=int, default=None,
-                   help="the width series made with this many contact-solver iterations "
-                        "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
-    c.add_argument("--preparation", choices=PREPARATIONS, default=None,
-                   help="the width series whose columns were prepared this way (default: the "
-                        "reference series, grains.continuum.REFERENCE_PREPARATION; layers: the "
-                        "layered-rain series iter{N}_layers_a*_w*)")
-    c.add_argument("--json", action="store_true")
+    _add_series_arguments(c)
 
     fr = sub.add_parser("fronts", help="the deposit's front at fixed thicknesses, and its limit",
                         description="The runout of the final deposit's front at a ladder of "
@@ -170,20 +160,11 @@ def build_parser() -> argparse.ArgumentParser:
                                     "one's W -> inf limit (the forms and bootstrap of "
                                     "`continuum`). Shows which part of the deposit profile "
                                     "has reached its many-grain shape.")
-    fr.add_argument("directory", nargs="?", default="data/grains",
-                    help="data directory (default data/grains)")
+    _add_series_arguments(fr)
     fr.add_argument("--thicknesses-r0", default=None, metavar="LIST",
                     help="thicknesses [r0] (default 0.05,0.1,0.2,0.3,0.5)")
     fr.add_argument("--thicknesses-d", default=None, metavar="LIST",
                     help="thicknesses [d] (default 1,2,3)")
-    fr.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
-    fr.add_argument("--iterations", type=int, default=None,
-                    help="the width series at this many contact-solver iterations "
-                         "(default grains.continuum.REFERENCE_ITERATIONS)")
-    fr.add_argument("--preparation", choices=PREPARATIONS, default=None,
-                    help="the width series of this preparation "
-                         "(default grains.continuum.REFERENCE_PREPARATION)")
-    fr.add_argument("--json", action="store_true")
 
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
                        description="Re-apply the gap rule, the thick-front threshold and the "
@@ -237,6 +218,22 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("directory")
     m.add_argument("--verify", action="store_true", help="verify instead of writing")
     return parser
+
+
+def _add_series_arguments(p) -> None:
+    """DIRECTORY, --bootstrap, --iterations, --preparation, --json: the commands that read
+    one stored width series (resolved by :func:`_series`)."""
+    p.add_argument("directory", nargs="?", default="data/grains",
+                   help="data directory (default data/grains)")
+    p.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
+    p.add_argument("--iterations", type=int, default=None,
+                   help="the width series made with this many contact-solver iterations "
+                        "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
+    p.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                   help="the width series whose columns were prepared this way (default: the "
+                        "reference series, grains.continuum.REFERENCE_PREPARATION; layers: the "
+                        "layered-rain series iter{N}_layers_a*_w*)")
+    p.add_argument("--json", action="store_true")
 
 
 def _cmd_run(args) -> int:
@@ -315,17 +312,23 @@ def _cmd_summary(args) -> int:
     return 0
 
 
-def _cmd_continuum(args) -> int:
-    from .continuum import continuum, to_markdown, width_runs
+def _series(args) -> tuple:
+    """(iterations, preparation) of the width series a command reads (default the
+    reference series); checks --bootstrap and --iterations."""
+    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
     if args.bootstrap < 10:
         raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
-    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
-
     iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
     if iterations < 1:
         raise ValueError(f"iterations must be >= 1, got {iterations}")
-    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
+    return iterations, REFERENCE_PREPARATION if args.preparation is None else args.preparation
+
+
+def _cmd_continuum(args) -> int:
+    from .continuum import continuum, to_markdown, width_runs
+
+    iterations, preparation = _series(args)
     result = continuum(width_runs(args.directory, iterations, preparation),
                        bootstrap=args.bootstrap)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
@@ -333,18 +336,13 @@ def _cmd_continuum(args) -> int:
 
 
 def _cmd_fronts(args) -> int:
-    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, width_runs
+    from .continuum import width_runs
     from .fronts import (THICKNESSES_D, THICKNESSES_R0, add_fronts, fronts,
                          parse_thicknesses, to_markdown)
 
-    if args.bootstrap < 10:
-        raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
+    iterations, preparation = _series(args)
     th_r0 = THICKNESSES_R0 if args.thicknesses_r0 is None else parse_thicknesses(args.thicknesses_r0)
     th_d = THICKNESSES_D if args.thicknesses_d is None else parse_thicknesses(args.thicknesses_d)
-    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
-    if iterations < 1:
-        raise ValueError(f"iterations must be >= 1, got {iterations}")
-    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
     runs = add_fronts(width_runs(args.directory, iterations, preparation), args.directory,
                       th_r0, th_d)
     result = fronts(runs, th_r0, th_d, bootstrap=args.bootstrap)

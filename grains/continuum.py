@@ -344,8 +344,14 @@ def to_markdown(result: dict) -> str:
                          f"{lim['interval'][1]:.3f}] | {100 * lim['half_width_relative']:.1f} | "
                          f"{others} |")
         lines.append("")
-    if result["too_few_widths"]:
-        lines.append("Aspects with fewer than three widths (no limit): " + ", ".join(
-            f"{a:g} ({', '.join(f'{w:g}' for w in ws)} d)"
-            for a, ws in result["too_few_widths"].items()))
+    lines += too_few_widths_lines(result)
     return "\n".join(lines)
+
+
+def too_few_widths_lines(result: dict) -> list:
+    """The markdown line naming the aspects a :func:`continuum` result has no limit for."""
+    if not result["too_few_widths"]:
+        return []
+    return ["Aspects with fewer than three widths (no limit): " + ", ".join(
+        f"{a:g} ({', '.join(f'{w:g}' for w in ws)} d)"
+        for a, ws in result["too_few_widths"].items())]

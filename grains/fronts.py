@@ -26,7 +26,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from .continuum import continuum
+from .continuum import continuum, too_few_widths_lines
 from .deposit import DepositMeasure
 from .snapshots import load_run
 
@@ -141,10 +141,7 @@ def to_markdown(result: dict) -> str:
                            f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "
                            f"| {form} |")
         lines.append("")
-    if result["too_few_widths"]:
-        lines.append("Aspects with fewer than three widths (no limit): " + ", ".join(
-            f"{a:g} ({', '.join(f'{w:g}' for w in ws)} d)"
-            for a, ws in result["too_few_widths"].items()))
+    lines += too_few_widths_lines(result)
     return "\n".join(lines)
 
 

@@ -5,7 +5,7 @@ import pytest
 
 import compare.profile_mu as pm
 
-from .test_profiles import LAST_CELL, TINY, series, stand_in, write_series  # noqa: F401
+from .test_profiles import LAST_CELL, TINY, series, stand_in  # noqa: F401 (fixtures)
 
 MUS = np.array(pm.MU_SCAN)
 

@@ -57,15 +57,16 @@ INTERVAL_EXCLUDES = ("the misfit of one mu across aspects (see rms_log_misfit an
                      "the box-width (finite number of grains) effect on the grain runouts")
 
 
-def column_point(aspect, mu, cells, h_i=0.1) -> dict:
+def column_point(aspect, mu, cells, h_i=0.1, K=1.0) -> dict:
     """A planar raining column at the paper's parameters (``shallow.sweep`` point format).
 
     ``cells``: a :class:`compare.accuracy.Resolution` (cells from the point's domain
-    length) or an int (that many).
+    length) or an int (that many). ``K``: the earth-pressure coefficient (the paper's
+    1.0, the same point and cache key as before K was a parameter here).
     """
     from shallow.sweep import column_points
     point = column_points(geometries=("planar",), aspects=(float(aspect),), mus=(float(mu),),
-                          h_is=(float(h_i),))[0]
+                          h_is=(float(h_i),), K=float(K))[0]
     return resolution(cells).point(point)
 
 

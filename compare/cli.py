@@ -1,4 +1,4 @@
-"""Command line: ``python -m compare report|calibrate|profiles|figures|animate ...``.
+"""Command line: ``python -m compare report|calibrate|profiles|shape|figures|animate ...``.
 
 Lengths in r0, times in t0 = sqrt(2 r0/g). Long jobs print their stages
 with elapsed time and progress bars on stderr (``--quiet`` silences them).
@@ -148,6 +148,40 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--json", action="store_true",
                     help="print JSON (meta, rows: one per aspect, width or 'limit', rung; files)")
     pr.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+    sh = sub.add_parser("shape", help="diagnostic: the deposit profile against the grains over "
+                                      "a grid of earth-pressure coefficient K and mu",
+                        description="Planar raining shallow water at the columns' measured "
+                                    "aspect (its W -> inf limit) on a grid K x mu, on the "
+                                    "setting's calibration resolution; its front at every rung "
+                                    "of the deposit profile against the grains' W -> inf "
+                                    "limits (aspects with three widths or more). Misfit: RMS "
+                                    "over the rungs of ln(SW / grains). Prints per aspect the "
+                                    "paper's (K = 1, mu = 0.45), the best mu at K = 1 and the "
+                                    "best (K, mu), rung by rung, and the joint best over the "
+                                    "aspects; --out writes shape.csv (one row per aspect, K, "
+                                    "mu, rung). A diagnostic: nothing is fitted into the "
+                                    "comparison, the paper's K = 1 stays the model.")
+    sh.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
+    _add_series_arguments(sh)
+    sh.add_argument("--K", type=_floats, default=None, metavar="LIST",
+                    help="earth-pressure coefficients, comma-separated (default "
+                         "compare.shape.K_GRID: 0.5,0.75,1,1.5,2,3)")
+    sh.add_argument("--mu", type=_floats, default=None, metavar="LIST",
+                    help="friction coefficients, comma-separated (default compare.shape.MU_GRID, "
+                         "profile_mu's 21 values from 0.1 to 2)")
+    sh.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
+                    help="shallow-water numerics (default 'accurate': MUSCL-Hancock MC, the "
+                         "calibration resolution >= 1600 cells, dx <= 0.0125 r0 x 0.45/mu)")
+    sh.add_argument("--bootstrap", type=_positive_int, default=400,
+                    help="bootstrap resamples of the grain limits' intervals (default 400)")
+    sh.add_argument("--workers", type=_positive_int, default=2,
+                    help="processes for the shallow-water runs (default 2)")
+    sh.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
+    sh.add_argument("--out", default=None, help="write shape.csv here")
+    sh.add_argument("--json", action="store_true",
+                    help="print JSON (aspects with their three cases, joint, misfit_grid, meta)")
+    sh.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
     f = sub.add_parser("figures", help="redraw every figure from the results in --out",
                        description="Redraw the figures from a report directory's saved results.")
@@ -452,6 +486,45 @@ def _profiles(args):
             print(f"wrote {path}")
 
 
+def _shape(args):
+    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+
+    from .accuracy import get_setting
+    from .grainruns import default_data_dir
+    from .progress import Stages
+    from .report import ensure_out_dir
+    from .shape import K_GRID, MU_GRID, check_grid, save_shape, shape, to_json, to_markdown
+    from .sweeps import Runner
+
+    data = args.grains or default_data_dir()
+    if not os.path.isdir(data):
+        raise ValueError(f"grains: {data} is not a directory")
+    Ks = check_grid(args.K if args.K is not None else K_GRID, "K", upper=1e3)
+    mus = check_grid(args.mu if args.mu is not None else MU_GRID, "mu")
+    if args.out is not None:
+        ensure_out_dir(args.out)
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
+    setting = get_setting(args.setting)
+    stages = Stages(quiet=args.quiet)
+    stages.warm_up([setting.numerics])
+    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    try:
+        with stages.stage("shape", f"{iterations} iterations, {preparation}; {len(Ks)} K x "
+                          f"{len(mus)} mu on the {setting.name} setting"):
+            res = shape(data, iterations, preparation, Ks, mus, setting=setting,
+                        bootstrap=args.bootstrap, runner=runner)
+    finally:
+        runner.close()
+    files = save_shape(args.out, res) if args.out is not None else None
+    if args.json:
+        print(json.dumps(to_json(res, files), default=float))
+    else:
+        print(to_markdown(res))
+        for path in files or []:
+            print(f"wrote {path}")
+
+
 def _figures(args):
     from .report import draw
     for path in draw(args.out, progress=False):
@@ -503,7 +576,7 @@ def _animate(args):
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     commands = {"calibrate": _calibrate, "report": _report, "profiles": _profiles,
-                "figures": _figures, "animate": _animate}
+                "shape": _shape, "figures": _figures, "animate": _animate}
     try:
         commands[args.command](args)
     except ValueError as exc:

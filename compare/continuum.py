@@ -91,7 +91,9 @@ class ShallowWater:
     centres r [r0], heights h [r0]), so the deposit profile
     (:mod:`compare.profiles`) reads its fronts at any thickness from the same
     solutions (:meth:`profile`, :meth:`fronts`): one instance shared by the
-    report's continuum and profile stages solves each point once.
+    report's continuum and profile stages solves each point once. The
+    earth-pressure coefficient K is the paper's 1 unless a point names another
+    (:meth:`prefetch`, :meth:`front`; the diagnostic of :mod:`compare.shape`).
 
     Parameters
     ----------
@@ -112,22 +114,23 @@ class ShallowWater:
         self._profiles = {}
 
     @staticmethod
-    def _key(aspect, mu, cells) -> tuple:
+    def _key(aspect, mu, cells, K=1.0) -> tuple:
         # cells: a fixed count or a Resolution (hashable), normalised so both spell one key
-        return (round(float(aspect), 12), round(float(mu), 12), resolution(cells))
+        return (round(float(aspect), 12), round(float(mu), 12), resolution(cells),
+                round(float(K), 12))
 
     def prefetch(self, triples, desc="continuum") -> None:
-        """Solve every (aspect, mu, cells) not yet known in one batch on the runner
-        (``desc`` names its progress bar)."""
+        """Solve every (aspect, mu, cells) or (aspect, mu, cells, K) not yet known in one
+        batch on the runner (``desc`` names its progress bar; K defaults to the paper's 1)."""
         todo = sorted({self._key(*t) for t in triples} - set(self._cache),
-                      key=lambda k: (k[0], k[1], k[2].cells, k[2].dx or 0.0))
+                      key=lambda k: (k[0], k[1], k[2].cells, k[2].dx or 0.0, k[3]))
         if not todo:
             return
         if self.runner is None:
             for key in todo:
                 self._solve(*key)
             return
-        results = self.runner.results([column_point(a, m, n) for a, m, n in todo],
+        results = self.runner.results([column_point(a, m, n, K=k) for a, m, n, k in todo],
                                       desc=f"{desc} ({len(todo)} runs)")
         for key, (row, r, h) in zip(todo, results):
             self._keep(key, row, r, h)
@@ -136,13 +139,13 @@ class ShallowWater:
         self._cache[key] = _summary(summary, r, h)
         self._profiles[key] = (np.asarray(r, float), np.asarray(h, float))
 
-    def _solve(self, aspect, mu, cells) -> dict:
-        key = self._key(aspect, mu, cells)
+    def _solve(self, aspect, mu, cells, K=1.0) -> dict:
+        key = self._key(aspect, mu, cells, K)
         if key not in self._cache:
             if self.runner is not None:
                 self.prefetch([key])
             else:
-                res = solve_column(column_point(aspect, mu, cells), self.setting.numerics)
+                res = solve_column(column_point(aspect, mu, cells, K=K), self.setting.numerics)
                 self._keep(key, res.summary(), res.r, res.h)
         return self._cache[key]
 
@@ -186,10 +189,11 @@ class ShallowWater:
     def runout(self, aspect, mu, cells=None) -> float:
         return self._solve(aspect, mu, cells or self.setting.sweep)["runout"]
 
-    def front(self, aspect, mu, thickness, cells=None) -> float:
+    def front(self, aspect, mu, thickness, cells=None, K=1.0) -> float:
         """Runout [r0] of the final layer's front thicker than ``thickness`` [r0], on
-        ``cells`` (default the calibration resolution, like :meth:`runout`)."""
-        key = self._key(aspect, mu, cells or self.setting.sweep)
+        ``cells`` (default the calibration resolution, like :meth:`runout`), with the
+        earth-pressure coefficient ``K`` (default the paper's 1)."""
+        key = self._key(aspect, mu, cells or self.setting.sweep, K)
         self._solve(*key)
         return thick_front_of(*self._profiles[key], thickness)
 

@@ -1,4 +1,4 @@
-"""Command line: ``python -m compare report|calibrate|profiles|shape|figures|animate ...``.
+"""Command line: ``python -m compare report|calibrate|profiles|shape|release|figures|animate ...``.
 
 Lengths in r0, times in t0 = sqrt(2 r0/g). Long jobs print their stages
 with elapsed time and progress bars on stderr (``--quiet`` silences them).
@@ -182,6 +182,22 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("--json", action="store_true",
                     help="print JSON (aspects with their three cases, joint, misfit_grid, meta)")
     sh.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+    rl = sub.add_parser("release", help="diagnostic: does the grain column fall freely? "
+                                        "slowdown of its top and of its released mass",
+                        description="On every stored grain run with snapshot frames over the "
+                                    "collapse: the column top (median over ~2 d bins of the "
+                                    "highest contiguous grain in |x| <= r0/2) and the released "
+                                    "fraction (area share of the grains initially |x| <= r0, "
+                                    "y > 0.1 r0 now below 0.1 r0 or beyond |x| = r0), against "
+                                    "the rain model's free fall h0 - r0 (t/t0)^2 and (t/t_f)^2; "
+                                    "slowdown factors s (s = 1: free fall) per run and mean +- "
+                                    "sd over seeds per aspect. Prints markdown tables; --out "
+                                    "writes release.csv (per run and time). Computation only.")
+    rl.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
+    rl.add_argument("--out", default=None, help="write release.csv here")
+    rl.add_argument("--json", action="store_true",
+                    help="print JSON (summary, runs, files, definitions)")
 
     f = sub.add_parser("figures", help="redraw every figure from the results in --out",
                        description="Redraw the figures from a report directory's saved results.")
@@ -525,6 +541,26 @@ def _shape(args):
             print(f"wrote {path}")
 
 
+def _release(args):
+    from .grainruns import default_data_dir
+    from .release import release, save_release, to_json, to_markdown
+    from .report import ensure_out_dir
+
+    data = args.grains or default_data_dir()
+    if not os.path.isdir(data):
+        raise ValueError(f"grains: {data} is not a directory")
+    if args.out is not None:
+        ensure_out_dir(args.out)
+    res = release(data)
+    files = save_release(args.out, res) if args.out is not None else None
+    if args.json:
+        print(json.dumps(to_json(res, files), default=float))
+    else:
+        print(to_markdown(res))
+        for path in files or []:
+            print(f"wrote {path}")
+
+
 def _figures(args):
     from .report import draw
     for path in draw(args.out, progress=False):
@@ -576,7 +612,8 @@ def _animate(args):
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     commands = {"calibrate": _calibrate, "report": _report, "profiles": _profiles,
-                "shape": _shape, "figures": _figures, "animate": _animate}
+                "shape": _shape, "release": _release, "figures": _figures,
+                "animate": _animate}
     try:
         commands[args.command](args)
     except ValueError as exc:

@@ -464,19 +464,35 @@ def _report(args):
               f"{out['wall_s']:.1f} s)")
 
 
+def _grains_dir(args) -> str:
+    """The grain data directory of ``--grains`` (default data/grains); not one: ValueError."""
+    from .grainruns import default_data_dir
+    data = args.grains or default_data_dir()
+    if not os.path.isdir(data):
+        raise ValueError(f"grains: {data} is not a directory")
+    return data
+
+
+def _print_result(args, res, files, to_json, to_markdown) -> None:
+    """Print a result as JSON (``--json``) or markdown, then the files written."""
+    if args.json:
+        print(json.dumps(to_json(res, files), default=float))
+    else:
+        print(to_markdown(res))
+        for path in files or []:
+            print(f"wrote {path}")
+
+
 def _profiles(args):
     from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
     from .accuracy import get_setting
-    from .grainruns import default_data_dir
     from .profiles import compare_profiles, save_profiles, to_json, to_markdown
     from .progress import Stages
     from .report import ensure_out_dir
     from .sweeps import Runner
 
-    data = args.grains or default_data_dir()
-    if not os.path.isdir(data):
-        raise ValueError(f"grains: {data} is not a directory")
+    data = _grains_dir(args)
     if args.out is not None:
         ensure_out_dir(args.out)
     iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
@@ -494,27 +510,19 @@ def _profiles(args):
     finally:
         runner.close()
     files = save_profiles(args.out, res) if args.out is not None else None
-    if args.json:
-        print(json.dumps(to_json(res, files), default=float))
-    else:
-        print(to_markdown(res))
-        for path in files or []:
-            print(f"wrote {path}")
+    _print_result(args, res, files, to_json, to_markdown)
 
 
 def _shape(args):
     from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
     from .accuracy import get_setting
-    from .grainruns import default_data_dir
     from .progress import Stages
     from .report import ensure_out_dir
     from .shape import K_GRID, MU_GRID, check_grid, save_shape, shape, to_json, to_markdown
     from .sweeps import Runner
 
-    data = args.grains or default_data_dir()
-    if not os.path.isdir(data):
-        raise ValueError(f"grains: {data} is not a directory")
+    data = _grains_dir(args)
     Ks = check_grid(args.K if args.K is not None else K_GRID, "K", upper=1e3)
     mus = check_grid(args.mu if args.mu is not None else MU_GRID, "mu")
     if args.out is not None:
@@ -533,32 +541,19 @@ def _shape(args):
     finally:
         runner.close()
     files = save_shape(args.out, res) if args.out is not None else None
-    if args.json:
-        print(json.dumps(to_json(res, files), default=float))
-    else:
-        print(to_markdown(res))
-        for path in files or []:
-            print(f"wrote {path}")
+    _print_result(args, res, files, to_json, to_markdown)
 
 
 def _release(args):
-    from .grainruns import default_data_dir
     from .release import release, save_release, to_json, to_markdown
     from .report import ensure_out_dir
 
-    data = args.grains or default_data_dir()
-    if not os.path.isdir(data):
-        raise ValueError(f"grains: {data} is not a directory")
+    data = _grains_dir(args)
     if args.out is not None:
         ensure_out_dir(args.out)
     res = release(data)
     files = save_release(args.out, res) if args.out is not None else None
-    if args.json:
-        print(json.dumps(to_json(res, files), default=float))
-    else:
-        print(to_markdown(res))
-        for path in files or []:
-            print(f"wrote {path}")
+    _print_result(args, res, files, to_json, to_markdown)
 
 
 def _figures(args):

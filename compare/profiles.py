@@ -423,7 +423,7 @@ def to_markdown(res) -> str:
     return "\n".join(lines)
 
 
-def _plain(value):
+def json_scalar(value):
     """A JSON value: NaN and inf as None (inf widths are the limit: ``"limit"``)."""
     if isinstance(value, (float, np.floating)):
         return float(value) if np.isfinite(value) else None
@@ -437,7 +437,7 @@ def to_json(res, files=None) -> dict:
     ``"limit"``, NaN is null) and ``files`` (the written paths, or None)."""
     rows = []
     for rec in res["table"].to_dict(orient="records"):
-        row = {k: _plain(v) for k, v in rec.items()}
+        row = {k: json_scalar(v) for k, v in rec.items()}
         row["width"] = "limit" if not np.isfinite(rec["width"]) else float(rec["width"])
         rows.append(row)
     return {"meta": res["meta"], "rows": rows, "files": files}

@@ -73,6 +73,7 @@ import pandas as pd
 from grains.deposit import DEFAULT_GAP, contiguous_mask, height_profile
 
 from .grainruns import find_runs, valid_frames
+from .profiles import json_scalar
 
 #: Initial layer of the rain model [r0].
 H_I = 0.1
@@ -348,13 +349,8 @@ def to_markdown(result) -> str:
 
 
 def _plain(v):
-    if isinstance(v, (np.integer,)):
-        return int(v)
-    if isinstance(v, (np.floating, float)):
-        return None if not np.isfinite(v) else float(v)
-    if isinstance(v, np.bool_):
-        return bool(v)
-    return v
+    """A JSON value: :func:`compare.profiles.json_scalar`, numpy booleans as booleans."""
+    return bool(v) if isinstance(v, np.bool_) else json_scalar(v)
 
 
 def to_json(result, files=None) -> dict:

@@ -57,7 +57,7 @@ from .accuracy import ACCURATE
 from .calibrate import PAPER_MU
 from .continuum import BOOTSTRAP, shared_model
 from .profile_mu import MU_SCAN
-from .profiles import check_ladder, grain_limits, grain_runs
+from .profiles import check_ladder, grain_limits, grain_runs, json_scalar
 
 #: The paper's earth-pressure coefficient.
 PAPER_K = 1.0
@@ -342,15 +342,12 @@ def to_markdown(result) -> str:
 
 
 def _plain(value):
+    """A JSON value, nested: `compare.profiles.json_scalar` on every leaf."""
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if np.isfinite(value) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
+    return json_scalar(value)
 
 
 def to_json(result, files=None) -> dict:

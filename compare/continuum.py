@@ -300,6 +300,8 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
         for q, swq in PAIRS.items():
             row[q] = lim[q]["limit"]
             row[q + "_low"], row[q + "_high"] = lim[q]["interval"]
+            # False when the exponent sits at its bound or c + b ln W predicts better
+            row[q + "_form_fixed"] = bool(lim[q]["limit_fixed"])
             row["sw_" + swq] = sw[swq]
             row["sw_" + swq + "_error"] = sw[swq + "_error"]
         rows.append(row)

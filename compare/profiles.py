@@ -74,7 +74,7 @@ REUSED = (GAP_RULE, "aspect_measured")
 #: Columns of the table (one row per aspect, width or inf for the limit, and rung).
 TABLE_COLUMNS = ("aspect", "width", "rung", "quantity", "thickness_r0", "thickness_d", "seeds",
                  "grains", "grain", "grain_scatter", "grain_low", "grain_high", "form",
-                 "aspect_used", "sw", "sw_error", "difference")
+                 "limit_fixed", "aspect_used", "sw", "sw_error", "difference")
 
 
 def rung_label(thickness) -> str:
@@ -291,13 +291,13 @@ def compare_profiles(data_dir, iterations=REFERENCE_ITERATIONS,
         for w, a_used in zip(res["widths"], per_width):
             s = res["per_width"][w]
             rows += _rows(a, w, a_used, model, ladder,
-                          {q: (s[q]["mean"], s[q]["std"], None, None, None)
+                          {q: (s[q]["mean"], s[q]["std"], None, None, None, None)
                            for q in [GAP_RULE] + [front_name(h, "r0") for h in ladder]},
                           s["seeds"], s["grains"])
         lim = res["limits"]
         rows += _rows(a, np.inf, a_lim, model, ladder,
                       {q: (lim[q]["limit"], None, lim[q]["interval"][0], lim[q]["interval"][1],
-                           lim[q]["form"]) for q in [GAP_RULE] + [front_name(h, "r0")
+                           lim[q]["form"], bool(lim[q]["limit_fixed"])) for q in [GAP_RULE] + [front_name(h, "r0")
                                                                   for h in ladder]},
                       None, None)
         r, h = model.profile(a_lim)
@@ -324,7 +324,7 @@ def _rows(aspect, width, a_used, model, ladder, grain, seeds, n_grains) -> list:
         (front_name(h, "r0"), h, f, e) for h, f, e in zip(ladder, fronts_sw, errors)]
     out = []
     for q, h, s, e in rungs:
-        value, scatter, low, high, form = grain[q]
+        value, scatter, low, high, form, fixed = grain[q]
         out.append({"aspect": float(aspect), "width": float(width), "rung": rung_label(h),
                     "quantity": q, "thickness_r0": h,
                     "thickness_d": h * width / 2.0 if np.isfinite(width) else np.nan,
@@ -332,9 +332,16 @@ def _rows(aspect, width, a_used, model, ladder, grain, seeds, n_grains) -> list:
                     "grain_scatter": np.nan if scatter is None else scatter,
                     "grain_low": np.nan if low is None else low,
                     "grain_high": np.nan if high is None else high, "form": form,
+                    # False: power exponent at its bound, or c + b ln W predicts better
+                    "limit_fixed": fixed,
                     "aspect_used": float(a_used), "sw": float(s), "sw_error": float(e),
                     "difference": (float(s) - value) / value})
     return out
+
+
+def _not_fixed(row) -> str:
+    # read back from profiles.csv the flag may be a string
+    return "; no limit fixed" if str(row.get("limit_fixed")) == "False" else ""
 
 
 def save_profiles(out_dir, res) -> list:
@@ -413,7 +420,7 @@ def to_markdown(res) -> str:
             digits = 2 if r["sw_error"] >= 0.005 else 3
             lines.append(f"| {r['rung']} | " + " | ".join(cells)
                          + f" | {r['grain']:.2f} [{r['grain_low']:.2f}, {r['grain_high']:.2f}] "
-                           f"({r['form']}) | {100 * half:.1f} | "
+                           f"({r['form']}{_not_fixed(r)}) | {100 * half:.1f} | "
                            f"{_cell(r['sw'], r['sw_error'], digits)} | {_pct(r['difference'])} |")
         lines.append("")
     if meta.get("too_few_widths"):

@@ -435,16 +435,26 @@ def continuum_status(r, q) -> dict:
 
     ``where`` is ``inside`` if SW ± its error meets the 95 % interval, else
     ``above``/``below``; ``difference`` = (SW - limit)/limit; ``fixed`` says
-    whether the interval's half-width is within :data:`FIXED_HALF_WIDTH`.
+    whether the interval's half-width is within :data:`FIXED_HALF_WIDTH` and
+    the chosen form has a limit the widths support (``<q>_form_fixed``; see
+    :func:`grains.continuum.limit`), ``why_not_fixed`` why not.
     """
     sw_col = CONTINUUM_QUANTITIES[q][0]
     s, e = float(r[sw_col]), float(r[sw_col + "_error"])
     lim, lo, hi = float(r[q]), float(r[q + "_low"]), float(r[q + "_high"])
     where = "inside" if (s + e >= lo and s - e <= hi) else ("above" if s > hi else "below")
     half = 0.5 * (hi - lo) / abs(lim)
+    form_fixed = bool(r.get(q + "_form_fixed", True))
+    why = []
+    if half > FIXED_HALF_WIDTH:
+        why.append(f"the interval, ± {100 * half:.1f} %, is wider than ± "
+                   f"{100 * FIXED_HALF_WIDTH:g} %")
+    if not form_fixed:
+        why.append("the widths prefer a form without a limit (a power exponent at its bound, "
+                   "or growth as ln W)")
     return {"where": where, "difference": (s - lim) / lim, "half_width": half,
-            "fixed": half <= FIXED_HALF_WIDTH, "sw": s, "sw_error": e, "limit": lim,
-            "interval": (lo, hi)}
+            "fixed": not why, "why_not_fixed": "; ".join(why), "sw": s, "sw_error": e,
+            "limit": lim, "interval": (lo, hi)}
 
 
 def continuum_verdict(table, mu, paper_mu=0.45) -> list:
@@ -461,8 +471,7 @@ def continuum_verdict(table, mu, paper_mu=0.45) -> list:
                 f"a = {r['aspect']:g} (SW {_pm(st['sw'], st['sw_error'])} vs limit "
                 f"{_f(st['limit'], 4)} [{_f(st['interval'][0], 4)}, {_f(st['interval'][1], 4)}], "
                 f"{_pct(st['difference'])}"
-                + ("" if st["fixed"] else f"; the interval, ± {100 * st['half_width']:.1f} %, is "
-                   f"wider than ± {100 * FIXED_HALF_WIDTH:g} %: the data do not fix the limit")
+                + ("" if st["fixed"] else f"; {st['why_not_fixed']}: the data do not fix the limit")
                 + ")")
         said = []
         if parts["inside"]:

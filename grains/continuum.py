@@ -27,6 +27,16 @@ width's seed mean, root-mean-square error over the widths (``lowo``). The
 chosen form is the one with the smallest ``lowo`` (of forms tied to round-off,
 the one with fewer coefficients).
 
+Whether there is a limit at all is checked against the one unbounded
+alternative with as few coefficients as the line, ``Q = c + b ln W``
+(``log_growth``; b is the growth per e-fold of W). It is the power form's
+p -> 0 end (x^p ~ 1 + p ln x), where a power fit pinned at ``P_MIN`` points.
+It never supplies a limit; when it predicts the left-out widths better than
+the chosen form and its growth b is resolved (the bootstrap interval of b
+excludes 0: a flat quantity fits it as well as a line, with b ~ 0), it is
+``log_growth["preferred"]``: the widths do not say that the quantity converges, and ``limit_fixed`` is false (as it is when the
+power exponent sits at a bound of its grid).
+
 The interval of the limit is a bootstrap over seeds: the runs of every width
 are resampled with replacement, the form is chosen again on every resample
 by the same rule, and the limit of the chosen form is kept, so the interval
@@ -212,6 +222,41 @@ def leave_one_width_out(form: str, x, y) -> float:
     return float(np.sqrt(np.mean(np.square(errors))))
 
 
+def log_growth(x, y) -> dict:
+    """Fit of the unbounded form Q = c + b ln W (W = 1/x in d), with its LOWO error.
+
+    Returns ``slope_per_efold`` (b), ``intercept`` (c), ``rms`` and ``lowo``
+    (leave-one-width-out, as :func:`leave_one_width_out`; NaN with fewer than
+    three widths).
+    """
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+
+    def fit(xs, ys):
+        coef, *_ = np.linalg.lstsq(np.column_stack([np.ones_like(xs), -np.log(xs)]), ys,
+                                   rcond=None)
+        return coef
+
+    coef = fit(x, y)
+    resid = coef[0] - coef[1] * np.log(x) - y
+    widths = np.unique(x)
+    errors = []
+    if len(widths) >= 3:
+        for w in widths:
+            out = x == w
+            c = fit(x[~out], y[~out])
+            errors.append(float(c[0] - c[1] * np.log(w) - y[out].mean()))
+    return {"intercept": float(coef[0]), "slope_per_efold": float(coef[1]),
+            "rms": float(np.sqrt(np.mean(resid ** 2))),
+            "lowo": float(np.sqrt(np.mean(np.square(errors)))) if errors else float("nan")}
+
+
+def _log_beats(scored: dict, chosen: str, growth: dict, y) -> bool:
+    """Does the unbounded form predict left-out widths better than the chosen one?"""
+    tie = TIE * (1.0 + float(np.max(np.abs(y))))
+    return bool(np.isfinite(growth["lowo"]) and growth["lowo"] < scored[chosen]["lowo"] - tie)
+
+
 def choose(x, y) -> tuple:
     """Return (chosen form's fit, {form: {fit, lowo}}) by the smallest leave-one-width-out error."""
     n_widths = len(np.unique(x))
@@ -249,19 +294,34 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED,
     fit, scored = choose(x, y)
     rng = np.random.default_rng(seed)
     members = [np.nonzero(groups == g)[0] for g in np.unique(groups)]
-    limits, picks = [], []
+    growth = log_growth(x, y)
+    limits, picks, log_wins, slopes = [], [], 0, []
     for _ in range(bootstrap):
         take = np.concatenate([rng.choice(m, size=len(m), replace=True) for m in members])
-        f, _ = choose(x[take], y[take])
+        f, sc = choose(x[take], y[take])
         limits.append(f["limit"])
         picks.append(f["form"])
+        g = log_growth(x[take], y[take])
+        slopes.append(g["slope_per_efold"])
+        log_wins += _log_beats(sc, f["form"], g, y[take])
     tail = 0.5 * (1.0 - CONFIDENCE)
     lo, hi = np.quantile(limits, [tail, 1.0 - tail])
+    growth["slope_interval"] = ([float(v) for v in np.quantile(slopes, [tail, 1.0 - tail])]
+                                if bootstrap else [float("nan")] * 2)
+    growth["bootstrap_share"] = log_wins / bootstrap if bootstrap else float("nan")
+    # unbounded growth is preferred when it predicts left-out widths better AND
+    # its growth is resolved (the slope's interval excludes 0): a flat quantity
+    # fits c + b ln W as well as a line, with b ~ 0, and has a limit
+    s_lo, s_hi = growth["slope_interval"]
+    growth["preferred"] = _log_beats(scored, fit["form"], growth, y) and (s_lo > 0 or s_hi < 0)
     at_bound = fit["form"] == "power" and (fit["p"] <= P_MIN + 1e-9 or fit["p"] >= P_MAX - 1e-9)
     return {"form": fit["form"], "limit": fit["limit"], "p": fit["p"],
             # the power form's exponent at the edge of its grid: the data want a
             # slower (or faster) approach than any allowed power, the limit is not fixed
             "p_at_bound": bool(at_bound),
+            # Q = c + b ln W, the unbounded alternative: preferred means no limit is shown
+            "log_growth": growth,
+            "limit_fixed": not at_bound and not growth["preferred"],
             "interval": [float(lo), float(hi)],
             "half_width_relative": float(0.5 * (hi - lo) / abs(fit["limit"]))
             if fit["limit"] else float("nan"),
@@ -334,18 +394,30 @@ def to_markdown(result: dict) -> str:
                          f"{ms('runout_thick_r0')} | {ms('duration_99')} | {ms('final_height')} | "
                          f"{ms('aspect_measured')} |")
         lines += ["", "| quantity | chosen form | limit W → ∞ | 95 % interval | ± % | "
-                      "other forms: limit (LOWO error) |", "|---|---|---|---|---|---|"]
+                      "other forms: limit (LOWO error) | c + b ln W, no limit: b [95 %] (LOWO) |",
+                  "|---|---|---|---|---|---|---|"]
         for q, lim in res["limits"].items():
             others = "; ".join(f"{f} {v['limit']:.3f} ({v['lowo']:.3f})"
                                for f, v in lim["forms"].items())
-            form = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "") + (
-                " (p at its bound: limit not fixed)" if lim["p_at_bound"] else "")
-            lines.append(f"| {q} | {form} | {lim['limit']:.3f} | [{lim['interval'][0]:.3f}, "
-                         f"{lim['interval'][1]:.3f}] | {100 * lim['half_width_relative']:.1f} | "
-                         f"{others} |")
+            g = lim["log_growth"]
+            lines.append(f"| {q} | {form_label(lim)} | {lim['limit']:.3f} | "
+                         f"[{lim['interval'][0]:.3f}, {lim['interval'][1]:.3f}] | "
+                         f"{100 * lim['half_width_relative']:.1f} | {others} | "
+                         f"{g['slope_per_efold']:.3f} [{g['slope_interval'][0]:.3f}, "
+                         f"{g['slope_interval'][1]:.3f}] ({g['lowo']:.3f}) |")
         lines.append("")
     lines += too_few_widths_lines(result)
     return "\n".join(lines)
+
+
+def form_label(lim: dict) -> str:
+    """The chosen form of a :func:`limit`, with why its limit is not fixed, if it is not."""
+    label = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "")
+    if lim["p_at_bound"]:
+        label += " (p at its bound: limit not fixed)"
+    if lim["log_growth"]["preferred"]:
+        label += " (c + b ln W predicts better: no limit shown)"
+    return label
 
 
 def too_few_widths_lines(result: dict) -> list:

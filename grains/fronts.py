@@ -26,7 +26,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from .continuum import continuum, too_few_widths_lines
+from .continuum import continuum, form_label, too_few_widths_lines
 from .deposit import DepositMeasure
 from .snapshots import load_run
 
@@ -134,8 +134,7 @@ def to_markdown(result: dict) -> str:
                 cell = f"{v['mean']:.2f}" + (f" ± {v['std']:.2f}" if v["std"] is not None else "")
                 cells.append(cell)
             lim = res["limits"][name]
-            form = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "") + (
-                " (p at its bound: not fixed)" if lim["p_at_bound"] else "")
+            form = form_label(lim)
             lines.append(f"| {label} | " + " | ".join(cells)
                          + f" | {lim['limit']:.2f} | [{lim['interval'][0]:.2f}, "
                            f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "

@@ -66,6 +66,43 @@ def test_curved_data_are_not_taken_as_linear():
     _near_truth(res, 17.0)
 
 
+@settings(max_examples=30, deadline=None)
+@given(st.floats(5, 20), st.floats(-5, 5))
+def test_log_growth_recovers_its_own_exact_law(c, b):
+    x = 1.0 / WIDTHS
+    g = gc.log_growth(x, c + b * np.log(WIDTHS))
+    assert g["slope_per_efold"] == pytest.approx(b, abs=1e-9)
+    assert g["intercept"] == pytest.approx(c, abs=1e-8)
+    assert g["lowo"] == pytest.approx(0.0, abs=1e-8)
+
+
+def test_logarithmic_growth_is_not_given_a_limit():
+    # Q = 3 + 2 ln W grows without bound: the check must say so, whatever the forms give
+    w, x, y = _runs(lambda x: 3.0 - 2.0 * np.log(x), noise=0.02)
+    res = gc.limit(x, y, w, bootstrap=100)
+    assert res["log_growth"]["preferred"] and not res["limit_fixed"]
+    assert res["log_growth"]["slope_per_efold"] == pytest.approx(2.0, abs=0.1)
+    assert res["log_growth"]["bootstrap_share"] > 0.5
+    lo, hi = res["log_growth"]["slope_interval"]
+    assert lo > 0 and lo <= 2.0 <= hi + 0.1
+    assert "no limit shown" in gc.form_label(res)
+
+
+def test_a_flat_quantity_is_not_taken_as_growing():
+    # constant + noise: c + b ln W may predict as well as a line, but b is not resolved
+    w, x, y = _runs(lambda x: 1.05 + 0.0 * x, noise=0.03, seed=3)
+    res = gc.limit(x, y, w, bootstrap=100)
+    lo, hi = res["log_growth"]["slope_interval"]
+    assert lo < 0 < hi and not res["log_growth"]["preferred"]
+
+
+def test_converging_data_keep_their_limit():
+    w, x, y = _runs(lambda x: 17.0 - 120.0 * x, noise=0.02)
+    res = gc.limit(x, y, w, bootstrap=100)
+    assert not res["log_growth"]["preferred"] and res["limit_fixed"]
+    assert res["log_growth"]["lowo"] > res["forms"][res["form"]]["lowo"]
+
+
 def test_leave_one_width_out_needs_enough_widths():
     assert gc.usable_forms(2) == []
     assert gc.usable_forms(3) == ["linear"]

@@ -248,9 +248,10 @@ def _mu_list(mu) -> list:
     """Rows of compare.continuum's mu table as JSON records (the limit's width is 'limit')."""
     return [{"width": "limit" if w == float("inf") else float(w), "mu": float(m),
              "interval": [float(lo), float(hi)], "aspects": [float(a) for a in asp],
-             "degenerate": bool(d)}
-            for w, m, lo, hi, asp, d in zip(mu["width"], mu["mu"], mu["low"], mu["high"],
-                                            mu["aspects"], mu["degenerate"])]
+             "degenerate": bool(d), "limit_fixed": bool(f)}
+            for w, m, lo, hi, asp, d, f in zip(mu["width"], mu["mu"], mu["low"], mu["high"],
+                                               mu["aspects"], mu["degenerate"],
+                                               mu["limit_fixed"])]
 
 
 def _width_arg(text):
@@ -343,6 +344,7 @@ def _calibrate_width(args):
     limits = {a: {"runout": r["limits"]["runout"]["limit"],
                   "runout_interval": r["limits"]["runout"]["interval"],
                   "form": r["limits"]["runout"]["form"],
+                  "limit_fixed": r["limits"]["runout"]["limit_fixed"],
                   "aspect_measured": r["limits"]["aspect_measured"]["limit"],
                   "widths": r["widths"]}
               for a, r in res["grains"]["aspects"].items()}
@@ -355,6 +357,8 @@ def _calibrate_width(args):
            "aspects": [float(a) for a in row["aspects"]], "aspect_used": "measured",
            "limits": limits if args.width == "limit" else None,
            "degenerate": bool(row["degenerate"]),
+           # False: a grain limit the mu is fitted to is not fixed by the widths
+           "limit_fixed": bool(row["limit_fixed"]),
            "per_width": _mu_list(mu[mu["scope"] == "joint"]),
            "per_aspect": _mu_list(mu[mu["scope"] == "aspect"]),
            "numerics": res["numerics"], "paper_mu": res["paper_mu"]}
@@ -371,7 +375,8 @@ def _calibrate_width(args):
             print(f"  width {p['width']}: mu = {p['mu']:.4f} [{p['interval'][0]:.4f}, "
                   f"{p['interval'][1]:.4f}] ({fitted})"
                   + ("  [one seed somewhere: the interval misses its scatter]"
-                     if p["degenerate"] else ""))
+                     if p["degenerate"] else "")
+                  + ("  [a grain limit not fixed by the widths]" if not p["limit_fixed"] else ""))
 
 
 def _calibrate_inertial(args):

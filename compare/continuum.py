@@ -61,7 +61,8 @@ BOOTSTRAP = 400
 CONFIDENCE = 0.95
 #: Columns of the mu table: ``scope`` is ``joint`` (one mu over the width's aspects) or
 #: ``aspect`` (one aspect alone, so the drift with W is not mixed with a change of aspects).
-MU_COLUMNS = ("width", "scope", "aspects", "mu", "low", "high", "interval_includes", "degenerate")
+MU_COLUMNS = ("width", "scope", "aspects", "mu", "low", "high", "interval_includes", "degenerate",
+              "limit_fixed")
 #: Per-run columns kept for the figure (the seeds as points).
 RUN_COLUMNS = ("aspect", "width", "seed", "grains", "aspect_measured", "runout", "runout_thick_r0",
                "duration_99", "final_height", "directory", "file")
@@ -319,11 +320,14 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
             "numerics": model.describe(), "paper_mu": PAPER_MU}
 
 
-def _mu_row(width, aspects, scope, mu, samples, includes, degenerate=False) -> dict:
+def _mu_row(width, aspects, scope, mu, samples, includes, degenerate=False,
+            limit_fixed=True) -> dict:
+    # limit_fixed: the widths fix every grain limit the row is fitted to
+    # (grains.continuum.limit); True for a width's own runs
     lo, hi = _interval(samples)
     return {"width": float(width), "scope": scope, "aspects": [float(a) for a in aspects],
             "mu": mu, "low": lo, "high": hi, "interval_includes": includes,
-            "degenerate": bool(degenerate)}
+            "degenerate": bool(degenerate), "limit_fixed": bool(limit_fixed)}
 
 
 def _mu_limit(limits, aspects, model) -> list:
@@ -337,11 +341,13 @@ def _mu_limit(limits, aspects, model) -> list:
     joint = [fit_mu(a_lim, samples[:, b], model, splines)[0] for b in range(samples.shape[1])]
     includes = ("seed scatter and the extrapolation to W -> inf (form re-chosen per bootstrap "
                 "sample)")
-    rows = [_mu_row(np.inf, aspects, "joint", mu, joint, includes)]
+    fixed = [bool(limits[a]["runout"]["limit_fixed"]) for a in aspects]
+    rows = [_mu_row(np.inf, aspects, "joint", mu, joint, includes, limit_fixed=all(fixed))]
     for i, a in enumerate(aspects):
         alone = fit_mu([a_lim[i]], [limits[a]["runout"]["limit"]], model, [splines[i]])[0]
         boot = [fit_mu([a_lim[i]], [t], model, [splines[i]])[0] for t in samples[i]]
-        rows.append(_mu_row(np.inf, [a], "aspect", alone, boot, includes))
+        rows.append(_mu_row(np.inf, [a], "aspect", alone, boot, includes,
+                            limit_fixed=fixed[i]))
     return rows
 
 

@@ -53,7 +53,7 @@ MU_SCAN = tuple(sorted(set(MU_GRID) | {round(float(m), 4) for m in np.arange(0.2
 PEAK_POINTS = 2001
 #: Columns of the result table.
 COLUMNS = ("rung", "thickness_r0", "width", "scope", "aspects", "aspects_used", "mu", "low",
-           "high", "reachable_share", "target", "sw_max", "mu_at_max", "seeds")
+           "high", "reachable_share", "target", "target_fixed", "sw_max", "mu_at_max", "seeds")
 
 
 class FrontCurve:
@@ -150,7 +150,9 @@ def profile_mu(data_dir, thicknesses=THICKNESSES_R0, iterations=REFERENCE_ITERAT
         NaN where the target is beyond what any mu gives, ``sw_max`` and
         ``mu_at_max`` the farthest shallow water's front at that thickness reaches
         and where; ``reachable_share`` the share of bootstrap samples any mu
-        reaches, the interval being over those), ``iterations``, ``preparation``,
+        reaches, the interval being over those; ``target_fixed`` per aspect
+        whether the widths fix the grain limit, ``limit_fixed`` of
+        :func:`grains.continuum.limit`, True per width), ``iterations``, ``preparation``,
         ``ladder``, ``numerics``, ``paper_mu``.
 
     Raises
@@ -184,20 +186,23 @@ def profile_mu(data_dir, thicknesses=THICKNESSES_R0, iterations=REFERENCE_ITERAT
         base = {"rung": rung, "thickness_r0": np.nan if h is None else h}
         curves = _curves(model, rung, h, lim_a)
         targets = [res["aspects"][a]["limits"][rung]["limit"] for a in aspects]
+        # per aspect: does the widths' fit support a limit (grains.continuum.limit)?
+        fixed = [bool(res["aspects"][a]["limits"][rung]["limit_fixed"]) for a in aspects]
         samples = np.array([res["aspects"][a]["limits"][rung]["samples"] for a in aspects])
         lo, hi, share = _interval([_joint(curves, samples[:, b])
                                    for b in range(samples.shape[1])])
         rows.append({**base, "width": np.inf, "scope": "joint", "aspects": aspects,
                      "aspects_used": lim_a, "mu": _joint(curves, targets), "low": lo,
                      "high": hi, "reachable_share": share, "target": targets,
-                     "sw_max": [c.max for c in curves],
+                     "target_fixed": fixed, "sw_max": [c.max for c in curves],
                      "mu_at_max": [c.mu_at_max for c in curves], "seeds": None})
         for i, a in enumerate(aspects):
             lo, hi, share = _interval([curves[i].invert(t) for t in samples[i]])
             rows.append({**base, "width": np.inf, "scope": "aspect", "aspects": [a],
                          "aspects_used": [lim_a[i]], "mu": curves[i].invert(targets[i]),
                          "low": lo, "high": hi, "reachable_share": share,
-                         "target": [targets[i]], "sw_max": [curves[i].max],
+                         "target": [targets[i]], "target_fixed": [fixed[i]],
+                         "sw_max": [curves[i].max],
                          "mu_at_max": [curves[i].mu_at_max], "seeds": None})
         # each width alone, per aspect (the drift of mu with the number of grains)
         for a in aspects:
@@ -212,11 +217,20 @@ def profile_mu(data_dir, thicknesses=THICKNESSES_R0, iterations=REFERENCE_ITERAT
                 rows.append({**base, "width": float(w), "scope": "aspect", "aspects": [a],
                              "aspects_used": [a_used], "mu": curve.invert(values.mean()),
                              "low": lo, "high": hi, "reachable_share": share,
-                             "target": [float(values.mean())], "sw_max": [curve.max],
+                             "target": [float(values.mean())], "target_fixed": [True],
+                             "sw_max": [curve.max],
                              "mu_at_max": [curve.mu_at_max], "seeds": int(len(values))})
     return {"table": pd.DataFrame(rows, columns=list(COLUMNS)), "iterations": int(iterations),
             "preparation": preparation, "ladder": list(ladder), "numerics": model.describe(),
             "paper_mu": PAPER_MU, "mu_scan": list(MU_SCAN)}
+
+
+def _not_fixed(row) -> str:
+    """The mark of a mu fitted to a grain limit the widths do not fix."""
+    fixed = row.get("target_fixed")
+    if isinstance(fixed, (list, tuple)) and not all(fixed):
+        return " (grain limit not fixed: the widths show no convergence)"
+    return ""
 
 
 def to_markdown(result) -> str:
@@ -243,7 +257,7 @@ def to_markdown(result) -> str:
             text += f" [{r['low']:.3f}, {r['high']:.3f}]"
         if r["reachable_share"] < 1:
             text += f" ({100 * r['reachable_share']:.0f} % of resamples reachable)"
-        return text
+        return text + _not_fixed(r)
 
     for rung in dict.fromkeys(t["rung"]):
         at = t[t["rung"] == rung]

@@ -499,7 +499,10 @@ def continuum_verdict(table, mu, paper_mu=0.45) -> list:
         inside = r["low"] <= paper_mu <= r["high"]
         out.append(f"**μ fitted to the limits** (a = {str(r['aspects']).replace(';', ', ')}): "
                    f"{_f(r['mu'], 3)} [{_f(r['low'], 3)}, {_f(r['high'], 3)}]; the paper's "
-                   f"{paper_mu:g} is {'inside' if inside else 'outside'} this interval.")
+                   f"{paper_mu:g} is {'inside' if inside else 'outside'} this interval."
+                   + (" A grain limit it is fitted to is not fixed by the widths (they show "
+                      "no convergence), so this μ is not a many-grain value."
+                      if str(r.get("limit_fixed", True)) == "False" else ""))
         alone = mu[(mu["scope"] == "aspect") & ~np.isfinite(mu["width"])].copy()
         if len(alone) > 1:
             alone["a"] = alone["aspects"].astype(str).astype(float)
@@ -645,7 +648,9 @@ def continuum_section(out_dir) -> str:
                       "holds 0.45": "yes" if r["low"] <= 0.45 <= r["high"] else "no",
                       "interval includes": r["interval_includes"]
                       + ("; **one seed at an aspect: its scatter is missing**" if r["degenerate"]
-                         else "")})
+                         else "")
+                      + ("; **a grain limit it is fitted to is not fixed by the widths**"
+                         if str(r.get("limit_fixed", True)) == "False" else "")})
     lines += ["μ calibrated to the grain runouts (least squares in log runout at the measured "
               "aspects; `continuum_mu.csv`), at each width and at the limit, jointly over the "
               "aspects and per aspect. The limit's interval carries the extrapolation (the fit "

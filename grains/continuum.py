@@ -416,7 +416,7 @@ def form_label(lim: dict) -> str:
     if lim["p_at_bound"]:
         label += " (p at its bound: limit not fixed)"
     if lim["log_growth"]["preferred"]:
-        label += " (c + b ln W predicts better: no limit shown)"
+        label += " (c + b ln W predicts better: the widths show no convergence)"
     return label
 
 

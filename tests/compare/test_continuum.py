@@ -226,6 +226,9 @@ def test_cli_calibrate_limit_json(series, stand_in, capsys):
     for key in ("mu", "interval", "interval_includes", "interval_excludes", "per_width",
                 "per_aspect", "numerics", "limits", "degenerate"):
         assert key in out, key
+    # the limit's mu says whether the widths fix the grain limit it is fitted to
+    assert out["limit_fixed"] == all(v["limit_fixed"] for v in out["limits"].values())
+    assert all(isinstance(p["limit_fixed"], bool) for p in out["per_width"] + out["per_aspect"])
     assert out["interval"][0] <= out["mu"] <= out["interval"][1]
     assert [p["width"] for p in out["per_width"]] == ["limit"] + list(WIDTHS)
     assert {p["aspects"][0] for p in out["per_aspect"]} == {2.0, 3.0}

@@ -1,6 +1,7 @@
 """mu fitted rung by rung: the peaked front curves, their inversion, the fit, the CLI."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import compare.profile_mu as pm
@@ -69,6 +70,13 @@ def test_profile_mu_inverts_the_model_at_the_aspect_the_grains_have(series, stan
     assert all(abs(u[0] - a[0]) > 0.01 for u, a in zip(lim["aspects_used"], lim["aspects"]))
     text = pm.to_markdown(res)
     assert "h ≥ 0.3 r0" in text and "gap rule" in text
+    # every limit row says whether the grains' limit was fixed by the widths, per aspect
+    assert all(len(f) == len(a) and all(isinstance(v, bool) for v in f)
+               for f, a in zip(t["target_fixed"], t["aspects"]))
+    unfixed = t[~np.isfinite(t["width"])].copy()
+    unfixed["target_fixed"] = [[False] * len(a) for a in unfixed["aspects"]]
+    marked = pm.to_markdown({**res, "table": pd.concat([unfixed, t[np.isfinite(t["width"])]])})
+    assert "grain limit not fixed" in marked
     out = pm.to_json(res)
     assert {r["width"] for r in out["rows"]} >= {"limit"}
 

@@ -85,7 +85,7 @@ def test_logarithmic_growth_is_not_given_a_limit():
     assert res["log_growth"]["bootstrap_share"] > 0.5
     lo, hi = res["log_growth"]["slope_interval"]
     assert lo > 0 and lo <= 2.0 <= hi + 0.1
-    assert "no limit shown" in gc.form_label(res)
+    assert "show no convergence" in gc.form_label(res)
 
 
 def test_a_flat_quantity_is_not_taken_as_growing():

@@ -34,8 +34,9 @@ p -> 0 end (x^p ~ 1 + p ln x), where a power fit pinned at ``P_MIN`` points.
 It never supplies a limit; when it predicts the left-out widths better than
 the chosen form and its growth b is resolved (the bootstrap interval of b
 excludes 0: a flat quantity fits it as well as a line, with b ~ 0), it is
-``log_growth["preferred"]``: the widths do not say that the quantity converges, and ``limit_fixed`` is false (as it is when the
-power exponent sits at a bound of its grid).
+``log_growth["preferred"]``: the widths do not say that the quantity
+converges, and ``limit_fixed`` is false (as it is when the power exponent
+sits at a bound of its grid).
 
 The interval of the limit is a bootstrap over seeds: the runs of every width
 are resampled with replacement, the form is chosen again on every resample

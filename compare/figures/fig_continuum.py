@@ -3,7 +3,8 @@
 One column per aspect with a width series, one row per quantity: the gap-rule
 runout, the front thicker than 0.1 r0, t_inf (99 % at rest). Seeds are points
 at x = d/W; the chosen fit form is drawn thick, the other candidate forms
-thin; the W -> inf limit is the point at d/W = 0 with its bootstrap interval
+thin, the unbounded alternative c + b ln W dotted (thicker where it predicts
+the left-out widths better, and the limit is then "not fixed"); the W -> inf limit is the point at d/W = 0 with its bootstrap interval
 as an error bar; shallow water (mu = 0.45) at the limit's measured aspect is
 the horizontal line, its half-grid error the band, and at each width's
 measured aspect the crosses.
@@ -37,6 +38,13 @@ def _panel(ax, aspect, q, sw_col, runs, table, lim):
         label = form + (" (chosen, thick)" if chosen else "")
         ax.plot(xs, predict(fit, xs), "-" if chosen else "--", lw=1.6 if chosen else 0.7,
                 color=FORM_COLORS.get(form, "0.4"), label=label)
+    growth = lim.get("log_growth")
+    if growth is not None:
+        # the unbounded alternative c + b ln W (W = 1/x): no value at x = 0
+        xg = xs[xs > 0.2 * x.min()]
+        ax.plot(xg, growth["intercept"] - growth["slope_per_efold"] * np.log(xg), ":",
+                color="0.3", lw=1.2 if growth.get("preferred") else 0.7,
+                label="c + b ln W (no limit)")
     lo, hi = lim["interval"]
     ax.errorbar([0.0], [lim["limit"]], yerr=[[lim["limit"] - lo], [hi - lim["limit"]]],
                 fmt="s", color="tab:red", capsize=4, ms=5, label="limit, 95 % interval")
@@ -77,7 +85,8 @@ def plot(results_dir, out) -> str:
             head = (f"a = {aspect:g} (widths " + ", ".join(f"{w:g}" for w in res["widths"])
                     + " d)\n") if i == 0 else ""
             ax.set_title(head + f"limit {lim['limit']:.2f} [{lim['interval'][0]:.2f}, "
-                         f"{lim['interval'][1]:.2f}] (±{half:.1f} %), {lim['form']}",
+                         f"{lim['interval'][1]:.2f}] (±{half:.1f} %), {lim['form']}"
+                         + ("" if lim.get("limit_fixed", True) else "; not fixed"),
                          fontsize=8.5)
             if j == 0:
                 ax.set_ylabel(label)

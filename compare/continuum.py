@@ -302,7 +302,7 @@ def compare_continuum(data_dir, setting=ACCURATE, bootstrap=BOOTSTRAP, seed=0,
             row[q] = lim[q]["limit"]
             row[q + "_low"], row[q + "_high"] = lim[q]["interval"]
             # False when the exponent sits at its bound or c + b ln W predicts better
-            row[q + "_form_fixed"] = bool(lim[q]["limit_fixed"])
+            row[q + "_limit_fixed"] = bool(lim[q]["limit_fixed"])
             row["sw_" + swq] = sw[swq]
             row["sw_" + swq + "_error"] = sw[swq + "_error"]
         rows.append(row)

@@ -54,7 +54,7 @@ from grains.params import PREPARATIONS
 from .accuracy import ACCURATE, get_setting
 from .calibrate import PAPER_MU
 from .continuum import BOOTSTRAP, shared_model
-from .figures.saved import PROFILES_KIND, PROFILES_NPZ, PROFILES_TABLE
+from .figures.saved import PROFILES_KIND, PROFILES_NPZ, PROFILES_TABLE, flag
 
 #: Step and top of the fine ladder of thicknesses [r0] (each width's deposit envelope).
 FINE_STEP_R0 = 0.02
@@ -340,8 +340,7 @@ def _rows(aspect, width, a_used, model, ladder, grain, seeds, n_grains) -> list:
 
 
 def _not_fixed(row) -> str:
-    # read back from profiles.csv the flag may be a string
-    return "; no limit fixed" if str(row.get("limit_fixed")) == "False" else ""
+    return "" if flag(row.get("limit_fixed")) else "; no limit fixed"
 
 
 def save_profiles(out_dir, res) -> list:

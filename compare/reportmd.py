@@ -8,7 +8,7 @@ import pandas as pd
 
 from infra.paper import EQ_OVER_E0_AT_30, GRAINS_LAW
 
-from .figures.saved import read_csv, read_json
+from .figures.saved import flag, read_csv, read_json
 
 
 def _f(x, digits=3):
@@ -436,7 +436,7 @@ def continuum_status(r, q) -> dict:
     ``where`` is ``inside`` if SW ± its error meets the 95 % interval, else
     ``above``/``below``; ``difference`` = (SW - limit)/limit; ``fixed`` says
     whether the interval's half-width is within :data:`FIXED_HALF_WIDTH` and
-    the chosen form has a limit the widths support (``<q>_form_fixed``; see
+    the chosen form has a limit the widths support (``<q>_limit_fixed``; see
     :func:`grains.continuum.limit`), ``why_not_fixed`` why not.
     """
     sw_col = CONTINUUM_QUANTITIES[q][0]
@@ -444,12 +444,12 @@ def continuum_status(r, q) -> dict:
     lim, lo, hi = float(r[q]), float(r[q + "_low"]), float(r[q + "_high"])
     where = "inside" if (s + e >= lo and s - e <= hi) else ("above" if s > hi else "below")
     half = 0.5 * (hi - lo) / abs(lim)
-    form_fixed = bool(r.get(q + "_form_fixed", True))
+    limit_fixed = flag(r.get(q + "_limit_fixed"))
     why = []
     if half > FIXED_HALF_WIDTH:
         why.append(f"the interval, ± {100 * half:.1f} %, is wider than ± "
                    f"{100 * FIXED_HALF_WIDTH:g} %")
-    if not form_fixed:
+    if not limit_fixed:
         why.append("the widths prefer a form without a limit (a power exponent at its bound, "
                    "or growth as ln W)")
     return {"where": where, "difference": (s - lim) / lim, "half_width": half,
@@ -502,7 +502,7 @@ def continuum_verdict(table, mu, paper_mu=0.45) -> list:
                    f"{paper_mu:g} is {'inside' if inside else 'outside'} this interval."
                    + (" A grain limit it is fitted to is not fixed by the widths (they show "
                       "no convergence), so this μ is not a many-grain value."
-                      if str(r.get("limit_fixed", True)) == "False" else ""))
+                      if not flag(r.get("limit_fixed")) else ""))
         alone = mu[(mu["scope"] == "aspect") & ~np.isfinite(mu["width"])].copy()
         if len(alone) > 1:
             alone["a"] = alone["aspects"].astype(str).astype(float)
@@ -650,7 +650,7 @@ def continuum_section(out_dir) -> str:
                       + ("; **one seed at an aspect: its scatter is missing**" if r["degenerate"]
                          else "")
                       + ("; **a grain limit it is fitted to is not fixed by the widths**"
-                         if str(r.get("limit_fixed", True)) == "False" else "")})
+                         if not flag(r.get("limit_fixed")) else "")})
     lines += ["μ calibrated to the grain runouts (least squares in log runout at the measured "
               "aspects; `continuum_mu.csv`), at each width and at the limit, jointly over the "
               "aspects and per aspect. The limit's interval carries the extrapolation (the fit "

@@ -70,7 +70,7 @@ MU_GRID = MU_SCAN
 #: Columns of the table (:func:`shape`'s ``table``, ``shape.csv``): one row per
 #: aspect, K, mu and rung.
 COLUMNS = ("aspect", "aspect_used", "K", "mu", "in_grid", "rung", "thickness_r0", "grain",
-           "grain_low", "grain_high", "form", "p_at_bound", "sw", "difference", "misfit",
+           "grain_low", "grain_high", "form", "p_at_bound", "limit_fixed", "sw", "difference", "misfit",
            "joint_misfit")
 #: File :func:`save_shape` writes.
 SHAPE_TABLE = "shape.csv"
@@ -208,8 +208,9 @@ def shape(data_dir, iterations=REFERENCE_ITERATIONS, preparation=REFERENCE_PREPA
         rung; ``in_grid`` False for the pairs at the paper's K solved only for
         the best mu there), ``aspects`` (per aspect: ``aspect``, ``aspect_used``,
         ``widths``, ``grain`` / ``grain_low`` / ``grain_high`` / ``form`` /
-        ``p_at_bound`` (a power-form limit whose exponent sits at its bound: not
-        fixed by the data) per rung, and ``cases``: {case: {K, mu, misfit, edge, sw, difference}}),
+        ``p_at_bound`` (a power-form limit whose exponent sits at its bound) and
+        ``limit_fixed`` (false when the widths fix no limit: the exponent at its
+        bound, or growth as ln W preferred; :func:`grains.continuum.limit`) per rung, and ``cases``: {case: {K, mu, misfit, edge, sw, difference}}),
         ``joint`` ({case: {K, mu, misfit, edge, per_aspect}}), ``K_grid``,
         ``mu_grid``, ``paper``, ``ladder``, ``iterations``, ``preparation``,
         ``numerics``, ``runs`` (shallow-water points solved or read).
@@ -249,7 +250,8 @@ def shape(data_dir, iterations=REFERENCE_ITERATIONS, preparation=REFERENCE_PREPA
                              "in_grid": ev["in_grid"][p], "rung": n, "thickness_r0": h,
                              "grain": gi, "grain_low": lims[i][n]["interval"][0],
                              "grain_high": lims[i][n]["interval"][1], "form": lims[i][n]["form"],
-                             "p_at_bound": bool(lims[i][n]["p_at_bound"]), "sw": fi,
+                             "p_at_bound": bool(lims[i][n]["p_at_bound"]),
+                             "limit_fixed": bool(lims[i][n]["limit_fixed"]), "sw": fi,
                              "difference": (fi - gi) / gi,
                              "misfit": ev["misfit"][(i, p)], "joint_misfit": ev["joint"][p]})
         cases = {}
@@ -266,6 +268,7 @@ def shape(data_dir, iterations=REFERENCE_ITERATIONS, preparation=REFERENCE_PREPA
                             "grain_high": [float(lims[i][n]["interval"][1]) for n in names],
                             "form": [lims[i][n]["form"] for n in names],
                             "p_at_bound": [bool(lims[i][n]["p_at_bound"]) for n in names],
+                            "limit_fixed": [bool(lims[i][n]["limit_fixed"]) for n in names],
                             "cases": cases})
     joint = {}
     for name, c in ev["joint_cases"].items():
@@ -315,7 +318,9 @@ def to_markdown(result) -> str:
                   + " | ".join(_case_head(n, cases[n]) for n in CASES) + " |",
                   "|---|---|" + "---|" * len(CASES)]
         for j, h in enumerate(result["ladder"]):
-            bound = ", p at its bound: not fixed" if asp["p_at_bound"][j] else ""
+            bound = ("" if asp["limit_fixed"][j] else
+                     ", p at its bound: not fixed" if asp["p_at_bound"][j] else
+                     ", grows as ln W: not fixed")
             cells = [f"{asp['grain'][j]:.2f} [{asp['grain_low'][j]:.2f}, "
                      f"{asp['grain_high'][j]:.2f}] ({asp['form'][j]}{bound})"]
             for n in CASES:

@@ -209,18 +209,25 @@ def usable_forms(n_widths: int) -> list:
     return [f for f, k in FORMS.items() if n_widths >= k + 1]
 
 
-def leave_one_width_out(form: str, x, y) -> float:
-    """RMS error predicting each width's mean from a fit without that width."""
-    x = np.asarray(x, float)
-    y = np.asarray(y, float)
+def _leave_one_out(x, y, fit_predict, min_widths: int) -> float:
+    """RMS error predicting each width's seed mean from a fit without that width.
+
+    ``fit_predict(xs, ys, w)`` fits the remaining points and returns the
+    prediction at ``w``; NaN when fewer than ``min_widths`` widths remain.
+    """
     errors = []
     for w in np.unique(x):
         out = x == w
-        if len(np.unique(x[~out])) < FORMS[form]:
+        if len(np.unique(x[~out])) < min_widths:
             return float("nan")
-        fit = fit_form(form, x[~out], y[~out])
-        errors.append(float(predict(fit, [w])[0] - y[out].mean()))
+        errors.append(float(fit_predict(x[~out], y[~out], w) - y[out].mean()))
     return float(np.sqrt(np.mean(np.square(errors))))
+
+
+def leave_one_width_out(form: str, x, y) -> float:
+    """RMS error predicting each width's mean from a fit of ``form`` without that width."""
+    return _leave_one_out(np.asarray(x, float), np.asarray(y, float),
+                          lambda xs, ys, w: predict(fit_form(form, xs, ys), [w])[0], FORMS[form])
 
 
 def log_growth(x, y) -> dict:
@@ -240,16 +247,15 @@ def log_growth(x, y) -> dict:
 
     coef = fit(x, y)
     resid = coef[0] - coef[1] * np.log(x) - y
-    widths = np.unique(x)
-    errors = []
-    if len(widths) >= 3:
-        for w in widths:
-            out = x == w
-            c = fit(x[~out], y[~out])
-            errors.append(float(c[0] - c[1] * np.log(w) - y[out].mean()))
+
+    def fit_predict(xs, ys, w):
+        c = fit(xs, ys)
+        return c[0] - c[1] * np.log(w)
+
+    lowo = (_leave_one_out(x, y, fit_predict, 2) if len(np.unique(x)) >= 3
+            else float("nan"))
     return {"intercept": float(coef[0]), "slope_per_efold": float(coef[1]),
-            "rms": float(np.sqrt(np.mean(resid ** 2))),
-            "lowo": float(np.sqrt(np.mean(np.square(errors)))) if errors else float("nan")}
+            "rms": float(np.sqrt(np.mean(resid ** 2))), "lowo": lowo}
 
 
 def _log_beats(scored: dict, chosen: str, growth: dict, y) -> bool:

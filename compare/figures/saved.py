@@ -20,6 +20,20 @@ def read_csv(results_dir, name) -> pd.DataFrame:
     return pd.read_csv(path)
 
 
+def flag(value, default: bool = True) -> bool:
+    """A boolean column read back from a saved table (CSV gives ``"False"``).
+
+    Missing values (absent key, NaN, None) are ``default``.
+    """
+    if value is None or (isinstance(value, (float, np.floating)) and not np.isfinite(value)):
+        return bool(default)
+    if isinstance(value, str):
+        if value.strip().lower() in ("false", "0", ""):
+            return False if value.strip() else bool(default)
+        return True
+    return bool(value)
+
+
 def read_deposits(results_dir, sweep="main"):
     """(table, [(r, h) per row]) of a saved sweep and its deposits."""
     table = read_csv(results_dir, f"sweep_{sweep}.csv")

@@ -206,7 +206,7 @@ def test_verdict_follows_the_numbers():
     assert not continuum_status(wide, "runout")["fixed"]
     # a narrow interval from a form the widths do not support is not fixed either
     unbounded = pd.Series({**_limit_row(sw=10.0, lo=9.9, hi=10.1, limit=10.0),
-                           "runout_form_fixed": False})
+                           "runout_limit_fixed": False})
     st = continuum_status(unbounded, "runout")
     assert not st["fixed"] and "ln W" in st["why_not_fixed"]
     mu = pd.DataFrame([{"width": np.inf, "scope": "joint", "aspects": "7.7", "mu": 0.5,

@@ -160,6 +160,17 @@ def test_shape_solves_the_grid_at_the_measured_aspect_and_tables_every_rung(
         assert asp["cases"]["paper"]["K"] == 1.0 and asp["cases"]["paper"]["mu"] == 0.45
     text = cs.to_markdown(res)
     assert "best (K, mu)" in text and "h ≥ 0.3 r0" in text and "joint" in text
+    for asp in res["aspects"]:
+        at = t[t["aspect"] == asp["aspect"]]
+        for j, fixed in enumerate(asp["limit_fixed"]):
+            rung = at[at["thickness_r0"] == res["ladder"][j]]
+            assert set(rung["limit_fixed"]) == {fixed}
+    # a rung whose limit the widths do not fix is marked, with the reason
+    asp = res["aspects"][0]
+    asp["limit_fixed"][0], asp["p_at_bound"][0] = False, False
+    assert "grows as ln W: not fixed" in cs.to_markdown(res)
+    asp["p_at_bound"][0] = True
+    assert "p at its bound: not fixed" in cs.to_markdown(res)
     out = json.loads(json.dumps(cs.to_json(res)))
     assert len(out["misfit_grid"]) == 9 and out["K_grid"] == [0.5, 1.0, 2.0]
 

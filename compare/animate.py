@@ -8,8 +8,8 @@ compute (:func:`save_animation_profiles`, run by the report)
     ``animation_a<a>.npz`` (kind :data:`ANIMATION_KIND`: ``r``, ``edges`` [r0],
     ``times`` [t0], ``h`` (frames, cells) [r0], and the setting in the metadata).
 draw (:func:`frames`, :func:`write_movie`, :func:`write_strip`)
-    Each saved grain snapshot (``data/grains/ensemble_a7.7_a9.1_w30``: every
-    0.1 t0) is drawn as disks in units of r0 (x/r0 both sides of the axis,
+    Each saved grain snapshot (the reference series' snapshot ensemble,
+    ``data/grains/ensemble_layers_a7.7_a9.1_w30``: every 0.2 t0) is drawn as disks in units of r0 (x/r0 both sides of the axis,
     y/r0), coloured by speed |v|/sqrt(g r0); the shallow-water profile at the
     same t/t0 (the last saved one once shallow water is at rest) is drawn
     mirrored about x = 0 as a line, in the same units; the time t/t0 is in

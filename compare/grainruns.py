@@ -95,7 +95,7 @@ def find_runs(data_dir, exclude=EXCLUDED_PREFIXES,
     numerical parameter, e.g. a study's baseline) is kept once (the first in
     path order). Only runs made with ``iterations`` contact-solver iterations
     are kept (the reference series; ``None``: all), and only columns prepared
-    by ``preparation`` (``"cloud"``, the reference, or ``"layers"``; ``None``:
+    by ``preparation`` (``"layers"``, the reference, or ``"cloud"``; ``None``:
     all), so that no comparison mixes two numerics. Returns an empty table
     with :data:`COLUMNS` if there are none.
     """

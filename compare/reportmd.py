@@ -211,7 +211,8 @@ def _numerics_text(runs) -> str:
     return (f"made with {values('iterations')} contact-solver iterations and the "
             f"{values('preparation')} preparation (the reference series, "
             "`grains.continuum.REFERENCE_ITERATIONS` and `REFERENCE_PREPARATION`; "
-            "the many-grain series being re-made are in docs/grains.md)")
+            "the first series, 10 iterations and the rain cloud, is kept as a record: "
+            "docs/grains.md)")
 
 
 def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=None) -> str:

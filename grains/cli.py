@@ -56,9 +56,9 @@ def _add_physics(p):
                    help="optional effect: rolling-resistance coefficient (default 0 = off)")
     p.add_argument("--sleeping", action="store_true", help="optional effect: pymunk sleeping")
     p.add_argument("--preparation", choices=PREPARATIONS, default=RunParams.preparation,
-                   help="column preparation: the whole rain cloud at once (default) or "
-                        "batches released just above the pile (the preparation the width "
-                        "series are being re-made with, docs/grains.md)")
+                   help="column preparation: the whole rain cloud at once (default, as the "
+                        "first series was made) or batches released just above the pile (the "
+                        "reference series' preparation, with --iterations 30; docs/grains.md)")
 
 
 def _physics_kw(args) -> dict:
@@ -143,8 +143,17 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--max-aspect", type=float, default=math.inf)
     f.add_argument("--json", action="store_true")
 
-    s = sub.add_parser("summary", help="summary tables of the stored reference data")
+    s = sub.add_parser("summary", help="summary tables of the stored reference data",
+                       description="Aspect sweep, snapshot ensembles and width study of one "
+                                   "series of stored runs (one iteration count, one "
+                                   "preparation; default the reference series).")
     s.add_argument("directory", help="data directory (e.g. data/grains)")
+    s.add_argument("--iterations", type=int, default=None,
+                   help="the series made with this many contact-solver iterations (default: "
+                        "the reference series, grains.continuum.REFERENCE_ITERATIONS)")
+    s.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                   help="the series whose columns were prepared this way (default: the "
+                        "reference series, grains.continuum.REFERENCE_PREPARATION)")
     s.add_argument("--json", action="store_true")
 
     c = sub.add_parser("continuum", help="the many-grain limit W -> inf per aspect",
@@ -307,7 +316,13 @@ def _cmd_fit(args) -> int:
 def _cmd_summary(args) -> int:
     from .summary import summarise_data, to_markdown
 
-    data = summarise_data(args.directory)
+    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    if iterations < 1:
+        raise ValueError(f"iterations must be >= 1, got {iterations}")
+    data = summarise_data(args.directory, iterations,
+                          REFERENCE_PREPARATION if args.preparation is None else args.preparation)
     print(json.dumps(data, indent=1) if args.json else to_markdown(data))
     return 0
 

@@ -78,22 +78,22 @@ TIE = 1e-9
 #: Directories of stored runs that hold width-series runs (``compare`` reads the same).
 #: ``iter{N}_a{a}_w{W}`` holds runs made with N solver iterations (not the default),
 #: ``iter{N}_layers_a{a}_w{W}`` the same with the layered rain.
-RUN_DIRECTORIES = ("sweep_w*", "ensemble_*_w*", "width_a*_w*", "extra_a*_w*", "iter*_a*_w*")
+RUN_DIRECTORIES = ("sweep*_w*", "ensemble_*_w*", "width_a*_w*", "extra_a*_w*", "iter*_a*_w*")
 _P_GRID = np.arange(P_MIN, P_MAX + 0.5 * P_STEP, P_STEP)
 
 
-#: Solver iterations of the reference width series. The stored series up to
-#: 60 d was run at pymunk's default 10; columns taller than about 300 d do not
-#: settle with 10 (docs/grains.md), so the wide boxes need more and a series
-#: must never mix the two: :func:`width_runs` keeps one value.
-REFERENCE_ITERATIONS = 10
-#: Column preparation of the reference width series (``grains.params.PREPARATIONS``):
-#: still the rain cloud of the stored 10-iteration series. Since 18 Dec 2026 the
-#: wide boxes are re-made with the layered rain (``iter{N}_layers_a*_w*``,
-#: docs/grains.md, "Choice: the layered rain"); this switches to ``"layers"``
-#: with :data:`REFERENCE_ITERATIONS` once those series are complete. A series
-#: never mixes preparations: :func:`width_runs` keeps one.
-REFERENCE_PREPARATION = "cloud"
+#: Solver iterations of the reference series (aspect sweep, snapshot
+#: ensembles, width series). Columns taller than about 300 d do not settle at
+#: pymunk's default 10 (docs/grains.md), so the reference is 30; the first
+#: series (10 iterations, up to 60 d) stays stored as a record. A series never
+#: mixes iteration counts: :func:`width_runs` keeps one value.
+REFERENCE_ITERATIONS = 30
+#: Column preparation of the reference series (``grains.params.PREPARATIONS``):
+#: the layered rain (batches released just above the pile), whose packing does
+#: not depend on the column's height (docs/grains.md, "Choice: the layered
+#: rain"); the rain cloud of the first series stays stored as a record. A
+#: series never mixes preparations: :func:`width_runs` keeps one.
+REFERENCE_PREPARATION = "layers"
 
 
 def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,

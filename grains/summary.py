@@ -1,9 +1,16 @@
 """Summary of the stored reference data: the numbers quoted in docs/grains.md.
 
-``python -m grains summary DATA_DIR`` prints them as Markdown (``--json`` as JSON).
+``python -m grains summary DATA_DIR`` prints them as Markdown (``--json`` as JSON)
+for one series: the runs made with one contact-solver iteration count and one
+column preparation (default the reference, :data:`grains.continuum.REFERENCE_ITERATIONS`
+and :data:`~grains.continuum.REFERENCE_PREPARATION`; ``--iterations`` and
+``--preparation`` pick another, e.g. the first series, 10 iterations and the
+rain cloud). The runs are found by :func:`grains.continuum.width_runs`: the
+aspect sweep is the series' runs in its most used box width, the snapshot
+ensembles its ``ensemble_*`` / ``extra_*`` directories, the width study every
+aspect the series has at more than one width.
 """
 
-import glob
 import os
 
 import numpy as np
@@ -12,28 +19,29 @@ import pandas as pd
 from infra.paper import GRAINS_A77, GRAINS_LAW
 
 from .analysis import fit_power_law, front_stop_time
+from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, width_runs
 from . import numerics as _numerics
 from .snapshots import load_run
 
+#: Columns summarised per aspect (sweep, ensembles) and per width.
+PER_RUN = ("aspect_measured", "grains", "runout", "runout_thick", "final_height", "duration",
+           "duration_99", "t_front99", "stray_grains", "wall_s", "packing_fraction")
+WIDTH_COLUMNS = ("grains", "runout", "runout_thick", "final_height", "duration_99",
+                 "stray_grains", "wall_s")
 #: Staron & Hinch's discrete law (r_inf - r0)/r0 = 3.25 a^0.7 and the a = 7.7 values
 #: (the paper's numbers: :mod:`infra.paper`).
 LAW_PREFACTOR, LAW_EXPONENT = GRAINS_LAW
 PAPER_RUNOUT_77, PAPER_TINF_77 = GRAINS_A77["runout"], GRAINS_A77["duration"]
 
 
-def _read(directory, name="ensemble.csv"):
-    """Read an ensemble CSV and add ``t_front99``: the thick front's stop time [t0]."""
-    path = os.path.join(directory, name)
-    try:
-        df = pd.read_csv(path)
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
-        raise ValueError(f"cannot read {path}: {exc}") from None
+def _with_front_stops(runs: pd.DataFrame, data_dir) -> pd.DataFrame:
+    """``runs`` (:func:`grains.continuum.width_runs`) with ``t_front99``: the thick
+    front's stop time [t0]."""
     stops = []
-    for name_ in df["file"]:
-        front = load_run(os.path.join(directory, name_)).front
+    for d, f in zip(runs["directory"], runs["file"]):
+        front = load_run(os.path.join(os.fspath(data_dir), d, f)).front
         stops.append(front_stop_time(front.t, front.r_thick))
-    df["t_front99"] = stops
-    return df
+    return runs.assign(t_front99=stops)
 
 
 def _stats(values):
@@ -43,12 +51,15 @@ def _stats(values):
             "min": float(v.min()), "max": float(v.max()), "n": int(len(v))}
 
 
-def summarise_data(data_dir) -> dict:
-    """Return the summary numbers of the data in ``data_dir`` (see module docstring)."""
-    out = {}
-    ens = _read(os.path.join(data_dir, "ensemble_a7.7_a9.1_w30"))
-    sweep = pd.concat([_read(os.path.join(data_dir, "sweep_w30")), ens], ignore_index=True)
-    sweep = sweep.sort_values(["aspect", "seed"])
+def summarise_data(data_dir, iterations: int = REFERENCE_ITERATIONS,
+                   preparation: str = REFERENCE_PREPARATION) -> dict:
+    """Return the summary numbers of one series in ``data_dir`` (see module docstring)."""
+    runs = _with_front_stops(width_runs(data_dir, iterations, preparation), data_dir)
+    counts = runs["width"].value_counts()
+    width = float(min(w for w, c in counts.items() if c == counts.max()))
+    out = {"iterations": int(iterations), "preparation": str(preparation),
+           "sweep_width": width}
+    sweep = runs[runs["width"] == width].sort_values(["aspect", "seed"])
     for column in ("runout", "runout_thick", "final_height", "duration_99", "duration",
                    "t_front99"):
         fit = fit_power_law(sweep["aspect_measured"], sweep[column])
@@ -56,24 +67,19 @@ def summarise_data(data_dir) -> dict:
     small = sweep[sweep["aspect"] <= 10]
     out["sweep_fit_runout_a_le_10"] = fit_power_law(small["aspect_measured"],
                                                     small["runout"]).to_dict()
-    out["sweep_per_aspect"] = {
-        float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
-                                             "runout_thick", "final_height", "duration",
-                                             "duration_99", "t_front99", "stray_grains",
-                                             "wall_s", "packing_fraction")}
-        for a, g in sweep.groupby("aspect")}
+    out["sweep_per_aspect"] = {float(a): {c: _stats(g[c]) for c in PER_RUN}
+                               for a, g in sweep.groupby("aspect")}
     out["law_at_sweep"] = {float(a): LAW_PREFACTOR * s["aspect_measured"]["mean"] ** LAW_EXPONENT
                            for a, s in out["sweep_per_aspect"].items()}
     out["ensembles"] = {}
-    for name in ("ensemble_a7.7_a9.1_w30", "extra_a7.7_w40"):  # snapshots at 30 d; one at 40 d
-        ens = _read(os.path.join(data_dir, name))
-        out["ensembles"][name] = {
-            float(a): {c: _stats(g[c]) for c in ("aspect_measured", "grains", "runout",
-                                                 "runout_thick", "final_height", "duration",
-                                                 "duration_99", "t_front99", "stray_grains",
-                                                 "wall_s", "packing_fraction")}
-            for a, g in ens.groupby("aspect")}
-    out["width_study"] = _width_study(data_dir, sweep)
+    snapshot_dirs = runs[runs["directory"].str.startswith(("ensemble_", "extra_"))]
+    for name, ens in snapshot_dirs.groupby("directory"):
+        out["ensembles"][name] = {float(a): {c: _stats(g[c]) for c in PER_RUN}
+                                  for a, g in ens.groupby("aspect")}
+    out["width_study"] = {
+        float(a): {float(w): {c: _stats(gw[c]) for c in WIDTH_COLUMNS}
+                   for w, gw in g.groupby("width")}
+        for a, g in runs.groupby("aspect") if g["width"].nunique() > 1}
     numerics_path = os.path.join(data_dir, "numerics_a4_w30.csv")
     if os.path.exists(numerics_path):
         table = pd.read_csv(numerics_path)
@@ -82,29 +88,6 @@ def summarise_data(data_dir) -> dict:
         out["numerics_wall_s"] = {v: float(g["wall_s"].mean())
                                   for v, g in table.groupby("variant")}
     return out
-
-
-def _width_study(data_dir, reference):
-    """{aspect: {width: stats}} for every aspect with a width study.
-
-    A width study is any ``width_a{A}_w{W}`` directory (and ``extra_a{A}_w{W}``
-    ones); the reference width is the sweep's runs at the same aspect.
-    """
-    found = {}
-    for prefix in ("width", "extra"):
-        for path in sorted(glob.glob(os.path.join(data_dir, f"{prefix}_a*_w*"))):
-            if os.path.exists(os.path.join(path, "ensemble.csv")):
-                runs = _read(path)
-                for aspect in set(runs["aspect"]):
-                    found.setdefault(float(aspect), []).append(runs[runs["aspect"] == aspect])
-    study = {}
-    for aspect, parts in sorted(found.items()):
-        runs = pd.concat([reference[reference["aspect"] == aspect]] + parts, ignore_index=True)
-        study[aspect] = {float(w): {c: _stats(g[c]) for c in ("grains", "runout", "runout_thick",
-                                                              "final_height", "duration_99",
-                                                              "stray_grains", "wall_s")}
-                         for w, g in runs.groupby("width")}
-    return study
 
 
 def _fmt_fit(f):
@@ -119,8 +102,10 @@ def _ms(s, digits=2):
 
 def to_markdown(s: dict) -> str:
     """Format :func:`summarise_data` as Markdown tables."""
-    lines = ["### Fits over the aspect sweep (30 d box, one point per run, log-log least "
-             "squares, 95 % intervals)",
+    lines = [f"Series: {s['iterations']} contact-solver iterations, {s['preparation']} "
+             f"preparation.", "",
+             f"### Fits over the aspect sweep ({s['sweep_width']:g} d box, one point per run, "
+             "log-log least squares, 95 % intervals)",
              "", "| quantity | fit |", "|---|---|"]
     for key, name in (("sweep_fit_runout", "runout (gap rule)"),
                       ("sweep_fit_runout_a_le_10", "runout (gap rule), a ≤ 10"),
@@ -162,7 +147,8 @@ def to_markdown(s: dict) -> str:
                          f"{_ms(p['final_height'], 3)} | {_ms(p['duration_99'])} | "
                          f"{p['stray_grains']['mean']:.0f} | {p['wall_s']['mean']:.0f} |")
     if "numerics" in s:
-        lines += ["", "### Numerics and optional effects at a = 4, 30 d box (3 seeds)", "",
+        lines += ["", "### Numerics and optional effects at a = 4, 30 d box (3 seeds; "
+                  "10 iterations, rain cloud)", "",
                   "| variant | runout | shift | seed scatter (std) | within | runout thick shift "
                   "| t∞ (99 %) shift | wall s |", "|---" * 8 + "|"]
         for v, r in s["numerics"]["runout"].items():

@@ -10,6 +10,8 @@ import os
 
 import numpy as np
 
+from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+
 
 def rectangle(width, height, radius=0.5, x0=None):
     """Disks of ``radius`` on a square lattice filling [x0, x0 + width] x [0, height] [d].
@@ -32,13 +34,16 @@ def stretch(t, rate):
 
 
 def write_synthetic_run(path, aspect=2.0, r0_d=5.0, seed=0, n_snap=12, t_end=2.2, rate=0.18,
-                        gap_frame=None, dt=0.02, iterations=10, preparation=None):
+                        gap_frame=None, dt=0.02, iterations=REFERENCE_ITERATIONS,
+                        preparation=REFERENCE_PREPARATION):
     """A tiny fake grain run: a column of half-width ``r0_d`` d spread by x -> s(t) x.
 
     y is compressed by 1/s (area kept); vx = rate x0, vy = -rate y0 / s^2.
     The front series and the meta hold what a real run holds. ``gap_frame``
     zeroes one snapshot (a damaged frame, as seen in real resumed runs).
-    Returns the meta.
+    By default the run has the reference series' numerics (iterations,
+    preparation); ``preparation=None`` leaves the field out, as in runs made
+    before it existed (read as the cloud). Returns the meta.
     """
     from grains.deposit import front_position
     from grains.snapshots import write_run
@@ -73,7 +78,7 @@ def write_synthetic_run(path, aspect=2.0, r0_d=5.0, seed=0, n_snap=12, t_end=2.2
             "stray_grains": 0, "params": {"aspect": aspect, "seed": seed, "width": 2 * r0_d,
                                           "front_gap": 0.5, "dt": dt,
                                           "iterations": iterations}}
-    if preparation is not None:   # older runs' params have no preparation: the cloud
+    if preparation is not None:
         meta["params"]["preparation"] = preparation
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     write_run(path, frames, r, {"times": times_t0, "front_t": times_t0, "front": fronts,

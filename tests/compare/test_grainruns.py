@@ -7,6 +7,8 @@ import pytest
 
 import grains
 from compare.grainruns import find_runs, profiles_at, snapshot_index, valid_frames
+from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+from grains.params import PREPARATIONS
 
 from .synthetic import stretch, write_ensemble, write_synthetic_run
 
@@ -29,19 +31,27 @@ def test_find_runs_lists_finished_runs_only(tmp_path):
 
 
 def test_find_runs_never_mixes_solver_iterations(tmp_path):
+    ref, other = REFERENCE_ITERATIONS, REFERENCE_ITERATIONS + 7
     write_ensemble(tmp_path / "ens", aspects=(2.0,), seeds=(0, 1))
-    write_synthetic_run(tmp_path / "it30" / "a2_w10_s0.npz", aspect=2.0, iterations=30)
-    assert list(find_runs(tmp_path)["iterations"]) == [10, 10]
-    assert list(find_runs(tmp_path, iterations=30)["iterations"]) == [30]
-    assert sorted(find_runs(tmp_path, iterations=None)["iterations"]) == [10, 10, 30]
+    write_synthetic_run(tmp_path / "other" / "a2_w10_s0.npz", aspect=2.0, iterations=other)
+    assert list(find_runs(tmp_path)["iterations"]) == [ref, ref]
+    assert list(find_runs(tmp_path, iterations=other)["iterations"]) == [other]
+    assert sorted(find_runs(tmp_path, iterations=None)["iterations"]) == [ref, ref, other]
 
 
 def test_find_runs_never_mixes_preparations(tmp_path):
+    other = next(p for p in PREPARATIONS if p != REFERENCE_PREPARATION)
     write_ensemble(tmp_path / "ens", aspects=(2.0,), seeds=(0, 1))
-    write_synthetic_run(tmp_path / "lay" / "a2_w10_s0.npz", aspect=2.0, preparation="layers")
-    assert list(find_runs(tmp_path)["preparation"]) == ["cloud", "cloud"]
-    assert list(find_runs(tmp_path, preparation="layers")["preparation"]) == ["layers"]
+    write_synthetic_run(tmp_path / "other" / "a2_w10_s0.npz", aspect=2.0, preparation=other)
+    assert list(find_runs(tmp_path)["preparation"]) == [REFERENCE_PREPARATION] * 2
+    assert list(find_runs(tmp_path, preparation=other)["preparation"]) == [other]
     assert len(find_runs(tmp_path, preparation=None)) == 3
+
+
+def test_a_run_made_before_preparations_existed_is_the_cloud(tmp_path):
+    write_synthetic_run(tmp_path / "old" / "a2_w10_s0.npz", aspect=2.0, preparation=None)
+    assert list(find_runs(tmp_path, preparation=None)["preparation"]) == ["cloud"]
+    assert len(find_runs(tmp_path, preparation="cloud")) == 1
 
 
 def test_find_runs_of_missing_directory_is_empty(tmp_path):

@@ -316,7 +316,7 @@ def test_cli_json_and_out(series, quiet_cli, tmp_path, capsys):
                  "--workers", "1", "--thicknesses", "0.1,0.3", "--json", "--out",
                  str(tmp_path / "o")]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["meta"]["ladder_r0"] == [0.1, 0.3] and out["meta"]["iterations"] == 10
+    assert out["meta"]["ladder_r0"] == [0.1, 0.3] and out["meta"]["iterations"] == gc.REFERENCE_ITERATIONS
     assert {r["rung"] for r in out["rows"]} == {"gap rule", "h ≥ 0.1 r0", "h ≥ 0.3 r0"}
     assert has_profiles(str(tmp_path / "o")) and len(out["files"]) == 2
     assert main(["profiles", "--grains", str(series), "--bootstrap", "10", "--quiet",

@@ -15,6 +15,7 @@ import pytest
 from compare.accuracy import ACCURATE, Setting
 from compare.figures import FIGURES, INERTIAL_FIGURES, PROFILE_FIGURES
 from compare.report import build_report, ensure_out_dir
+from grains import continuum as gc
 
 from .synthetic import write_ensemble
 
@@ -258,9 +259,9 @@ def test_calibration_and_report_text(report):
                  + ["animation_a7.7_strip.png"]):
         assert f"]({name})" in text
     assert "No grain data" not in text
-    # the grain reference's numerics are stated (the synthetic sidecars, like the oldest
-    # stored runs, record 10 iterations and no preparation: the cloud)
-    assert "made with 10 contact-solver iterations and the cloud preparation" in text
+    # the grain reference's numerics are stated (the synthetic sidecars have the reference's)
+    assert (f"made with {gc.REFERENCE_ITERATIONS} contact-solver iterations and the "
+            f"{gc.REFERENCE_PREPARATION} preparation") in text
     assert "laws.csv" in text and "comparison.csv" in text and "accuracy.csv" in text
     assert "the paper's setting" in text and " ± " in text
     # the synthetic runs share one width: the width table is written, empty, and says so

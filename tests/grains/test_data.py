@@ -18,8 +18,13 @@ from grains.snapshots import load_run
 
 from .conftest import DATA
 
+#: the first series (10 iterations, rain cloud): a = 7.7 and 9.1 at 30 d, initial and
+#: final frames (re-made without snapshots: identical arrays, data/README.md)
 ENSEMBLE = os.path.join(DATA, "ensemble_a7.7_a9.1_w30")
 SWEEP = os.path.join(DATA, "sweep_w30")
+#: the reference series (30 iterations, layered rain): the snapshot ensemble and the sweep
+SNAPSHOTS = os.path.join(DATA, "ensemble_layers_a7.7_a9.1_w30")
+SWEEP_LAYERS = os.path.join(DATA, "sweep_layers_w30")
 WIDTH40 = os.path.join(DATA, "width_a4_w40")
 WIDTH60 = os.path.join(DATA, "width_a4_w60")
 EXTRA = os.path.join(DATA, "extra_a7.7_w40")
@@ -28,8 +33,8 @@ EXTRA = os.path.join(DATA, "extra_a7.7_w40")
 WIDTH_DIRS = sorted(glob.glob(os.path.join(DATA, "width_a*_w*")))
 #: width series at another solver-iteration count (iter{N}_a{A}_w{W})
 ITER_DIRS = sorted(glob.glob(os.path.join(DATA, "iter*_a*_w*")))
-ALL_DIRS = [ENSEMBLE, SWEEP, EXTRA] + WIDTH_DIRS + ITER_DIRS
-#: The sweep directory holds these aspects; 7.7 and 9.1 come from ENSEMBLE (same width).
+ALL_DIRS = [ENSEMBLE, SWEEP, SNAPSHOTS, SWEEP_LAYERS, EXTRA] + WIDTH_DIRS + ITER_DIRS
+#: Each sweep directory holds these aspects; 7.7 and 9.1 come from its ensemble (same width).
 SWEEP_ASPECTS = {2, 3, 4, 6, 12, 15}
 #: Stored positions are float32: recomputed lengths agree to this [r0].
 FLOAT32_TOLERANCE = 1e-4
@@ -50,20 +55,31 @@ def test_data_fits_the_size_budget():
     assert total < 100e6
 
 
-def test_ensembles_cover_the_issue():
-    ens = _csv(ENSEMBLE)
+@pytest.mark.parametrize("ensemble, sweep, iterations, preparation", [
+    (ENSEMBLE, SWEEP, 10, "cloud"), (SNAPSHOTS, SWEEP_LAYERS, 30, "layers")])
+def test_ensembles_cover_the_issue(ensemble, sweep, iterations, preparation):
+    ens = _csv(ensemble)
     for aspect in (7.7, 9.1):
         assert (ens["aspect"] == aspect).sum() >= 5
-    sweep = _csv(SWEEP)
-    assert set(sweep["aspect"]) == SWEEP_ASPECTS
-    assert sweep.groupby("aspect").size().min() >= 3
-    assert set(sweep["width"]) == set(ens["width"]) == {30.0}
+    sw = _csv(sweep)
+    assert set(sw["aspect"]) == SWEEP_ASPECTS
+    assert sw.groupby("aspect").size().min() >= 3
+    assert set(sw["width"]) == set(ens["width"]) == {30.0}
+    for directory in (ensemble, sweep):
+        for name in _csv(directory)["file"]:
+            with open(os.path.join(directory, name[:-4] + ".json"), encoding="utf-8") as fh:
+                params = json.load(fh)["params"]
+            assert params["iterations"] == iterations
+            assert params.get("preparation", PREPARATION_BEFORE_FIELD) == preparation
+
+
+def test_width_studies_and_columns():
     # width study at a = 4: 30 d are the sweep's a = 4 runs
     w40, w60 = _csv(WIDTH40), _csv(WIDTH60)
     assert set(w40["width"]) == {40.0} and set(w60["width"]) == {60.0}
     assert set(w40["aspect"]) == set(w60["aspect"]) == {4.0}
     assert len(w40) >= 3 and len(w60) >= 2
-    for df in [ens, sweep, _csv(EXTRA)] + [_csv(d) for d in WIDTH_DIRS + ITER_DIRS]:
+    for df in [_csv(d) for d in ALL_DIRS]:
         assert tuple(df.columns) == COLUMNS
         assert df["runout"].notna().all() and (df["runout"] > 0).all()
 
@@ -141,13 +157,20 @@ def test_results_recomputed_from_the_final_snapshot(directory):
 
 
 def test_snapshot_ensemble_has_profiles_for_figures_5_and_6():
-    for _, row in _csv(ENSEMBLE).iterrows():
-        run = load_run(os.path.join(ENSEMBLE, row["file"]))
+    for _, row in _csv(SNAPSHOTS).iterrows():
+        run = load_run(os.path.join(SNAPSHOTS, row["file"]))
         assert run.meta["snapshot_interval_t0"] is not None
-        assert run.meta["snapshot_interval_t0"] <= 0.11
+        assert run.meta["snapshot_interval_t0"] <= 0.21
+        assert len(run.times) > 30
         t_inf = run.meta["duration_99"]
         assert t_inf is not None and run.times[-1] >= t_inf
         assert len(run.front.t) > len(run.times)  # fronts at every monitor time
+
+
+def test_the_first_ensemble_keeps_its_initial_and_final_frames_only():
+    for _, row in _csv(ENSEMBLE).iterrows():
+        run = load_run(os.path.join(ENSEMBLE, row["file"]))
+        assert run.meta["params"]["snapshots"] is False and len(run.times) == 2
 
 
 def test_runs_stopped_at_rest_and_strays_are_counted():
@@ -169,12 +192,26 @@ def test_numerics_baseline_equals_the_sweep():
         assert base.loc[seed, "grains"] == sweep.loc[seed, "grains"]
 
 
-def test_sidecars_record_provenance():
-    for path in glob.glob(os.path.join(ENSEMBLE, "*.json")):
+def test_the_reference_sweep_repeats_the_layered_a4_series_exactly():
+    # the same (parameters, seed) run twice, on different days and commits: identical arrays
+    again = os.path.join(DATA, "iter30_layers_a4_w30")
+    for _, row in _csv(SWEEP_LAYERS)[lambda d: d["aspect"] == 4].iterrows():
+        a = load_run(os.path.join(SWEEP_LAYERS, row["file"]))
+        b = load_run(os.path.join(again, row["file"]))
+        assert a.meta["params"] == b.meta["params"]
+        assert np.array_equal(a.x, b.x) and np.array_equal(a.vy, b.vy)
+        assert a.meta["runout"] == b.meta["runout"]
+
+
+@pytest.mark.parametrize("directory, iterations", [(ENSEMBLE, 10), (SNAPSHOTS, 30)])
+def test_sidecars_record_provenance(directory, iterations):
+    paths = glob.glob(os.path.join(directory, "*.json"))
+    assert paths
+    for path in paths:
         with open(path) as fh:
             meta = json.load(fh)
         assert meta["versions"]["pymunk"] and meta["git_commit"] and meta["code_sha256"]
-        assert meta["params"]["dt"] == 0.02 and meta["params"]["iterations"] == 10
+        assert meta["params"]["dt"] == 0.02 and meta["params"]["iterations"] == iterations
 
 
 def test_a_stored_run_is_reproduced_exactly(tmp_path):

@@ -32,3 +32,29 @@ def test_markdown_has_every_table(summary):
     for heading in ("Fits over the aspect sweep", "Aspect sweep per aspect",
                     "Ensembles with snapshots", "Width study", "Numerics"):
         assert heading in text
+
+
+def test_the_summary_reads_one_series_and_says_which(summary):
+    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+    assert (summary["iterations"], summary["preparation"]) == (REFERENCE_ITERATIONS,
+                                                               REFERENCE_PREPARATION)
+    assert f"{REFERENCE_ITERATIONS} contact-solver iterations" in to_markdown(summary)
+
+
+def test_the_first_series_is_summarised_on_request():
+    first = summarise_data(DATA, iterations=10, preparation="cloud")
+    assert first["sweep_width"] == 30.0
+    assert set(first["sweep_per_aspect"]) == {2, 3, 4, 6, 7.7, 9.1, 12, 15}
+    assert "ensemble_a7.7_a9.1_w30" in first["ensembles"]
+    # the per-aspect numbers are the runs' own: recompute one from its CSV
+    import pandas as pd
+    csv = pd.read_csv(f"{DATA}/sweep_w30/ensemble.csv")
+    assert first["sweep_per_aspect"][2.0]["runout"]["mean"] == pytest.approx(
+        csv[csv["aspect"] == 2]["runout"].mean(), rel=1e-12)
+
+
+def test_summary_cli_bad_series_is_one_line_and_exit_2(capsys):
+    from grains.cli import main
+    assert main(["summary", DATA, "--iterations", "7"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error:")

@@ -6,7 +6,7 @@ column preparation (default the reference, :data:`grains.continuum.REFERENCE_ITE
 and :data:`~grains.continuum.REFERENCE_PREPARATION`; ``--iterations`` and
 ``--preparation`` pick another, e.g. the first series, 10 iterations and the
 rain cloud). The runs are found by :func:`grains.continuum.width_runs`: the
-aspect sweep is the series' runs in its most used box width, the snapshot
+aspect sweep is the series' runs in its most used box width, the
 ensembles its ``ensemble_*`` / ``extra_*`` directories, the width study every
 aspect the series has at more than one width.
 """
@@ -126,7 +126,7 @@ def to_markdown(s: dict) -> str:
             f"{_ms(p['t_front99'])} | {p['stray_grains']['mean']:.0f} "
             f"({p['stray_grains']['min']:.0f}–{p['stray_grains']['max']:.0f}) | "
             f"{p['wall_s']['mean']:.0f} |")
-    lines += ["", "### Ensembles with snapshots", "",
+    lines += ["", "### Ensemble directories (`ensemble_*`, `extra_*`)", "",
               "| ensemble | a | seeds | a measured | N | runout | runout thick | h∞/r0 | t∞ (all) "
               "| t∞ (99 %) | t∞ (front) | strays | wall s |", "|---" * 13 + "|"]
     for name, a, p in [(n, a, p) for n, e in s["ensembles"].items() for a, p in e.items()]:

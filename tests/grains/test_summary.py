@@ -30,7 +30,7 @@ def test_width_study_has_three_widths(summary):
 def test_markdown_has_every_table(summary):
     text = to_markdown(summary)
     for heading in ("Fits over the aspect sweep", "Aspect sweep per aspect",
-                    "Ensembles with snapshots", "Width study", "Numerics"):
+                    "Ensemble directories", "Width study", "Numerics"):
         assert heading in text
 
 

@@ -48,7 +48,7 @@ import pandas as pd
 
 from grains.continuum import (REFERENCE_ITERATIONS, REFERENCE_PREPARATION, continuum,
                               width_runs)
-from grains.fronts import GAP_RULE, THICKNESSES_R0, add_fronts, front_name
+from grains.fronts import GAP_RULE, THICKNESSES_R0, add_crossings, add_fronts, front_name, label
 from grains.params import PREPARATIONS
 
 from .accuracy import ACCURATE, get_setting
@@ -74,7 +74,7 @@ REUSED = (GAP_RULE, "aspect_measured")
 #: Columns of the table (one row per aspect, width or inf for the limit, and rung).
 TABLE_COLUMNS = ("aspect", "width", "rung", "quantity", "thickness_r0", "thickness_d", "seeds",
                  "grains", "grain", "grain_scatter", "grain_low", "grain_high", "form",
-                 "limit_fixed", "aspect_used", "sw", "sw_error", "difference")
+                 "limit_fixed", "crosses", "aspect_used", "sw", "sw_error", "difference")
 
 
 def rung_label(thickness) -> str:
@@ -205,7 +205,7 @@ def grain_limits(runs, ladder=THICKNESSES_R0, bootstrap=BOOTSTRAP, known=None) -
                                  "deposits")
     reused = REUSED if known is not None else ()
     result = continuum(runs, quantities=tuple(names) + tuple(q for q in REUSED if q not in reused),
-                       bootstrap=bootstrap)
+                       bootstrap=bootstrap, keep_samples=True)
     for a, res in result["aspects"].items():
         if not reused:
             break
@@ -215,10 +215,11 @@ def grain_limits(runs, ladder=THICKNESSES_R0, bootstrap=BOOTSTRAP, known=None) -
                              f"{res['widths']} against {None if k is None else k['widths']})")
         for w, s in res["per_width"].items():
             s.update({q: k["per_width"][w][q] for q in reused})
-        res["limits"].update({q: k["limits"][q] for q in reused})
+        # copies: add_crossings drops the samples, the caller's result keeps them
+        res["limits"].update({q: dict(k["limits"][q]) for q in reused})
     result["ladder"] = {GAP_RULE: {"thickness": None, "unit": "gap rule"},
                         **{n: {"thickness": float(h), "unit": "r0"} for h, n in zip(ladder, names)}}
-    return result
+    return add_crossings(result)
 
 
 def compare_profiles(data_dir, iterations=REFERENCE_ITERATIONS,
@@ -291,14 +292,15 @@ def compare_profiles(data_dir, iterations=REFERENCE_ITERATIONS,
         for w, a_used in zip(res["widths"], per_width):
             s = res["per_width"][w]
             rows += _rows(a, w, a_used, model, ladder,
-                          {q: (s[q]["mean"], s[q]["std"], None, None, None, None)
+                          {q: (s[q]["mean"], s[q]["std"], None, None, None, None, "")
                            for q in [GAP_RULE] + [front_name(h, "r0") for h in ladder]},
                           s["seeds"], s["grains"])
         lim = res["limits"]
         rows += _rows(a, np.inf, a_lim, model, ladder,
                       {q: (lim[q]["limit"], None, lim[q]["interval"][0], lim[q]["interval"][1],
-                           lim[q]["form"], bool(lim[q]["limit_fixed"])) for q in [GAP_RULE] + [front_name(h, "r0")
-                                                                  for h in ladder]},
+                           lim[q]["form"], bool(lim[q]["limit_fixed"]),
+                           "; ".join(label(t, grains["ladder"]) for t in lim[q]["crosses"]))
+                       for q in [GAP_RULE] + [front_name(h, "r0") for h in ladder]},
                       None, None)
         r, h = model.profile(a_lim)
         sw_profiles[a] = {"x": np.asarray(r, float) - 1.0, "h": np.asarray(h, float)}
@@ -324,7 +326,7 @@ def _rows(aspect, width, a_used, model, ladder, grain, seeds, n_grains) -> list:
         (front_name(h, "r0"), h, f, e) for h, f, e in zip(ladder, fronts_sw, errors)]
     out = []
     for q, h, s, e in rungs:
-        value, scatter, low, high, form, fixed = grain[q]
+        value, scatter, low, high, form, fixed, crosses = grain[q]
         out.append({"aspect": float(aspect), "width": float(width), "rung": rung_label(h),
                     "quantity": q, "thickness_r0": h,
                     "thickness_d": h * width / 2.0 if np.isfinite(width) else np.nan,
@@ -334,13 +336,21 @@ def _rows(aspect, width, a_used, model, ladder, grain, seeds, n_grains) -> list:
                     "grain_high": np.nan if high is None else high, "form": form,
                     # False: power exponent at its bound, or c + b ln W predicts better
                     "limit_fixed": fixed,
+                    # the limit lies beyond these thinner fronts' limits: not one profile
+                    "crosses": crosses,
                     "aspect_used": float(a_used), "sw": float(s), "sw_error": float(e),
                     "difference": (float(s) - value) / value})
     return out
 
 
-def _not_fixed(row) -> str:
-    return "" if flag(row.get("limit_fixed")) else "; no limit fixed"
+def limit_marks(row) -> str:
+    """The marks of a limit row (read back from ``profiles.csv`` or not): not fixed by the
+    widths, or beyond a thinner front's limit."""
+    text = "" if flag(row.get("limit_fixed")) else "; no limit fixed"
+    crosses = row.get("crosses")
+    if isinstance(crosses, str) and crosses:
+        text += f"; beyond the limit of {crosses.replace('; ', ', ')}: not one profile"
+    return text
 
 
 def save_profiles(out_dir, res) -> list:
@@ -419,7 +429,7 @@ def to_markdown(res) -> str:
             digits = 2 if r["sw_error"] >= 0.005 else 3
             lines.append(f"| {r['rung']} | " + " | ".join(cells)
                          + f" | {r['grain']:.2f} [{r['grain_low']:.2f}, {r['grain_high']:.2f}] "
-                           f"({r['form']}{_not_fixed(r)}) | {100 * half:.1f} | "
+                           f"({r['form']}{limit_marks(r)}) | {100 * half:.1f} | "
                            f"{_cell(r['sw'], r['sw_error'], digits)} | {_pct(r['difference'])} |")
         lines.append("")
     if meta.get("too_few_widths"):

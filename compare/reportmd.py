@@ -677,6 +677,7 @@ def profile_status(r) -> str:
 def profiles_section(out_dir) -> str:
     """The deposit profile (:mod:`compare.profiles`): the figure and the table at the limit."""
     from .figures.saved import has_profiles, read_profiles
+    from .profiles import limit_marks
     if not has_profiles(out_dir):
         return "The deposit profile was not computed."
     table, _, meta = read_profiles(out_dir)
@@ -690,7 +691,8 @@ def profiles_section(out_dir) -> str:
     lim = lim.sort_values(["aspect", "_gap", "thickness_r0"], ascending=[True, False, True])
     rows = [{"a": f"{r['aspect']:g}", "rung": r["rung"],
              "grain limit W → ∞ [95 %]": f"**{_f(r['grain'], 4)}** [{_f(r['grain_low'], 4)}, "
-                                         f"{_f(r['grain_high'], 4)}] ({r['form']})",
+                                         f"{_f(r['grain_high'], 4)}] ({r['form']}"
+                                         f"{limit_marks(r)})",
              "SW ± error": _pm(r["sw"], r["sw_error"]),
              "SW vs grains": _pct(r["difference"]),
              "SW against the interval": profile_status(r),

@@ -18,6 +18,18 @@ thickness by thickness (docs/grains.md, "The fronts at fixed thickness").
 Each front is extrapolated with :func:`grains.continuum.continuum` (forms in
 d/W, leave-one-width-out choice, bootstrap over seeds), nothing else: no
 thickness is chosen here, every one asked for is reported.
+
+The limits are checked against each other (:func:`crossings`): in one deposit
+the front at a thicker h never lies beyond the front at a thinner one, so
+limits where a thicker front passes a thinner one are not the limits of one
+deposit profile. The gap rule is the thinnest, then the rungs in d (whose
+thickness in r0 goes to 0 as W grows), then the rungs in r0 by thickness.
+The bootstrap resamples are the same runs for every front of an aspect (one
+generator seed, the same widths), so the limits are compared resample by
+resample: a limit *crosses* a thinner front's when it passes it in at least
+:data:`grains.continuum.CONFIDENCE` of the resamples (point limits a grain
+apart, e.g. the gap rule and the 1 d front, do not count). Each limit's
+``crosses`` lists the thinner fronts it crosses.
 """
 from __future__ import annotations
 
@@ -26,7 +38,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from .continuum import continuum, form_label, too_few_widths_lines
+from .continuum import CONFIDENCE, continuum, form_label, too_few_widths_lines
 from .deposit import DepositMeasure
 from .snapshots import load_run
 
@@ -82,6 +94,57 @@ def add_fronts(runs: pd.DataFrame, data_dir, thicknesses_r0=THICKNESSES_R0,
     return pd.concat([runs.reset_index(drop=True), pd.DataFrame(rows)], axis=1)
 
 
+def thinness_order(ladder: dict) -> list:
+    """The quantities of ``ladder`` from the thinnest front (the gap rule) to the thickest,
+    as they stand in the many-grain limit (rungs in d at thickness 0 in r0)."""
+    def key(item):
+        spec = item[1]
+        if spec["thickness"] is None:
+            return (0, 0.0)
+        return (1 if spec["unit"] == "d" else 2, float(spec["thickness"]))
+    return [name for name, _ in sorted(ladder.items(), key=key)]
+
+
+def crossings(limits: dict, ladder: dict, confidence: float = CONFIDENCE) -> dict:
+    """Per quantity of ``ladder``, the thinner fronts whose limit its limit crosses.
+
+    ``limits`` maps each quantity to a :func:`grains.continuum.limit` result
+    with its paired bootstrap ``samples``: a crossing is a thicker front's
+    limit above a thinner one's in at least ``confidence`` of the resamples.
+    A pair where either has no samples is not judged. An empty list: the
+    limit is ordered with every thinner one.
+    """
+    order = [q for q in thinness_order(ladder) if q in limits]
+    out = {q: [] for q in order}
+    for j, thick in enumerate(order):
+        for thin in order[:j]:
+            a, b = limits[thick].get("samples"), limits[thin].get("samples")
+            if not a or not b or len(a) != len(b):
+                continue
+            if np.mean(np.asarray(a) > np.asarray(b)) >= confidence:
+                out[thick].append(thin)
+    return out
+
+
+def label(name: str, ladder: dict) -> str:
+    """The table label of a front: "gap rule", "h ≥ 2 d", "h ≥ 0.3 r0"."""
+    spec = ladder[name]
+    if spec["thickness"] is None:
+        return "gap rule"
+    return f"h ≥ {spec['thickness']:g} {spec['unit']}"
+
+
+def add_crossings(result: dict) -> dict:
+    """Set ``crosses`` on every limit of a fronts result (:func:`crossings`) and drop the
+    bootstrap ``samples`` it was judged on; returns the result."""
+    for res in result["aspects"].values():
+        for q, thinner in crossings(res["limits"], result["ladder"]).items():
+            res["limits"][q]["crosses"] = thinner
+        for lim in res["limits"].values():
+            lim.pop("samples", None)
+    return result
+
+
 def fronts(runs: pd.DataFrame, thicknesses_r0=THICKNESSES_R0, thicknesses_d=THICKNESSES_D,
            bootstrap: int | None = None) -> dict:
     """Per aspect, every front's per-width mean and scatter and its W -> inf limit.
@@ -96,7 +159,7 @@ def fronts(runs: pd.DataFrame, thicknesses_r0=THICKNESSES_R0, thicknesses_d=THIC
         for h in values:
             ladder[front_name(h, unit)] = {"thickness": float(h), "unit": unit}
     kwargs = {} if bootstrap is None else {"bootstrap": bootstrap}
-    result = continuum(runs, quantities=tuple(ladder), **kwargs)
+    result = continuum(runs, quantities=tuple(ladder), keep_samples=True, **kwargs)
     for res in result["aspects"].values():
         res["thickness_in_other_unit"] = {
             name: {w: (spec["thickness"] * w / 2.0 if spec["unit"] == "r0"
@@ -104,7 +167,7 @@ def fronts(runs: pd.DataFrame, thicknesses_r0=THICKNESSES_R0, thicknesses_d=THIC
                    for w in res["widths"]}
             for name, spec in ladder.items() if spec["thickness"] is not None}
     result["ladder"] = ladder
-    return result
+    return add_crossings(result)
 
 
 def to_markdown(result: dict) -> str:
@@ -121,27 +184,30 @@ def to_markdown(result: dict) -> str:
                   "| front | " + " | ".join(f"{w:g} d" for w in widths)
                   + " | limit W → ∞ | 95 % interval | ± % | form |",
                   "|---|" + "---|" * len(widths) + "---|---|---|---|"]
-        for name, spec in result["ladder"].items():
-            if spec["thickness"] is None:
-                label = "gap rule"
-            elif spec["unit"] == "d":
-                label = f"h ≥ {spec['thickness']:g} d"
-            else:
-                label = f"h ≥ {spec['thickness']:g} r0"
+        for name in result["ladder"]:
             cells = []
             for w in widths:
                 v = res["per_width"][w][name]
                 cell = f"{v['mean']:.2f}" + (f" ± {v['std']:.2f}" if v["std"] is not None else "")
                 cells.append(cell)
             lim = res["limits"][name]
-            form = form_label(lim)
-            lines.append(f"| {label} | " + " | ".join(cells)
+            form = form_label(lim) + crossing_note(lim, result["ladder"])
+            lines.append(f"| {label(name, result['ladder'])} | " + " | ".join(cells)
                          + f" | {lim['limit']:.2f} | [{lim['interval'][0]:.2f}, "
                            f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "
                            f"| {form} |")
         lines.append("")
     lines += too_few_widths_lines(result)
     return "\n".join(lines)
+
+
+def crossing_note(lim: dict, ladder: dict) -> str:
+    """", beyond the limit of h ≥ 0.1 r0: not one profile" for a limit that crosses."""
+    thinner = lim.get("crosses") or []
+    if not thinner:
+        return ""
+    return (", beyond the limit of " + ", ".join(label(q, ladder) for q in thinner)
+            + ": not one profile")
 
 
 def parse_thicknesses(text: str) -> tuple:

@@ -152,7 +152,7 @@ def test_grain_values_are_the_fronts_ladder_and_the_difference_is_relative(resul
         if np.isfinite(r["width"]):
             s = res["per_width"][r["width"]][r["quantity"]]
             assert (r["grain"], r["grain_scatter"]) == pytest.approx((s["mean"], s["std"]))
-            assert r["seeds"] == len(SEEDS) and np.isnan(r["grain_low"])
+            assert r["seeds"] == len(SEEDS) and np.isnan(r["grain_low"]) and r["crosses"] == ""
             if np.isfinite(r["thickness_r0"]):
                 assert r["thickness_d"] == pytest.approx(r["thickness_r0"] * r["width"] / 2)
         else:
@@ -160,6 +160,8 @@ def test_grain_values_are_the_fronts_ladder_and_the_difference_is_relative(resul
             assert r["grain"] == pytest.approx(lim["limit"])
             assert [r["grain_low"], r["grain_high"]] == pytest.approx(lim["interval"])
             assert r["form"] == lim["form"] and np.isnan(r["grain_scatter"])
+            ladder = result["grains"]["ladder"]
+            assert r["crosses"] == "; ".join(gf.label(q, ladder) for q in lim["crosses"])
         assert r["difference"] == pytest.approx((r["sw"] - r["grain"]) / r["grain"], rel=1e-12)
     # every width moves the fronts (the synthetic spread depends on W), so the ladder is tested
     fronts = t[(t["aspect"] == 2.0) & (t["quantity"] == "front_0.1r0")
@@ -285,6 +287,14 @@ def test_report_section_tables_the_limits(result, tmp_path):
                for line in text.splitlines()) == len(lim)
     for _, r in lim.iterrows():
         assert f"**{r['grain']:.4g}**" in text and f"{100 * r['difference']:+.1f} %" in text
+    # a limit beyond a thinner front's is marked in the section, read back from the csv
+    saved = result["table"].copy()
+    at = ~np.isfinite(saved["width"]) & (saved["quantity"] == "front_0.3r0")
+    saved.loc[at, "crosses"] = "gap rule; h ≥ 0.1 r0"
+    cp.save_profiles(str(tmp_path), {**result, "table": saved})
+    assert ("beyond the limit of gap rule, h ≥ 0.1 r0: not one profile"
+            in profiles_section(str(tmp_path)))
+
     def row(sw):
         return pd.Series({"sw": sw, "sw_error": 0.01, "grain_low": 9.8, "grain_high": 10.0})
     assert profile_status(row(10.2)) == "above" and profile_status(row(9.0)) == "below"

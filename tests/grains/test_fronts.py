@@ -98,6 +98,67 @@ def test_each_front_gets_its_own_limit_and_its_other_unit():
     assert set(res["ladder"]) == {"runout", "front_0.2r0", "front_2d"}
     text = gf.to_markdown(res)
     assert "h ≥ 0.2 r0" in text and "h ≥ 2 d" in text and "gap rule" in text
+    # ordered limits (9 > 8 > 6): nothing crosses
+    assert all(lim["crosses"] == [] for lim in a["limits"].values())
+    assert "not one profile" not in text
+
+
+LADDER = {"runout": {"thickness": None, "unit": "gap rule"},
+          "front_0.3r0": {"thickness": 0.3, "unit": "r0"},
+          "front_0.1r0": {"thickness": 0.1, "unit": "r0"},
+          "front_2d": {"thickness": 2.0, "unit": "d"},
+          "front_1d": {"thickness": 1.0, "unit": "d"}}
+
+
+def test_fronts_are_ordered_from_the_gap_rule_to_the_thickest_rung_in_r0():
+    assert gf.thinness_order(LADDER) == ["runout", "front_1d", "front_2d", "front_0.1r0",
+                                         "front_0.3r0"]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(0.5, 30.0), min_size=5, max_size=5),
+       st.lists(st.floats(-3.0, 3.0), min_size=40, max_size=40))
+def test_a_limit_crosses_the_thinner_fronts_it_passes_in_95_percent_of_the_resamples(
+        values, noise):
+    order = gf.thinness_order(LADDER)
+    # resamples that all give the point limits: a crossing is a point limit passed
+    limits = {q: {"limit": v, "samples": [v] * 20} for q, v in zip(order, values)}
+    crossed = gf.crossings(limits, LADDER)
+    for j, q in enumerate(order):
+        assert crossed[q] == [t for t in order[:j] if values[order.index(t)] < values[j]]
+    # independent noise of each front: the share of resamples decides
+    limits = {q: {"limit": v, "samples": list(v + np.asarray(noise[i::5][:8]))}
+              for i, (q, v) in enumerate(zip(order, values))}
+    crossed = gf.crossings(limits, LADDER)
+    for j, q in enumerate(order):
+        want = [t for t in order[:j]
+                if np.mean(np.asarray(limits[q]["samples"])
+                           > np.asarray(limits[t]["samples"])) >= 0.95]
+        assert crossed[q] == want
+    # a non-increasing ladder of limits is one profile: nothing crosses
+    ordered = {q: {"limit": v, "samples": [v] * 4}
+               for q, v in zip(order, sorted(values, reverse=True))}
+    assert all(not c for c in gf.crossings(ordered, LADDER).values())
+    # without samples a pair is not judged
+    assert all(not c for c in gf.crossings({q: {"limit": v} for q, v in zip(order, values)},
+                                           LADDER).values())
+
+
+def test_a_crossing_limit_is_marked_in_the_table():
+    w = np.repeat([30.0, 40.0, 60.0, 90.0], 3)
+    rng = np.random.default_rng(2)
+    runs = pd.DataFrame({"aspect": 4.0, "width": w, "seed": np.tile([0, 1, 2], 4),
+                         "grains": 100.0, "iterations": 30, "preparation": "layers",
+                         "runout": 9.0 - 60.0 / w + rng.normal(0, 1e-3, len(w)),
+                         # the 0.3 r0 limit, 10, passes the gap rule (9) and 0.1 r0 (8.5)
+                         "front_0.1r0": 8.5 - 30.0 / w + rng.normal(0, 1e-3, len(w)),
+                         "front_0.3r0": 10.0 - 150.0 / w + rng.normal(0, 1e-3, len(w))})
+    res = gf.fronts(runs, thicknesses_r0=(0.1, 0.3), thicknesses_d=(), bootstrap=20)
+    lim = res["aspects"][4.0]["limits"]
+    assert lim["front_0.3r0"]["crosses"] == ["runout", "front_0.1r0"]
+    assert lim["front_0.1r0"]["crosses"] == [] and lim["runout"]["crosses"] == []
+    assert "beyond the limit of gap rule, h ≥ 0.1 r0: not one profile" in gf.to_markdown(res)
+    assert all("samples" not in v for v in lim.values())  # judged, then dropped
 
 
 def test_cli_bad_thicknesses_are_one_line(capsys):

@@ -18,7 +18,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, most_used_width
 from grains.params import PREPARATION_BEFORE_FIELD
 from grains.snapshots import finished_runs
 
@@ -49,17 +49,12 @@ def _excluded(path, data_dir, prefixes) -> bool:
 
 
 def reference_width(runs: pd.DataFrame) -> pd.DataFrame:
-    """The runs in the box width most runs use (ties: the narrower).
-
-    The reference sweep and ensembles share one width; the width study's
-    other boxes would otherwise weigh their aspect ratio several times over
-    in the calibration and the fits.
-    """
+    """The runs in the box width most runs use (:func:`grains.continuum.most_used_width`):
+    the width study's other boxes would otherwise weigh their aspect ratio several
+    times over in the calibration and the fits."""
     if len(runs) == 0 or "width" not in runs:
         return runs
-    counts = runs["width"].value_counts()
-    width = min(w for w, c in counts.items() if c == counts.max())
-    return runs[runs["width"] == width]
+    return runs[runs["width"] == most_used_width(runs)]
 
 
 #: The aspect ratio a grain column is compared at (:func:`column_aspect`).

@@ -316,28 +316,28 @@ def _cmd_fit(args) -> int:
 def _cmd_summary(args) -> int:
     from .summary import summarise_data, to_markdown
 
-    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
-
-    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
-    if iterations < 1:
-        raise ValueError(f"iterations must be >= 1, got {iterations}")
-    data = summarise_data(args.directory, iterations,
-                          REFERENCE_PREPARATION if args.preparation is None else args.preparation)
+    data = summarise_data(args.directory, *_series_choice(args))
     print(json.dumps(data, indent=1) if args.json else to_markdown(data))
     return 0
 
 
-def _series(args) -> tuple:
-    """(iterations, preparation) of the width series a command reads (default the
-    reference series); checks --bootstrap and --iterations."""
+def _series_choice(args) -> tuple:
+    """(iterations, preparation) named by --iterations / --preparation (default the
+    reference series); checks --iterations."""
     from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
-    if args.bootstrap < 10:
-        raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
     iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
     if iterations < 1:
         raise ValueError(f"iterations must be >= 1, got {iterations}")
     return iterations, REFERENCE_PREPARATION if args.preparation is None else args.preparation
+
+
+def _series(args) -> tuple:
+    """(iterations, preparation) of the width series a command reads; checks
+    --bootstrap too."""
+    if args.bootstrap < 10:
+        raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
+    return _series_choice(args)
 
 
 def _cmd_continuum(args) -> int:

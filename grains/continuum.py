@@ -57,6 +57,7 @@ import os
 import numpy as np
 import pandas as pd
 
+from .analysis import front_stop_time
 from .deposit import DepositMeasure
 from .params import PREPARATION_BEFORE_FIELD
 from .snapshots import load_run
@@ -103,7 +104,9 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
     Reads ``ensemble.csv`` of every directory matching :data:`RUN_DIRECTORIES`
     in ``data_dir``; a run listed twice (same aspect, width, seed, iterations)
     is kept once. Adds ``iterations`` (the contact solver's) and
-    ``preparation`` (from each run's metadata) and ``runout_thick_r0``.
+    ``preparation`` (from each run's metadata), ``runout_thick_r0`` and
+    ``t_front99`` (the thick front's stop time [t0],
+    :func:`grains.analysis.front_stop_time`), all in one pass over the runs.
 
     Parameters
     ----------
@@ -125,15 +128,17 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
     if not frames:
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
-    iters, preps, thick = [], [], []
+    iters, preps, thick, stops = [], [], [], []
     for d, f in zip(runs["directory"], runs["file"]):
         run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
         iters.append(int(run.meta["params"]["iterations"]))
         preps.append(str(run.meta["params"].get("preparation", PREPARATION_BEFORE_FIELD)))
         thick.append(thick_front_r0(run))
+        stops.append(front_stop_time(run.front.t, run.front.r_thick))
     runs["iterations"] = iters
     runs["preparation"] = preps
     runs["runout_thick_r0"] = thick
+    runs["t_front99"] = stops
     if iterations is not None:
         runs = runs[runs["iterations"] == int(iterations)]
     if preparation is not None:
@@ -143,6 +148,18 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
                          f"{preparation} under {data_dir}")
     return runs.drop_duplicates(["aspect", "width", "seed", "iterations",
                                  "preparation"]).reset_index(drop=True)
+
+
+def most_used_width(runs: pd.DataFrame) -> float:
+    """The box width [d] most of ``runs`` use (ties: the narrower).
+
+    The series' aspect sweep and ensembles share one width; the width study's
+    other boxes would otherwise weigh their aspect ratio several times over.
+    """
+    if len(runs) == 0:
+        raise ValueError("no runs to choose a width from")
+    counts = runs["width"].value_counts()
+    return float(min(w for w, c in counts.items() if c == counts.max()))
 
 
 def thick_front_r0(run, thickness_r0: float = THICK_R0) -> float:

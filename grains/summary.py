@@ -18,8 +18,9 @@ import pandas as pd
 
 from infra.paper import GRAINS_A77, GRAINS_LAW
 
-from .analysis import fit_power_law, front_stop_time
-from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, width_runs
+from .analysis import fit_power_law
+from .continuum import (REFERENCE_ITERATIONS, REFERENCE_PREPARATION, most_used_width,
+                        width_runs)
 from . import numerics as _numerics
 from .snapshots import load_run
 
@@ -34,16 +35,6 @@ LAW_PREFACTOR, LAW_EXPONENT = GRAINS_LAW
 PAPER_RUNOUT_77, PAPER_TINF_77 = GRAINS_A77["runout"], GRAINS_A77["duration"]
 
 
-def _with_front_stops(runs: pd.DataFrame, data_dir) -> pd.DataFrame:
-    """``runs`` (:func:`grains.continuum.width_runs`) with ``t_front99``: the thick
-    front's stop time [t0]."""
-    stops = []
-    for d, f in zip(runs["directory"], runs["file"]):
-        front = load_run(os.path.join(os.fspath(data_dir), d, f)).front
-        stops.append(front_stop_time(front.t, front.r_thick))
-    return runs.assign(t_front99=stops)
-
-
 def _stats(values):
     v = np.asarray(values, float)
     v = v[np.isfinite(v)]
@@ -54,9 +45,8 @@ def _stats(values):
 def summarise_data(data_dir, iterations: int = REFERENCE_ITERATIONS,
                    preparation: str = REFERENCE_PREPARATION) -> dict:
     """Return the summary numbers of one series in ``data_dir`` (see module docstring)."""
-    runs = _with_front_stops(width_runs(data_dir, iterations, preparation), data_dir)
-    counts = runs["width"].value_counts()
-    width = float(min(w for w, c in counts.items() if c == counts.max()))
+    runs = width_runs(data_dir, iterations, preparation)
+    width = most_used_width(runs)
     out = {"iterations": int(iterations), "preparation": str(preparation),
            "sweep_width": width}
     sweep = runs[runs["width"] == width].sort_values(["aspect", "seed"])

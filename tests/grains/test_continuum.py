@@ -1,6 +1,7 @@
 """The many-grain limit: fit forms, the choice rule, the bootstrap interval, the CLI."""
 
 import json
+import os
 
 import numpy as np
 import pandas as pd
@@ -150,13 +151,28 @@ def test_a_series_never_mixes_preparations():
 
 
 def test_stored_runs_are_selected_by_solver_iterations():
+    from grains.analysis import front_stop_time
+    from grains.snapshots import load_run
+
     ref = gc.width_runs(DATA)
     assert set(ref["iterations"]) == {gc.REFERENCE_ITERATIONS}
     assert set(ref["preparation"]) == {gc.REFERENCE_PREPARATION}
+    row = ref.iloc[-1]
+    front = load_run(os.path.join(DATA, row["directory"], row["file"])).front
+    assert row["t_front99"] == front_stop_time(front.t, front.r_thick)
+    assert (ref["t_front99"] > 0).all()
     with pytest.raises(ValueError, match="7 solver iterations"):
         gc.width_runs(DATA, iterations=7)
     everything = gc.width_runs(DATA, iterations=None, preparation=None)
     assert len(everything) >= len(ref)
+
+
+def test_most_used_width_prefers_the_narrower_on_a_tie():
+    runs = pd.DataFrame({"width": [30.0, 30.0, 60.0, 60.0, 90.0]})
+    assert gc.most_used_width(runs) == 30.0
+    assert gc.most_used_width(runs.iloc[1:]) == 60.0
+    with pytest.raises(ValueError, match="no runs"):
+        gc.most_used_width(runs.iloc[:0])
 
 
 def test_cli_on_the_stored_data():

@@ -175,6 +175,16 @@ def build_parser() -> argparse.ArgumentParser:
     fr.add_argument("--thicknesses-d", default=None, metavar="LIST",
                     help="thicknesses [d] (default 1,2,3)")
 
+    fh = sub.add_parser("front-history", help="the front at fixed times per width: when the "
+                        "width effect builds up", description="The gap-rule front of every run "
+                        "of the width series at fixed times [t0], seed mean and sd per box "
+                        "width, and the widest box's excess over the narrowest: whether a wider "
+                        "box spreads farther while its column falls (t < sqrt(a) t0) or after "
+                        "(grains.front_history).")
+    _add_series_arguments(fh, bootstrap=False)
+    fh.add_argument("--times", type=_float_list, default=None, metavar="LIST",
+                    help="increasing times [t0] (default 1,2,3,4,5,6,8,10)")
+
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
                        description="Re-apply the gap rule, the thick-front threshold and the "
                                    "rest speed, over ranges in grain units and fixed in r0, to "
@@ -229,12 +239,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _add_series_arguments(p) -> None:
-    """DIRECTORY, --bootstrap, --iterations, --preparation, --json: the commands that read
-    one stored width series (resolved by :func:`_series`)."""
+def _add_series_arguments(p, bootstrap: bool = True) -> None:
+    """DIRECTORY, --bootstrap (if ``bootstrap``), --iterations, --preparation, --json: the
+    commands that read one stored width series (resolved by :func:`_series` or
+    :func:`_series_choice`)."""
     p.add_argument("directory", nargs="?", default="data/grains",
                    help="data directory (default data/grains)")
-    p.add_argument("--bootstrap", type=int, default=400, help="bootstrap resamples (default 400)")
+    if bootstrap:
+        p.add_argument("--bootstrap", type=int, default=400,
+                       help="bootstrap resamples (default 400)")
     p.add_argument("--iterations", type=int, default=None,
                    help="the width series made with this many contact-solver iterations "
                         "(default: the reference series, grains.continuum.REFERENCE_ITERATIONS)")
@@ -365,6 +378,17 @@ def _cmd_fronts(args) -> int:
     return 0
 
 
+def _cmd_front_history(args) -> int:
+    from .continuum import width_runs
+    from .front_history import TIMES, check_times, front_history, measures, to_markdown
+
+    times = check_times(TIMES if args.times is None else args.times)
+    runs = width_runs(args.directory, *_series_choice(args), per_run=measures(times))
+    result = front_history(runs, times)
+    print(json.dumps(result, indent=1) if args.json else to_markdown(result))
+    return 0
+
+
 def _cmd_thresholds(args) -> int:
     from .continuum import width_runs
     from .thresholds import sensitivity, to_markdown
@@ -469,7 +493,8 @@ def _cmd_manifest(args) -> int:
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
-            "fronts": _cmd_fronts, "thresholds": _cmd_thresholds, "packing": _cmd_packing,
+            "fronts": _cmd_fronts, "front-history": _cmd_front_history,
+            "thresholds": _cmd_thresholds, "packing": _cmd_packing,
             "settle-probe": _cmd_settle_probe, "park": _cmd_park,
             "manifest": _cmd_manifest}
 

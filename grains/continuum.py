@@ -98,7 +98,8 @@ REFERENCE_PREPARATION = "layers"
 
 
 def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
-               preparation: str | None = REFERENCE_PREPARATION) -> pd.DataFrame:
+               preparation: str | None = REFERENCE_PREPARATION,
+               per_run: dict | None = None) -> pd.DataFrame:
     """Every stored run with its width: one row per run (columns of ``ensemble.csv``).
 
     Reads ``ensemble.csv`` of every directory matching :data:`RUN_DIRECTORIES`
@@ -116,7 +117,11 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
     preparation : str or None
         Keep only runs whose column was prepared this way (``"cloud"`` or
         ``"layers"``); ``None`` keeps all.
+    per_run : dict, optional
+        More columns measured in the same pass: name -> function of a loaded
+        run (:class:`grains.snapshots.Run`) returning a float.
     """
+    per_run = dict(per_run or {})
     frames = []
     for pattern in RUN_DIRECTORIES:
         for path in sorted(glob.glob(os.path.join(os.fspath(data_dir), pattern))):
@@ -129,16 +134,21 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
     iters, preps, thick, stops = [], [], [], []
+    extra = {name: [] for name in per_run}
     for d, f in zip(runs["directory"], runs["file"]):
         run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
         iters.append(int(run.meta["params"]["iterations"]))
         preps.append(str(run.meta["params"].get("preparation", PREPARATION_BEFORE_FIELD)))
         thick.append(thick_front_r0(run))
         stops.append(front_stop_time(run.front.t, run.front.r_thick))
+        for name, measure in per_run.items():
+            extra[name].append(float(measure(run)))
     runs["iterations"] = iters
     runs["preparation"] = preps
     runs["runout_thick_r0"] = thick
     runs["t_front99"] = stops
+    for name, values in extra.items():
+        runs[name] = values
     if iterations is not None:
         runs = runs[runs["iterations"] == int(iterations)]
     if preparation is not None:

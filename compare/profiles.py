@@ -48,7 +48,8 @@ import pandas as pd
 
 from grains.continuum import (REFERENCE_ITERATIONS, REFERENCE_PREPARATION, continuum,
                               width_runs)
-from grains.fronts import GAP_RULE, THICKNESSES_R0, add_crossings, add_fronts, front_name, label
+from grains.fronts import (GAP_RULE, THICKNESSES_R0, add_crossings, add_fronts, crossing_phrase,
+                           front_name, label)
 from grains.params import PREPARATIONS
 
 from .accuracy import ACCURATE, get_setting
@@ -349,7 +350,7 @@ def limit_marks(row) -> str:
     text = "" if flag(row.get("limit_fixed")) else "; no limit fixed"
     crosses = row.get("crosses")
     if isinstance(crosses, str) and crosses:
-        text += f"; beyond the limit of {crosses.replace('; ', ', ')}: not one profile"
+        text += "; " + crossing_phrase(crosses.split("; "))
     return text
 
 

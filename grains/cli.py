@@ -380,9 +380,9 @@ def _cmd_fronts(args) -> int:
 
 def _cmd_front_history(args) -> int:
     from .continuum import width_runs
-    from .front_history import TIMES, check_times, front_history, measures, to_markdown
+    from .front_history import TIMES, front_history, measures, to_markdown
 
-    times = check_times(TIMES if args.times is None else args.times)
+    times = TIMES if args.times is None else args.times  # checked by measures()
     runs = width_runs(args.directory, *_series_choice(args), per_run=measures(times))
     result = front_history(runs, times)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))

@@ -201,13 +201,17 @@ def to_markdown(result: dict) -> str:
     return "\n".join(lines)
 
 
+def crossing_phrase(labels) -> str:
+    """"beyond the limit of h ≥ 0.1 r0, ...: not one profile" for the labels of the thinner
+    fronts a limit crosses; "" for none."""
+    labels = list(labels)
+    return f"beyond the limit of {', '.join(labels)}: not one profile" if labels else ""
+
+
 def crossing_note(lim: dict, ladder: dict) -> str:
     """", beyond the limit of h ≥ 0.1 r0: not one profile" for a limit that crosses."""
-    thinner = lim.get("crosses") or []
-    if not thinner:
-        return ""
-    return (", beyond the limit of " + ", ".join(label(q, ladder) for q in thinner)
-            + ": not one profile")
+    phrase = crossing_phrase(label(q, ladder) for q in lim.get("crosses") or [])
+    return ", " + phrase if phrase else ""
 
 
 def parse_thicknesses(text: str) -> tuple:

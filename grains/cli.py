@@ -365,14 +365,14 @@ def _cmd_continuum(args) -> int:
 
 def _cmd_fronts(args) -> int:
     from .continuum import width_runs
-    from .fronts import (THICKNESSES_D, THICKNESSES_R0, add_fronts, fronts,
+    from .fronts import (THICKNESSES_D, THICKNESSES_R0, front_measure, fronts,
                          parse_thicknesses, to_markdown)
 
     iterations, preparation = _series(args)
     th_r0 = THICKNESSES_R0 if args.thicknesses_r0 is None else parse_thicknesses(args.thicknesses_r0)
     th_d = THICKNESSES_D if args.thicknesses_d is None else parse_thicknesses(args.thicknesses_d)
-    runs = add_fronts(width_runs(args.directory, iterations, preparation), args.directory,
-                      th_r0, th_d)
+    runs = width_runs(args.directory, iterations, preparation,
+                      per_run={"fronts": front_measure(th_r0, th_d)})
     result = fronts(runs, th_r0, th_d, bootstrap=args.bootstrap)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
     return 0

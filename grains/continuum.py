@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import glob
 import os
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
@@ -119,7 +120,10 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
         ``"layers"``); ``None`` keeps all.
     per_run : dict, optional
         More columns measured in the same pass: name -> function of a loaded
-        run (:class:`grains.snapshots.Run`) returning a float.
+        run (:class:`grains.snapshots.Run`) returning a float (the column
+        ``name``) or a mapping {column: float} (several columns, e.g.
+        :func:`grains.fronts.front_measure`; ``name`` only labels it). Every
+        run must give the same columns.
     """
     per_run = dict(per_run or {})
     frames = []
@@ -134,7 +138,7 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
     iters, preps, thick, stops = [], [], [], []
-    extra = {name: [] for name in per_run}
+    extra = {}
     for d, f in zip(runs["directory"], runs["file"]):
         run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
         iters.append(int(run.meta["params"]["iterations"]))
@@ -142,12 +146,17 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
         thick.append(thick_front_r0(run))
         stops.append(front_stop_time(run.front.t, run.front.r_thick))
         for name, measure in per_run.items():
-            extra[name].append(float(measure(run)))
+            value = measure(run)
+            columns = value if isinstance(value, Mapping) else {name: value}
+            for column, v in columns.items():
+                extra.setdefault(column, []).append(float(v))
     runs["iterations"] = iters
     runs["preparation"] = preps
     runs["runout_thick_r0"] = thick
     runs["t_front99"] = stops
     for name, values in extra.items():
+        if len(values) != len(runs):
+            raise ValueError(f"per_run: column {name!r} was not measured on every run")
         runs[name] = values
     if iterations is not None:
         runs = runs[runs["iterations"] == int(iterations)]

@@ -86,9 +86,24 @@ def run_fronts(run, thicknesses_r0=THICKNESSES_R0, thicknesses_d=THICKNESSES_D) 
     return out
 
 
+def front_measure(thicknesses_r0=THICKNESSES_R0, thicknesses_d=THICKNESSES_D):
+    """The fronts as one ``per_run`` measure of :func:`grains.continuum.width_runs`.
+
+    ``width_runs(data_dir, per_run={"fronts": front_measure(...)})`` adds a
+    column per front (:func:`front_name`) in the pass that lists the runs, so
+    no run is loaded twice.
+    """
+    thicknesses_r0, thicknesses_d = tuple(thicknesses_r0), tuple(thicknesses_d)
+    return lambda run: run_fronts(run, thicknesses_r0, thicknesses_d)
+
+
 def add_fronts(runs: pd.DataFrame, data_dir, thicknesses_r0=THICKNESSES_R0,
                thicknesses_d=THICKNESSES_D) -> pd.DataFrame:
-    """``runs`` (:func:`grains.continuum.width_runs`) with a column per front."""
+    """``runs`` (:func:`grains.continuum.width_runs`) with a column per front.
+
+    Loads each run again: for rows already listed (e.g. shared with another
+    measure). Listing them with :func:`front_measure` is one pass.
+    """
     rows = [run_fronts(os.path.join(os.fspath(data_dir), d, f), thicknesses_r0, thicknesses_d)
             for d, f in zip(runs["directory"], runs["file"])]
     return pd.concat([runs.reset_index(drop=True), pd.DataFrame(rows)], axis=1)

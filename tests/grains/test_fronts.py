@@ -174,3 +174,40 @@ def test_cli_help_lists_the_ladder(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["fronts", "--help"])
     assert exc.value.code == 0 and "--thicknesses-r0" in capsys.readouterr().out
+
+
+@pytest.fixture(scope="module")
+def stored_sweep(tmp_path_factory):
+    import os
+    import shutil
+
+    from .conftest import DATA
+
+    root = tmp_path_factory.mktemp("fronts") / "grains"
+    shutil.copytree(os.path.join(DATA, "sweep_layers_w30"), root / "sweep_layers_w30")
+    return str(root)
+
+
+def test_front_measure_lists_the_fronts_in_the_same_pass_as_add_fronts(stored_sweep):
+    from grains import continuum as gc
+
+    one_pass = gc.width_runs(stored_sweep, per_run={"fronts": gf.front_measure((0.1, 0.3), (2.0,)),
+                                                    "first_t": lambda run: run.front.t[0]})
+    two_passes = gf.add_fronts(gc.width_runs(stored_sweep), stored_sweep, (0.1, 0.3), (2.0,))
+    names = ["front_0.1r0", "front_0.3r0", "front_2d"]
+    assert "fronts" not in one_pass and "first_t" in one_pass
+    pd.testing.assert_frame_equal(one_pass.drop(columns="first_t"), two_passes[list(one_pass.columns[:-1])])
+    assert (one_pass[names[0]] >= one_pass[names[1]]).all()  # thicker never further out
+
+
+def test_a_measure_must_give_every_run_the_same_columns(stored_sweep):
+    from grains import continuum as gc
+
+    seen = []
+
+    def flaky(run):
+        seen.append(1)
+        return {"a": 1.0} if len(seen) == 1 else {"b": 2.0}
+
+    with pytest.raises(ValueError, match="not measured on every run"):
+        gc.width_runs(stored_sweep, per_run={"flaky": flaky})

@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,fit,summary,continuum,fronts,thresholds,packing,settle-probe,park,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,front-history,thresholds,packing,settle-probe,park,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -7,6 +7,7 @@ unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
 import argparse
 import json
 import math
+import os
 import sys
 
 from .errors import InstabilityError
@@ -193,6 +194,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="data directory (default data/grains)")
     t.add_argument("--aspects", type=_float_list, default=None, help="only these aspects")
     t.add_argument("--json", action="store_true")
+
+    nt = sub.add_parser("numerics-table", help="a numerics study against the width step",
+                        description="Read a numerics study's CSV (python -m grains numerics) "
+                                    "beside the baseline's width series: per quantity (runout, "
+                                    "t_inf, h_inf, packing, measured aspect) and variant, the "
+                                    "shift from the baseline, its share of the width step from "
+                                    "a narrower box, and whether the width trend survives "
+                                    "(grains.width_step). Nothing is run.")
+    nt.add_argument("csv", help="the study's CSV, e.g. data/grains/numerics_a7.7_w90.csv")
+    nt.add_argument("--data", default=None,
+                    help="data directory of the width series (default: the CSV's directory)")
+    nt.add_argument("--step-from", type=float, default=None, metavar="W",
+                    help="the narrower box [d] (default: the series' widest box narrower "
+                         "than the study's)")
+    nt.add_argument("--iterations", type=int, default=None,
+                    help="the baseline series' solver iterations (default: from the kept "
+                         "baseline runs, else the reference series)")
+    nt.add_argument("--preparation", choices=PREPARATIONS, default=None,
+                    help="the baseline series' preparation (default: as --iterations)")
+    nt.add_argument("--sigmas", type=float, default=None,
+                    help="errors the step left must clear (default 2)")
+    nt.add_argument("--json", action="store_true")
 
     pk = sub.add_parser("packing", help="packing fraction against column height, per numerics",
                         description="The settled packing fraction of every stored run against "
@@ -423,6 +446,35 @@ def _cmd_settle_probe(args) -> int:
     return 0
 
 
+def _cmd_numerics_table(args) -> int:
+    import pandas as pd
+
+    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, width_runs
+    from .width_step import SURVIVAL_SIGMAS, against_width_step, as_json, study_series, to_markdown
+
+    if not os.path.isfile(args.csv) or not args.csv.endswith(".csv"):
+        raise ValueError(f"{args.csv}: not a study CSV")
+    sigmas = SURVIVAL_SIGMAS if args.sigmas is None else args.sigmas
+    if not sigmas > 0:
+        raise ValueError(f"sigmas must be > 0, got {args.sigmas}")
+    if args.iterations is not None and args.iterations < 1:
+        raise ValueError(f"iterations must be >= 1, got {args.iterations}")
+    kept = study_series(args.csv)
+    asked = (args.iterations, args.preparation)
+    for name, k, a in zip(("iterations", "preparation"), kept, asked):
+        if k is not None and a is not None and k != a:
+            raise ValueError(f"--{name} {a} contradicts the study's baseline runs ({k})")
+    iterations = next(x for x in (args.iterations, kept[0], REFERENCE_ITERATIONS) if x is not None)
+    preparation = next(x for x in (args.preparation, kept[1], REFERENCE_PREPARATION)
+                       if x is not None)
+    data = os.path.dirname(os.path.abspath(args.csv)) if args.data is None else args.data
+    result = against_width_step(pd.read_csv(args.csv), width_runs(data, iterations, preparation),
+                                args.step_from, sigmas)
+    result.update(iterations=int(iterations), preparation=str(preparation))
+    print(as_json(result) if args.json else to_markdown(result))
+    return 0
+
+
 def _cmd_packing(args) -> int:
     from .packing import depth_profile, packing_rows, packing_table, packing_trend, to_markdown
     from .snapshots import load_run
@@ -495,6 +547,7 @@ COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numeric
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
             "fronts": _cmd_fronts, "front-history": _cmd_front_history,
             "thresholds": _cmd_thresholds, "packing": _cmd_packing,
+            "numerics-table": _cmd_numerics_table,
             "settle-probe": _cmd_settle_probe, "park": _cmd_park,
             "manifest": _cmd_manifest}
 

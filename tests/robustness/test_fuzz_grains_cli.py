@@ -222,11 +222,14 @@ def test_invalid_fit_exit_2(tmp_path, case):
                                   ["front-history", "/nonexistent-dir"],
                                   ["front-history", "--times", "-1"],
                                   ["front-history", "--times", "nan,2"],
+                                  ["numerics-table", "/nonexistent.csv"],
+                                  ["numerics-table", "OUT/study.txt"],
                                   [], ["frobnicate"], ["run"]],
                          ids=["summary-missing", "manifest-missing", "manifest-verify-empty",
                               "numerics-txt", "numerics-variant",
                               "numerics-width", "history-missing", "history-negative",
-                              "history-nan", "none", "unknown", "run-no-aspect"])
+                              "history-nan", "table-missing", "table-not-csv", "none", "unknown",
+                              "run-no-aspect"])
 def test_other_grain_commands_bad_input(tmp_path, argv):
     count("grains other commands (cli)", False)
     argv = [str(tmp_path) if a == "EMPTY" else a.replace("OUT", str(tmp_path)) for a in argv]

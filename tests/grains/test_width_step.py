@@ -1,0 +1,133 @@
+"""grains.width_step: a numerics study read against the width step."""
+
+import json
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from grains import width_step as ws
+
+from .conftest import DATA, run_cli
+
+
+def _rows(variant, values, width, aspect=7.7, column="runout"):
+    return [{"variant": variant, "aspect": aspect, "width": width, "seed": s, column: v}
+            for s, v in enumerate(values)]
+
+
+def _case(base, narrow, variants, width=90.0):
+    study = pd.DataFrame(_rows("baseline", base, width)
+                         + [r for v, vals in variants.items() for r in _rows(v, vals, width)])
+    series = pd.DataFrame(_rows("baseline", narrow, 60.0) + _rows("baseline", [1.0, 1.1], 30.0)
+                          + _rows("baseline", base, width))
+    return study, series
+
+
+def test_exact_shift_step_and_verdicts():
+    study, series = _case([16.0, 16.2], [15.0, 15.2],
+                          {"half_dt": [16.3, 16.5], "cloud": [15.0, 15.2], "one": [16.1]})
+    out = ws.against_width_step(study, series)
+    assert out["step_from"] == 60.0 and out["seeds"] == {"baseline": 2, "half_dt": 2, "cloud": 2,
+                                                         "one": 1, "narrower box": 2}
+    q = out["quantities"]["runout"]
+    assert list(q["variants"]) == ["baseline", "half_dt", "cloud", "one"]
+    sd = np.std([16.0, 16.2], ddof=1)
+    assert q["step"] == pytest.approx(1.0) and q["step_error"] == pytest.approx(sd)
+    assert q["trend"]
+    v = q["variants"]
+    assert v["baseline"]["shift"] == 0.0 and v["baseline"]["shift_error"] == 0.0
+    assert v["baseline"]["survives"]
+    assert v["half_dt"]["shift"] == pytest.approx(0.3) and v["half_dt"]["ratio"] == pytest.approx(0.3)
+    assert v["half_dt"]["remaining"] == pytest.approx(1.3) and v["half_dt"]["survives"]
+    # a variant that brings the wide box back to the narrow one removes the trend
+    assert v["cloud"]["ratio"] == pytest.approx(-1.0) and v["cloud"]["survives"] is False
+    # one seed: no error, no verdict
+    assert np.isnan(v["one"]["shift_error"]) and v["one"]["survives"] is None
+    assert set(out["quantities"]) == {"runout"}  # the other columns are absent
+
+
+def test_a_step_within_its_errors_is_no_trend_to_test():
+    study, series = _case([16.0, 16.4], [15.9, 16.3], {"half_dt": [16.0, 16.4]})
+    q = ws.against_width_step(study, series)["quantities"]["runout"]
+    assert not q["trend"] and q["variants"]["half_dt"]["survives"] is None
+    assert "no step" in ws.to_markdown(ws.against_width_step(study, series))
+
+
+def test_step_from_chooses_another_narrow_box_and_is_checked():
+    study, series = _case([16.0, 16.2], [15.0, 15.2], {"half_dt": [16.3, 16.5]})
+    out = ws.against_width_step(study, series, step_from=30.0)
+    assert out["quantities"]["runout"]["step"] == pytest.approx(16.1 - 1.05)
+    with pytest.raises(ValueError, match="0 run"):
+        ws.against_width_step(study, series, step_from=40.0)
+    with pytest.raises(ValueError, match="narrower than"):
+        ws.against_width_step(study, series, step_from=120.0)
+    with pytest.raises(ValueError, match="no box narrower"):
+        ws.against_width_step(study, series[series["width"] == 90.0])
+    with pytest.raises(ValueError, match="one aspect and one width"):
+        ws.against_width_step(pd.concat([study, study.assign(width=60.0)]), series)
+    with pytest.raises(ValueError, match="baseline run"):
+        ws.against_width_step(study[study["variant"] != "baseline"], series)
+    with pytest.raises(ValueError, match="column 'variant'"):
+        ws.against_width_step(study.drop(columns="variant"), series)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(5.0, 30.0), min_size=2, max_size=4),
+       st.lists(st.floats(5.0, 30.0), min_size=2, max_size=4),
+       st.lists(st.floats(5.0, 30.0), min_size=2, max_size=4))
+def test_the_step_left_is_the_step_plus_the_shift(base, narrow, variant):
+    study, series = _case(base, narrow, {"v": variant})
+    q = ws.against_width_step(study, series)["quantities"]["runout"]
+    v = q["variants"]["v"]
+    assert v["remaining"] == pytest.approx(q["step"] + v["shift"], abs=1e-9)
+    assert v["remaining_error"] >= 0 and v["shift_error"] >= 0
+    if q["trend"] and v["survives"]:
+        assert np.sign(v["remaining"]) == np.sign(q["step"])
+
+
+def test_as_json_is_strict():
+    study, series = _case([16.0, 16.2], [15.0, 15.2], {"one": [16.1]})
+    text = ws.as_json(ws.against_width_step(study, series))
+    assert "NaN" not in text
+    assert json.loads(text)["quantities"]["runout"]["variants"]["one"]["shift_error"] is None
+
+
+def test_study_series_reads_the_kept_baseline(tmp_path):
+    csv = tmp_path / "numerics_x.csv"
+    csv.write_text("variant\n")
+    assert ws.study_series(csv) == (None, None)
+    (tmp_path / "numerics_x_runs").mkdir()
+    for seed, (it, prep) in enumerate([(30, "layers"), (30, "layers")]):
+        (tmp_path / "numerics_x_runs" / f"baseline_s{seed}.json").write_text(
+            json.dumps({"params": {"iterations": it, "preparation": prep}}))
+    assert ws.study_series(csv) == (30, "layers")
+    (tmp_path / "numerics_x_runs" / "baseline_s9.json").write_text(
+        json.dumps({"params": {"iterations": 10}}))
+    with pytest.raises(ValueError, match="differ in numerics"):
+        ws.study_series(csv)
+
+
+def test_cli_on_the_stored_60d_study_repeats_the_docs():
+    # docs/grains.md: iterations tripled at 60 d move the runout +0.14, an eighth of
+    # the 40 -> 60 d step (10 iterations, rain cloud: read from the kept runs)
+    p = run_cli("numerics-table", os.path.join(DATA, "numerics_a7.7_w60.csv"), "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert (out["iterations"], out["preparation"], out["step_from"]) == (10, "cloud", 40.0)
+    r = out["quantities"]["runout"]
+    assert r["variants"]["triple_iterations"]["shift"] == pytest.approx(0.136, abs=5e-4)
+    assert r["variants"]["triple_iterations"]["ratio"] == pytest.approx(0.12, abs=0.01)
+    assert r["variants"]["triple_iterations"]["survives"] is True
+
+
+def test_cli_bad_input_is_one_line(tmp_path):
+    csv = tmp_path / "numerics_x.csv"
+    csv.write_text("variant,aspect,width,seed,runout\nbaseline,4,30,0,1\n")
+    for extra, needle in ((["--sigmas", "0"], "sigmas"), (["--iterations", "0"], "iterations"),
+                          ([], "ensemble.csv")):
+        p = run_cli("numerics-table", str(csv), *extra)
+        assert p.returncode == 2 and needle in p.stderr and len(p.stderr.strip().splitlines()) == 1

@@ -202,7 +202,8 @@ def build_parser() -> argparse.ArgumentParser:
                                     "shift from the baseline, its share of the width step from "
                                     "a narrower box, and whether the width trend survives "
                                     "(grains.width_step). Nothing is run.")
-    nt.add_argument("csv", help="the study's CSV, e.g. data/grains/numerics_a7.7_w90.csv")
+    nt.add_argument("csv", help="the study's CSV, e.g. data/grains/numerics_a7.7_w90.csv, or "
+                                "a data directory: every numerics_*.csv in it")
     nt.add_argument("--data", default=None,
                     help="data directory of the width series (default: the CSV's directory)")
     nt.add_argument("--step-from", type=float, default=None, metavar="W",
@@ -210,7 +211,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "than the study's)")
     nt.add_argument("--iterations", type=int, default=None,
                     help="the baseline series' solver iterations (default: from the kept "
-                         "baseline runs, else the reference series)")
+                         "baseline runs, else the numerics command's default baseline, 10)")
     nt.add_argument("--preparation", choices=PREPARATIONS, default=None,
                     help="the baseline series' preparation (default: as --iterations)")
     nt.add_argument("--sigmas", type=float, default=None,
@@ -447,30 +448,32 @@ def _cmd_settle_probe(args) -> int:
 
 
 def _cmd_numerics_table(args) -> int:
-    import pandas as pd
+    from .continuum import width_runs
+    from .width_step import SURVIVAL_SIGMAS, as_json, read_studies, read_study, to_markdown
 
-    from .continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION, width_runs
-    from .width_step import SURVIVAL_SIGMAS, against_width_step, as_json, study_series, to_markdown
-
-    if not os.path.isfile(args.csv) or not args.csv.endswith(".csv"):
-        raise ValueError(f"{args.csv}: not a study CSV")
     sigmas = SURVIVAL_SIGMAS if args.sigmas is None else args.sigmas
     if not sigmas > 0:
         raise ValueError(f"sigmas must be > 0, got {args.sigmas}")
     if args.iterations is not None and args.iterations < 1:
         raise ValueError(f"iterations must be >= 1, got {args.iterations}")
-    kept = study_series(args.csv)
-    asked = (args.iterations, args.preparation)
-    for name, k, a in zip(("iterations", "preparation"), kept, asked):
-        if k is not None and a is not None and k != a:
-            raise ValueError(f"--{name} {a} contradicts the study's baseline runs ({k})")
-    iterations = next(x for x in (args.iterations, kept[0], REFERENCE_ITERATIONS) if x is not None)
-    preparation = next(x for x in (args.preparation, kept[1], REFERENCE_PREPARATION)
-                       if x is not None)
+    if os.path.isdir(args.csv):
+        if (args.step_from, args.iterations, args.preparation) != (None, None, None):
+            raise ValueError("--step-from, --iterations and --preparation name one study's "
+                             "series: give its CSV, not a directory")
+        data = args.csv if args.data is None else args.data
+        result = read_studies(data, sigmas)
+        if not result["studies"] and not result["skipped"]:
+            raise ValueError(f"no numerics_*.csv in {args.csv}")
+        print(as_json(result) if args.json else "\n\n".join(
+            [to_markdown(r) for r in result["studies"].values()]
+            + [f"{name}: not read against a width step ({why})"
+               for name, why in result["skipped"].items()]))
+        return 0
+    if not os.path.isfile(args.csv) or not args.csv.endswith(".csv"):
+        raise ValueError(f"{args.csv}: not a study CSV or a directory")
     data = os.path.dirname(os.path.abspath(args.csv)) if args.data is None else args.data
-    result = against_width_step(pd.read_csv(args.csv), width_runs(data, iterations, preparation),
-                                args.step_from, sigmas)
-    result.update(iterations=int(iterations), preparation=str(preparation))
+    result = read_study(args.csv, lambda it, prep: width_runs(data, it, prep), args.step_from,
+                        sigmas, args.iterations, args.preparation)
     print(as_json(result) if args.json else to_markdown(result))
     return 0
 

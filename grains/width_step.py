@@ -57,6 +57,63 @@ def study_series(csv_path) -> tuple:
     return found.pop() if found else (None, None)
 
 
+def read_study(csv_path, series_of, step_from=None, sigmas: float = SURVIVAL_SIGMAS,
+               iterations=None, preparation=None) -> dict:
+    """:func:`against_width_step` of one study CSV, its baseline's series found by itself.
+
+    ``series_of(iterations, preparation)`` lists a width series
+    (:func:`grains.continuum.width_runs` on the data directory). The baseline's
+    iterations and preparation are read from the kept baseline runs
+    (:func:`study_series`); ``iterations`` / ``preparation`` give them for a
+    study whose runs were not kept, and must agree with kept runs. Where neither
+    says, the baseline was ``python -m grains numerics``' default, the
+    :class:`grains.params.RunParams` defaults (as :mod:`grains.packing` reads
+    such studies). The result also holds ``study`` (the CSV's file name),
+    ``iterations`` and ``preparation``.
+    """
+    from .params import RunParams
+
+    kept = study_series(csv_path)
+    for name, k, a in zip(("iterations", "preparation"), kept, (iterations, preparation)):
+        if k is not None and a is not None and k != a:
+            raise ValueError(f"--{name} {a} contradicts the study's baseline runs ({k})")
+    iterations = next(x for x in (iterations, kept[0], RunParams.iterations) if x is not None)
+    preparation = next(x for x in (preparation, kept[1], RunParams.preparation) if x is not None)
+    result = against_width_step(pd.read_csv(csv_path), series_of(int(iterations), preparation),
+                                step_from, sigmas)
+    result.update(study=os.path.basename(os.fspath(csv_path)), iterations=int(iterations),
+                  preparation=str(preparation))
+    return result
+
+
+def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS) -> dict:
+    """Every study ``numerics_*.csv`` in ``data_dir`` read by :func:`read_study`.
+
+    Returns
+    -------
+    dict
+        ``studies`` (the results, by file name) and ``skipped`` (file name ->
+        why it cannot be read against a width step, e.g. no narrower box).
+    """
+    from .continuum import width_runs
+
+    listed = {}
+
+    def series_of(iterations, preparation):
+        if (iterations, preparation) not in listed:   # one listing per series
+            listed[iterations, preparation] = width_runs(data_dir, iterations, preparation)
+        return listed[iterations, preparation]
+
+    out = {"studies": {}, "skipped": {}}
+    for csv in sorted(glob.glob(os.path.join(os.fspath(data_dir), "numerics_*.csv"))):
+        name = os.path.basename(csv)
+        try:
+            out["studies"][name] = read_study(csv, series_of, sigmas=sigmas)
+        except ValueError as exc:
+            out["skipped"][name] = str(exc).splitlines()[0]
+    return out
+
+
 def _stats(values) -> tuple:
     values = np.asarray(values, float)
     if len(values) == 0:
@@ -167,7 +224,9 @@ def _pm(value, error, digits) -> str:
 def to_markdown(result: dict) -> str:
     """One table per quantity: each variant's mean, shift, share of the width step, verdict."""
     w1, w = result["step_from"], result["width"]
-    lines = [f"a = {result['aspect']:g}, {w:g} d box against the {w1:g} d box of the "
+    lines = [(f"`{result['study']}` ({result['iterations']} iterations, "
+              f"{result['preparation']} preparation): " if "study" in result else "")
+             + f"a = {result['aspect']:g}, {w:g} d box against the {w1:g} d box of the "
              f"baseline's series (seeds: " + ", ".join(f"{k} {n}" for k, n in
                                                        result["seeds"].items()) + ")"]
     for q, rec in result["quantities"].items():

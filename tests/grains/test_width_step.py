@@ -124,10 +124,47 @@ def test_cli_on_the_stored_60d_study_repeats_the_docs():
     assert r["variants"]["triple_iterations"]["survives"] is True
 
 
-def test_cli_bad_input_is_one_line(tmp_path):
+def test_cli_bad_input_is_one_line(tmp_path, capsys):
+    from grains.cli import main
+
     csv = tmp_path / "numerics_x.csv"
     csv.write_text("variant,aspect,width,seed,runout\nbaseline,4,30,0,1\n")
-    for extra, needle in ((["--sigmas", "0"], "sigmas"), (["--iterations", "0"], "iterations"),
-                          ([], "ensemble.csv")):
-        p = run_cli("numerics-table", str(csv), *extra)
-        assert p.returncode == 2 and needle in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    (tmp_path / "empty").mkdir()
+    for argv, needle in (([str(csv), "--sigmas", "0"], "sigmas"),
+                         ([str(csv), "--iterations", "0"], "iterations"),
+                         ([str(csv)], "ensemble.csv"),
+                         ([str(tmp_path), "--step-from", "60"], "not a directory"),
+                         ([str(tmp_path / "empty")], "no numerics_")):
+        assert main(["numerics-table", *argv]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and needle in err, (argv, err)
+
+
+def test_read_studies_lists_each_series_once_and_says_why_a_study_is_skipped(tmp_path, monkeypatch):
+    from grains import continuum as gc
+
+    study, series = _case([16.0, 16.2], [15.0, 15.2], {"half_dt": [16.3, 16.5]})
+    study.to_csv(tmp_path / "numerics_a7.7_w90.csv", index=False)
+    (tmp_path / "numerics_a7.7_w90_runs").mkdir()
+    (tmp_path / "numerics_a7.7_w90_runs" / "baseline_a7.7_w90_s0.json").write_text(
+        json.dumps({"params": {"iterations": 30, "preparation": "layers"}}))
+    study.assign(width=30.0).to_csv(tmp_path / "numerics_a7.7_w30.csv", index=False)
+    study.assign(width=30.0).to_csv(tmp_path / "numerics_b_w30.csv", index=False)
+    listed = []
+
+    def fake(data_dir, iterations, preparation):
+        listed.append((iterations, preparation))
+        return series
+    monkeypatch.setattr(gc, "width_runs", fake)
+    out = ws.read_studies(str(tmp_path))
+    assert list(out["studies"]) == ["numerics_a7.7_w90.csv"]
+    r = out["studies"]["numerics_a7.7_w90.csv"]
+    assert (r["study"], r["iterations"], r["preparation"]) == ("numerics_a7.7_w90.csv", 30, "layers")
+    assert r["quantities"]["runout"]["variants"]["half_dt"]["ratio"] == pytest.approx(0.3)
+    # the studies without kept runs: the numerics command's default baseline, listed once
+    assert sorted(set(listed)) == [(10, "cloud"), (30, "layers")] and len(listed) == 2
+    assert set(out["skipped"]) == {"numerics_a7.7_w30.csv", "numerics_b_w30.csv"}
+    assert "no box narrower than 30 d" in out["skipped"]["numerics_b_w30.csv"]
+    assert "`numerics_a7.7_w90.csv` (30 iterations, layers" in ws.to_markdown(r)
+    with pytest.raises(ValueError, match="contradicts"):
+        ws.read_study(tmp_path / "numerics_a7.7_w90.csv", fake, iterations=10)

@@ -69,6 +69,7 @@ from .dynamics import (COMPARISON_COLUMNS, GRAIN_T_INF, comparison_rows, dynamic
 from .extrafits import extra_fits
 from .figures import FIGURES, INERTIAL_FIGURES, PROFILE_FIGURES
 from .figures.saved import DYNAMICS_KIND, dynamics_path, has_profiles
+from .grain_numerics import numerics_study_files, save_numerics
 from .grainruns import default_data_dir, find_runs, reference_width
 from .inertial_report import has_inertial, remove_inertial_results
 from .widths import width_study
@@ -227,6 +228,12 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner, inerti
                                lambda: save_profiles_results(out_dir, grains_dir, setting, n_boot,
                                                              model, shared.get("runs"),
                                                              shared.get("grains")))
+
+    with stages.stage("grain numerics", "each numerics study beside its baseline's box-width "
+                      "step") as st:
+        inputs = {"grains": series, "studies": numerics_study_files(grains_dir)}
+        st["done"] = cache.run("grain_numerics", out_dir, inputs, STAGE_MODULES,
+                               lambda: save_numerics(out_dir, grains_dir))
 
     if inertial:
         _inertial_stage(out_dir, quick, setting, n_boot, stages, runner, runs, cache)

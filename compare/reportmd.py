@@ -337,6 +337,9 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
               "(`continuum.csv`)", "", continuum_section(out_dir), ""]
     lines += ["## The deposit profile against shallow water (`profiles.csv`)", "",
               profiles_section(out_dir), ""]
+    from .grain_numerics import numerics_section
+    lines += ["## Grain numerics against the box-width step (`grain_numerics.json`)", "",
+              numerics_section(out_dir), ""]
     if inertial:
         from .reportmd_inertial import inertial_section
         lines += ["## μ(I) calibrated against the grains at every width "
@@ -406,7 +409,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
               "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `continuum*.csv`, "
-              "`continuum_fits.json`, `profiles.csv`, `profiles.npz`, `calibration.json`, "
+              "`continuum_fits.json`, `profiles.csv`, `profiles.npz`, `grain_numerics.json`, "
+              "`calibration.json`, "
               "`grains_runs.csv`, `animation_a7.7.npz`.", ""]
     path = os.path.join(out_dir, "report.md")
     atomic_write_bytes(path, "\n".join(lines).encode())

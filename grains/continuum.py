@@ -52,6 +52,7 @@ fix the limit, the interval says so.
 from __future__ import annotations
 
 import glob
+import json
 import os
 from collections.abc import Mapping
 
@@ -61,7 +62,7 @@ import pandas as pd
 from .analysis import front_stop_time
 from .deposit import DepositMeasure
 from .params import PREPARATION_BEFORE_FIELD
-from .snapshots import load_run
+from .snapshots import load_run, sidecar_path
 
 #: Quantities extrapolated (CSV columns of an ensemble, and ``runout_thick_r0``).
 QUANTITIES = ("runout", "runout_thick_r0", "duration_99", "final_height", "aspect_measured")
@@ -137,12 +138,23 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
     if not frames:
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
-    iters, preps, thick, stops = [], [], [], []
-    extra = {}
+    # the series is chosen from the sidecars (small JSON) before any run is loaded
+    series = [_series_of(os.path.join(os.fspath(data_dir), d, f))
+              for d, f in zip(runs["directory"], runs["file"])]
+    runs["iterations"] = [s[0] for s in series]
+    runs["preparation"] = [s[1] for s in series]
+    readable = runs["iterations"].notna()
+    keep = readable.copy()
+    if iterations is not None:
+        keep &= runs["iterations"] == int(iterations)
+    if preparation is not None:
+        keep &= runs["preparation"] == str(preparation)
+    # a run listed twice is loaded once; an unreadable sidecar is kept, to raise below
+    runs = pd.concat([runs[keep].drop_duplicates(IDENTITY), runs[~readable]]).sort_index()
+    thick, stops, extra = [], [], {}
     for d, f in zip(runs["directory"], runs["file"]):
-        run = load_run(os.path.join(os.fspath(data_dir), d, f))  # one at a time: memory
-        iters.append(int(run.meta["params"]["iterations"]))
-        preps.append(str(run.meta["params"].get("preparation", PREPARATION_BEFORE_FIELD)))
+        # one at a time: memory. A sidecar that could not be read raises here, naming it
+        run = load_run(os.path.join(os.fspath(data_dir), d, f))
         thick.append(thick_front_r0(run))
         stops.append(front_stop_time(run.front.t, run.front.r_thick))
         for name, measure in per_run.items():
@@ -150,23 +162,32 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
             columns = value if isinstance(value, Mapping) else {name: value}
             for column, v in columns.items():
                 extra.setdefault(column, []).append(float(v))
-    runs["iterations"] = iters
-    runs["preparation"] = preps
-    runs["runout_thick_r0"] = thick
-    runs["t_front99"] = stops
+    runs = runs.assign(iterations=runs["iterations"].astype(int),
+                       runout_thick_r0=thick, t_front99=stops)
     for name, values in extra.items():
         if len(values) != len(runs):
             raise ValueError(f"per_run: column {name!r} was not measured on every run")
         runs[name] = values
-    if iterations is not None:
-        runs = runs[runs["iterations"] == int(iterations)]
-    if preparation is not None:
-        runs = runs[runs["preparation"] == str(preparation)]
     if len(runs) == 0:
         raise ValueError(f"no stored runs with {iterations} solver iterations and preparation "
                          f"{preparation} under {data_dir}")
-    return runs.drop_duplicates(["aspect", "width", "seed", "iterations",
-                                 "preparation"]).reset_index(drop=True)
+    return runs.reset_index(drop=True)
+
+
+#: What makes two listed runs the same run (:func:`width_runs` keeps the first).
+IDENTITY = ["aspect", "width", "seed", "iterations", "preparation"]
+
+
+def _series_of(npz_path) -> tuple:
+    """(iterations, preparation) of a stored run from its sidecar, or (None, None) if it
+    cannot be read (then :func:`grains.snapshots.load_run` says why)."""
+    try:
+        with open(sidecar_path(npz_path), encoding="utf-8") as fh:
+            params = json.load(fh)["params"]
+        return int(params["iterations"]), str(params.get("preparation",
+                                                          PREPARATION_BEFORE_FIELD))
+    except (OSError, ValueError, KeyError, TypeError):
+        return None, None
 
 
 def most_used_width(runs: pd.DataFrame) -> float:

@@ -25,3 +25,13 @@ def tiny_params():
     from grains.params import RunParams
 
     return RunParams(**TINY)
+
+
+@pytest.fixture(scope="module")
+def stored_sweep(tmp_path_factory):
+    """A data directory holding a copy of the stored reference sweep (18 small runs)."""
+    import shutil
+
+    root = tmp_path_factory.mktemp("stored") / "grains"
+    shutil.copytree(os.path.join(DATA, "sweep_layers_w30"), root / "sweep_layers_w30")
+    return str(root)

@@ -190,3 +190,35 @@ def test_cli_bad_input_is_one_line():
     assert res.returncode == 2 and res.stderr.count("\n") == 1
     res = run_cli("continuum", "--bootstrap", "1")
     assert res.returncode == 2 and "bootstrap" in res.stderr
+
+
+def test_width_runs_loads_only_the_runs_of_the_series_asked_for(stored_sweep, monkeypatch):
+    import shutil
+
+    loaded = []
+    real = gc.load_run
+    monkeypatch.setattr(gc, "load_run", lambda path: loaded.append(path) or real(path))
+    with pytest.raises(ValueError, match="no stored runs with 10 solver iterations"):
+        gc.width_runs(stored_sweep, iterations=10)
+    assert loaded == []                     # chosen from the sidecars alone
+    runs = gc.width_runs(stored_sweep)
+    assert len(loaded) == len(runs) == 18
+    # a second listing of the same runs is loaded once
+    shutil.copytree(os.path.join(stored_sweep, "sweep_layers_w30"),
+                    os.path.join(stored_sweep, "sweep_copy_w30"))
+    try:
+        loaded.clear()
+        again = gc.width_runs(stored_sweep)
+        assert len(loaded) == 18 and len(again) == 18
+        # the first listed is kept (sorted: the copy), the same runs
+        assert set(again["directory"]) == {"sweep_copy_w30"}
+        pd.testing.assert_frame_equal(again.drop(columns="directory"),
+                                      runs.drop(columns="directory"))
+        # a run whose sidecar cannot be read is not skipped: it raises, naming the file
+        side = os.path.join(stored_sweep, "sweep_copy_w30", runs["file"].iloc[0][:-4] + ".json")
+        with open(side, "w") as fh:
+            fh.write("{broken")
+        with pytest.raises(ValueError, match=runs["file"].iloc[0][:-4]):
+            gc.width_runs(stored_sweep)
+    finally:
+        shutil.rmtree(os.path.join(stored_sweep, "sweep_copy_w30"))

@@ -176,18 +176,6 @@ def test_cli_help_lists_the_ladder(capsys):
     assert exc.value.code == 0 and "--thicknesses-r0" in capsys.readouterr().out
 
 
-@pytest.fixture(scope="module")
-def stored_sweep(tmp_path_factory):
-    import os
-    import shutil
-
-    from .conftest import DATA
-
-    root = tmp_path_factory.mktemp("fronts") / "grains"
-    shutil.copytree(os.path.join(DATA, "sweep_layers_w30"), root / "sweep_layers_w30")
-    return str(root)
-
-
 def test_front_measure_lists_the_fronts_in_the_same_pass_as_add_fronts(stored_sweep):
     from grains import continuum as gc
 

@@ -229,3 +229,33 @@ def test_a_stored_run_is_reproduced_exactly(tmp_path):
                 "final_height", "duration", "duration_99", "stray_grains"):
         assert meta[key] == stored.meta[key], key
     assert np.array_equal(again.x, stored.x) and np.array_equal(again.vy, stored.vy)
+
+
+def test_the_90d_study_reuses_the_width_series_runs_and_reads_against_them():
+    # numerics_a7.7_w90: its baseline and cloud rows are byte copies of the width series'
+    # runs (data/README.md); the table's cloud shift is the difference of the two series
+    from grains.continuum import width_runs
+    from grains.width_step import read_study
+
+    runs = os.path.join(DATA, "numerics_a7.7_w90_runs")
+    study = pd.read_csv(os.path.join(DATA, "numerics_a7.7_w90.csv"))
+    for variant, source in (("baseline", "iter30_layers_a7.7_w90"), ("cloud", "iter30_a7.7_w90")):
+        rows = study[study["variant"] == variant].set_index("seed")
+        series = _csv(os.path.join(DATA, source)).set_index("seed")
+        assert len(rows) == 2
+        for seed in rows.index:
+            name = f"a7.7_w90_s{seed}"
+            with open(os.path.join(runs, f"{variant}_{name}.npz"), "rb") as a, \
+                    open(os.path.join(DATA, source, f"{name}.npz"), "rb") as b:
+                assert a.read() == b.read()
+            for col in ("runout", "duration_99", "final_height", "packing_fraction"):
+                assert rows.loc[seed, col] == series.loc[seed, col]
+    result = read_study(os.path.join(DATA, "numerics_a7.7_w90.csv"),
+                        lambda it, prep: width_runs(DATA, it, prep))
+    assert (result["iterations"], result["preparation"], result["step_from"]) == (30, "layers", 60.0)
+    cloud = _csv(os.path.join(DATA, "iter30_a7.7_w90"))["runout"].mean()
+    layered = _csv(os.path.join(DATA, "iter30_layers_a7.7_w90"))["runout"].mean()
+    shift = result["quantities"]["runout"]["variants"]["cloud"]["shift"]
+    assert shift == pytest.approx(cloud - layered, abs=1e-12)
+    narrow = _csv(os.path.join(DATA, "iter30_layers_a7.7_w60"))["runout"].mean()
+    assert result["quantities"]["runout"]["step"] == pytest.approx(layered - narrow, abs=1e-12)

@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 
-from grains.width_step import as_json, read_studies
+from grains.width_step import SURVIVAL_SIGMAS, as_json, read_studies
 from shallow.storage import atomic_write_bytes
 
 from .stagecache import file_digest
@@ -44,7 +44,7 @@ def save_numerics(out_dir, grains_dir) -> str:
     path = os.path.join(out_dir, NUMERICS_FILE)
     atomic_write_bytes(path, (as_json(result) + "\n").encode())
     return (f"{len(result['studies'])} studies against a width step, "
-            f"{len(result['skipped'])} without a narrower box")
+            f"{len(result['skipped'])} not readable against one")
 
 
 def read_numerics(out_dir):
@@ -126,7 +126,8 @@ def numerics_section(out_dir) -> str:
              "numerics`); its shifts are set beside the baseline's own width step from the "
              "next narrower box (`python -m grains numerics-table`, `grains/width_step.py`). "
              "The width trend survives a variant when the step left (the variant's mean at "
-             "the wider box minus the narrower box's) keeps the step's sign beyond 2 errors "
+             "the wider box minus the narrower box's) keeps the step's sign beyond "
+             f"{SURVIVAL_SIGMAS:g} errors "
              "(errors of means over seeds). This is conservative: the variant is run at the "
              "wider box only, so all its shift is charged against the step.", ""]
     for r in res["studies"].values():

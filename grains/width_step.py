@@ -177,14 +177,14 @@ def against_width_step(study: pd.DataFrame, series: pd.DataFrame, step_from: flo
             raise ValueError(f"the series has no box narrower than {width:g} d at a = {aspect:g}")
         step_from = narrower[-1]
     step_from = float(step_from)
+    if not step_from < width:
+        raise ValueError(f"step_from must be narrower than the study's {width:g} d, "
+                         f"got {step_from:g}")
     narrow = at_aspect[np.isclose(at_aspect["width"], step_from)]
     if len(narrow) < 2:
         raise ValueError(f"the series has {len(narrow)} run(s) at a = {aspect:g}, "
                          f"{step_from:g} d (boxes narrower than {width:g} d: {narrower}); "
                          "the step's error needs two")
-    if not step_from < width:
-        raise ValueError(f"step_from must be narrower than the study's {width:g} d, "
-                         f"got {step_from:g}")
     variants = list(dict.fromkeys(study["variant"]))
     out = {"aspect": aspect, "width": width, "step_from": step_from, "sigmas": float(sigmas),
            "seeds": {**{v: int((study["variant"] == v).sum()) for v in variants},

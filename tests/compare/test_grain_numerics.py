@@ -41,7 +41,7 @@ def test_section_is_written_from_the_saved_file(stored, tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
     assert gn.numerics_section(out).startswith("Not computed")
     summary = gn.save_numerics(out, stored)
-    assert summary == "1 studies against a width step, 1 without a narrower box"
+    assert summary == "1 studies against a width step, 1 not readable against one"
     text = gn.numerics_section(out)
     # step 16.5 - 15.7 = +0.80; half_dt +0.20 (+0.25 step), cloud -0.85 (-1.06 step)
     assert "| width step 60 → 90 d | +0.80 ± " in text

@@ -63,7 +63,7 @@ def test_step_from_chooses_another_narrow_box_and_is_checked():
     assert out["quantities"]["runout"]["step"] == pytest.approx(16.1 - 1.05)
     with pytest.raises(ValueError, match="0 run"):
         ws.against_width_step(study, series, step_from=40.0)
-    with pytest.raises(ValueError, match="narrower than"):
+    with pytest.raises(ValueError, match="step_from must be narrower than"):
         ws.against_width_step(study, series, step_from=120.0)
     with pytest.raises(ValueError, match="no box narrower"):
         ws.against_width_step(study, series[series["width"] == 90.0])

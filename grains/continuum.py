@@ -139,7 +139,7 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
         raise ValueError(f"no ensemble.csv under {data_dir}")
     runs = pd.concat(frames, ignore_index=True)
     # the series is chosen from the sidecars (small JSON) before any run is loaded
-    series = [_series_of(os.path.join(os.fspath(data_dir), d, f))
+    series = [sidecar_series(os.path.join(os.fspath(data_dir), d, f))
               for d, f in zip(runs["directory"], runs["file"])]
     runs["iterations"] = [s[0] for s in series]
     runs["preparation"] = [s[1] for s in series]
@@ -178,9 +178,10 @@ def width_runs(data_dir, iterations: int | None = REFERENCE_ITERATIONS,
 IDENTITY = ["aspect", "width", "seed", "iterations", "preparation"]
 
 
-def _series_of(npz_path) -> tuple:
-    """(iterations, preparation) of a stored run from its sidecar, or (None, None) if it
-    cannot be read (then :func:`grains.snapshots.load_run` says why)."""
+def sidecar_series(npz_path) -> tuple:
+    """(iterations, preparation) of a stored run (its ``.npz`` or ``.json``) from its
+    sidecar alone, or (None, None) if it cannot be read (:func:`grains.snapshots.load_run`
+    says why)."""
     try:
         with open(sidecar_path(npz_path), encoding="utf-8") as fh:
             params = json.load(fh)["params"]

@@ -31,7 +31,8 @@ import os
 import numpy as np
 import pandas as pd
 
-from .params import PREPARATION_BEFORE_FIELD
+from .continuum import sidecar_series
+
 
 #: Quantity -> column of the study CSV and of ``ensemble.csv`` (the same rows).
 QUANTITIES = {"runout": "runout", "t_inf": "duration_99", "h_inf": "final_height",
@@ -51,10 +52,10 @@ def study_series(csv_path) -> tuple:
     csv_path = os.fspath(csv_path)
     found = set()
     for side in sorted(glob.glob(os.path.join(csv_path[:-4] + "_runs", "baseline_*.json"))):
-        with open(side) as f:
-            params = json.load(f)["params"]
-        found.add((int(params["iterations"]),
-                   str(params.get("preparation", PREPARATION_BEFORE_FIELD))))
+        series = sidecar_series(side)
+        if series == (None, None):
+            raise ValueError(f"{side}: not a readable run sidecar")
+        found.add(series)
     if len(found) > 1:
         raise ValueError(f"{csv_path}: the baseline runs differ in numerics: {sorted(found)}")
     return found.pop() if found else (None, None)

@@ -1,4 +1,4 @@
-"""Command line: ``python -m compare report|calibrate|profiles|shape|release|figures|animate ...``.
+"""Command line: ``python -m compare report|calibrate|profiles|mass-fronts|shape|release|figures|animate ...``.
 
 Lengths in r0, times in t0 = sqrt(2 r0/g). Long jobs print their stages
 with elapsed time and progress bars on stderr (``--quiet`` silences them).
@@ -149,6 +149,32 @@ def build_parser() -> argparse.ArgumentParser:
                     help="print JSON (meta, rows: one per aspect, width or 'limit', rung; files)")
     pr.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
+    mf = sub.add_parser("mass-fronts", help="the distance holding a fraction of the deposit's "
+                                            "mass: grains per width and as W -> inf, against "
+                                            "shallow water",
+                        description="The mass runout (x_q - r0)/r0, x_q holding the fraction q "
+                                    "of the final deposit's mass (grains: contiguous mass "
+                                    "weighted by area; shallow water: h dx), per box width and "
+                                    "extrapolated to W -> inf (95 % bootstrap interval), beside "
+                                    "planar shallow water (mu = 0.45) at the columns' measured "
+                                    "aspect with its half-grid error. --out writes "
+                                    "mass_fronts.csv.")
+    mf.add_argument("--grains", default=None, help="grain data directory (default: data/grains)")
+    _add_series_arguments(mf)
+    mf.add_argument("--fractions", type=_fractions, default=None, metavar="LIST",
+                    help="mass fractions in (0, 1), comma-separated (default 0.5,0.9,0.95,0.99)")
+    mf.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
+                    help="shallow-water numerics (default 'accurate')")
+    mf.add_argument("--bootstrap", type=_positive_int, default=400,
+                    help="bootstrap resamples of the limits (default 400)")
+    mf.add_argument("--workers", type=_positive_int, default=2,
+                    help="processes for the shallow-water runs (default 2)")
+    mf.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
+    mf.add_argument("--out", default=None, help="write mass_fronts.csv here")
+    mf.add_argument("--json", action="store_true",
+                    help="print JSON (meta, rows: one per aspect, width or 'limit', fraction; files)")
+    mf.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
     sh = sub.add_parser("shape", help="diagnostic: the deposit profile against the grains over "
                                       "a grid of earth-pressure coefficient K and mu",
                         description="Planar raining shallow water at the columns' measured "
@@ -230,6 +256,15 @@ def _thicknesses(text):
     """Rungs [r0] of ``--thicknesses``: finite numbers > 0, comma-separated."""
     try:
         return parse_thicknesses(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _fractions(text):
+    """Mass fractions of ``--fractions``: numbers in (0, 1), comma-separated."""
+    from grains.mass_fronts import parse_fractions
+    try:
+        return parse_fractions(text)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
@@ -518,6 +553,37 @@ def _profiles(args):
     _print_result(args, res, files, to_json, to_markdown)
 
 
+def _mass_fronts(args):
+    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
+    from grains.mass_fronts import MASS_FRACTIONS
+
+    from .accuracy import get_setting
+    from .mass_fronts import compare_mass_fronts, save_mass_fronts, to_json, to_markdown
+    from .progress import Stages
+    from .report import ensure_out_dir
+    from .sweeps import Runner
+
+    data = _grains_dir(args)
+    if args.out is not None:
+        ensure_out_dir(args.out)
+    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
+    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
+    setting = get_setting(args.setting)
+    stages = Stages(quiet=args.quiet)
+    stages.warm_up([setting.numerics])
+    runner = Runner(setting.numerics, args.cache, args.workers, stages)
+    try:
+        with stages.stage("mass-fronts", f"{iterations} iterations, {preparation}; shallow "
+                          f"water on the {setting.name} setting"):
+            res = compare_mass_fronts(data, iterations, preparation,
+                                      args.fractions or MASS_FRACTIONS, setting,
+                                      bootstrap=args.bootstrap, runner=runner)
+    finally:
+        runner.close()
+    files = save_mass_fronts(args.out, res) if args.out is not None else None
+    _print_result(args, res, files, to_json, to_markdown)
+
+
 def _shape(args):
     from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
@@ -612,6 +678,7 @@ def _animate(args):
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     commands = {"calibrate": _calibrate, "report": _report, "profiles": _profiles,
+                "mass-fronts": _mass_fronts,
                 "shape": _shape, "release": _release, "figures": _figures,
                 "animate": _animate}
     try:

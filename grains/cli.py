@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,front-history,thresholds,packing,settle-probe,park,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,mass-fronts,front-history,thresholds,packing,settle-probe,park,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -175,6 +175,16 @@ def build_parser() -> argparse.ArgumentParser:
                     help="thicknesses [r0] (default 0.05,0.1,0.2,0.3,0.5)")
     fr.add_argument("--thicknesses-d", default=None, metavar="LIST",
                     help="thicknesses [d] (default 1,2,3)")
+
+    mf = sub.add_parser("mass-fronts", help="the distance holding a fraction of the deposit's "
+                        "mass, and its limit", description="The mass runout (x_q - r0)/r0 of "
+                        "the final deposit, x_q holding the fraction q of its contiguous mass "
+                        "(grains weighted by area, both sides folded), per width and its W -> "
+                        "inf limit (the forms and bootstrap of `continuum`), beside the "
+                        "gap-rule runout (grains.mass_fronts).")
+    _add_series_arguments(mf)
+    mf.add_argument("--fractions", default=None, metavar="LIST",
+                    help="mass fractions in (0, 1) (default 0.5,0.9,0.95,0.99)")
 
     fh = sub.add_parser("front-history", help="the front at fixed times per width: when the "
                         "width effect builds up", description="The gap-rule front of every run "
@@ -402,6 +412,19 @@ def _cmd_fronts(args) -> int:
     return 0
 
 
+def _cmd_mass_fronts(args) -> int:
+    from .continuum import width_runs
+    from .mass_fronts import MASS_FRACTIONS, mass_fronts, mass_measure, parse_fractions, to_markdown
+
+    iterations, preparation = _series(args)
+    fractions = MASS_FRACTIONS if args.fractions is None else parse_fractions(args.fractions)
+    runs = width_runs(args.directory, iterations, preparation,
+                      per_run={"mass": mass_measure(fractions)})
+    result = mass_fronts(runs, fractions, bootstrap=args.bootstrap, extra=("runout",))
+    print(json.dumps(result, indent=1) if args.json else to_markdown(result))
+    return 0
+
+
 def _cmd_front_history(args) -> int:
     from .continuum import width_runs
     from .front_history import TIMES, front_history, measures, to_markdown
@@ -548,7 +571,8 @@ def _cmd_manifest(args) -> int:
 
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
-            "fronts": _cmd_fronts, "front-history": _cmd_front_history,
+            "fronts": _cmd_fronts, "mass-fronts": _cmd_mass_fronts,
+            "front-history": _cmd_front_history,
             "thresholds": _cmd_thresholds, "packing": _cmd_packing,
             "numerics-table": _cmd_numerics_table,
             "settle-probe": _cmd_settle_probe, "park": _cmd_park,

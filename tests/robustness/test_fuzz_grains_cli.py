@@ -222,13 +222,17 @@ def test_invalid_fit_exit_2(tmp_path, case):
                                   ["front-history", "/nonexistent-dir"],
                                   ["front-history", "--times", "-1"],
                                   ["front-history", "--times", "nan,2"],
+                                  ["mass-fronts", "/nonexistent-dir"],
+                                  ["mass-fronts", "--fractions", "1"],
+                                  ["mass-fronts", "--fractions", "nan,0.5"],
                                   ["numerics-table", "/nonexistent.csv"],
                                   ["numerics-table", "OUT/study.txt"],
                                   [], ["frobnicate"], ["run"]],
                          ids=["summary-missing", "manifest-missing", "manifest-verify-empty",
                               "numerics-txt", "numerics-variant",
                               "numerics-width", "history-missing", "history-negative",
-                              "history-nan", "table-missing", "table-not-csv", "none", "unknown",
+                              "history-nan", "mass-missing", "mass-one", "mass-nan",
+                              "table-missing", "table-not-csv", "none", "unknown",
                               "run-no-aspect"])
 def test_other_grain_commands_bad_input(tmp_path, argv):
     count("grains other commands (cli)", False)

@@ -20,7 +20,10 @@ elapsed time on stderr (:mod:`compare.progress`; ``progress=False`` is quiet):
    :mod:`compare.continuum`); the deposit profile rung by rung, grains per
    width and in the limit against shallow water (``profiles.csv``,
    ``profiles.npz``; :mod:`compare.profiles`: it reuses the continuum stage's
-   shallow-water solutions, no solver run of its own); with ``inertial=True``
+   shallow-water solutions, no solver run of its own); the deposit's extent by
+   mass, the distance holding each fraction of it, grains per width and in the
+   limit against shallow water (``mass_fronts.csv``; :mod:`compare.mass_fronts`,
+   on the same shallow-water model); with ``inertial=True``
    (``--inertial``) also mu(I) fitted to every grain run (``inertial_calibration.json``,
    ``inertial_curves.csv``, ``inertial_dynamics_a*.npz``;
    :mod:`compare.inertial_report`).
@@ -229,6 +232,13 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner, inerti
                                                              model, shared.get("runs"),
                                                              shared.get("grains")))
 
+    with stages.stage("mass fronts", "the distance holding each fraction of the deposit's "
+                      "mass, grains per width and as W -> inf, shallow water beside") as st:
+        inputs = {"grains": series, "setting": setting, "n_boot": int(n_boot)}
+        st["done"] = cache.run("mass_fronts", out_dir, inputs, STAGE_MODULES,
+                               lambda: save_mass_fronts_results(out_dir, grains_dir, setting,
+                                                                n_boot, model))
+
     with stages.stage("grain numerics", "each numerics study beside its baseline's box-width "
                       "step") as st:
         inputs = {"grains": series, "studies": numerics_study_files(grains_dir)}
@@ -382,6 +392,22 @@ def save_profiles_results(out_dir, grains_dir, setting, n_boot, model=None, runs
     save_profiles(out_dir, res)
     return ", ".join(f"a = {a:g}: {len(e['widths'])} widths, {len(res['meta']['ladder_r0'])} rungs"
                      for a, e in res["envelopes"].items())
+
+
+def save_mass_fronts_results(out_dir, grains_dir, setting, n_boot, model=None) -> str:
+    """The deposit's extent by mass against shallow water (:mod:`compare.mass_fronts`), saved
+    as ``mass_fronts.csv`` (empty, with its columns, without a width series); a one-line
+    summary. ``model`` (shared with the continuum stage) spares the solver runs it made."""
+    from .mass_fronts import MASS_TABLE, TABLE_COLUMNS, compare_mass_fronts, save_mass_fronts
+    try:
+        res = compare_mass_fronts(grains_dir, setting=setting, bootstrap=n_boot, model=model)
+    except ValueError as exc:       # no width series: the file says so, empty
+        write_csv(os.path.join(out_dir, MASS_TABLE), pd.DataFrame(columns=list(TABLE_COLUMNS)))
+        return f"none ({' '.join(str(exc).split())[:120]})"
+    save_mass_fronts(out_dir, res)
+    t = res["table"]
+    return ", ".join(f"a = {a:g}: {int(np.isfinite(g['width'].unique()).sum())} widths"
+                     for a, g in t.groupby("aspect"))
 
 
 def ensure_out_dir(out_dir) -> None:

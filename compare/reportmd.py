@@ -337,6 +337,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
               "(`continuum.csv`)", "", continuum_section(out_dir), ""]
     lines += ["## The deposit profile against shallow water (`profiles.csv`)", "",
               profiles_section(out_dir), ""]
+    lines += ["## The deposit's mass against shallow water (`mass_fronts.csv`)", "",
+              mass_fronts_section(out_dir), ""]
     from .grain_numerics import numerics_section
     lines += ["## Grain numerics against the box-width step (`grain_numerics.json`)", "",
               numerics_section(out_dir), ""]
@@ -409,7 +411,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
               "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `continuum*.csv`, "
-              "`continuum_fits.json`, `profiles.csv`, `profiles.npz`, `grain_numerics.json`, "
+              "`continuum_fits.json`, `profiles.csv`, `profiles.npz`, `mass_fronts.csv`, "
+              "`grain_numerics.json`, "
               "`calibration.json`, "
               "`grains_runs.csv`, `animation_a7.7.npz`.", ""]
     path = os.path.join(out_dir, "report.md")
@@ -721,3 +724,44 @@ def profiles_section(out_dir) -> str:
             "also holds every width's row (grain mean ± sd, shallow water at that width's "
             "measured aspect).", "", markdown_table(pd.DataFrame(rows))]
     return "\n".join(text)
+
+
+def mass_fronts_section(out_dir) -> str:
+    """The deposit's extent by mass (:mod:`compare.mass_fronts`): the widest box and the limit."""
+    from .mass_fronts import MASS_TABLE
+    path = os.path.join(out_dir, MASS_TABLE)
+    if not os.path.isfile(path):
+        return "The deposit's extent by mass was not computed."
+    table = pd.read_csv(path)
+    if not len(table):
+        return ("No aspect ratio has grain runs at three box widths or more, so there is no "
+                "mass distribution in the limit to set shallow water against.")
+    rows = []
+    for aspect, at in table.groupby("aspect", sort=True):
+        widest = max(w for w in at["width"] if np.isfinite(w))
+        for q, g in at.groupby("fraction", sort=True):
+            box = g[g["width"] == widest].iloc[0]
+            lim = g[~np.isfinite(g["width"])].iloc[0]
+            fixed = "" if flag(lim["limit_fixed"]) else "; no limit fixed"
+            rows.append({"a": f"{aspect:g}", "fraction of the mass": f"{100 * q:g} %",
+                         "widest box": f"{widest:g} d",
+                         "grains (widest box)": f"{_f(box['grain'], 4)} ± "
+                                                f"{_f(box['grain_scatter'], 2)}",
+                         "SW vs grains (widest box)": _pct(box["difference"]),
+                         "grain limit W → ∞ [95 %]": f"**{_f(lim['grain'], 4)}** "
+                                                     f"[{_f(lim['grain_low'], 4)}, "
+                                                     f"{_f(lim['grain_high'], 4)}] "
+                                                     f"({lim['form']}{fixed}; "
+                                                     f"± {100 * lim['half_width_relative']:.1f} %)",
+                         "SW at the limit's aspect ± error": _pm(lim["sw"], lim["sw_error"]),
+                         "SW vs limit": _pct(lim["difference"])})
+    return "\n".join([
+        "The mass runout (x_q − r0)/r0 [r0]: x_q is the distance from the axis holding the "
+        "fraction q of the final deposit's mass (grains: the contiguous mass weighted by area, "
+        "both sides folded, `grains.mass_fronts`; shallow water: the same function on its "
+        "final profile's h dx). A fraction of the mass means the same in both models and "
+        "needs no choice of thickness. Per aspect with runs at three box widths or more, "
+        "extrapolated to W → ∞ like every quantity above; shallow water (μ = 0.45, the "
+        "report's setting, ± the half-grid estimate) at the widest box's measured aspect and "
+        "at the measured aspect's limit. `mass_fronts.csv` holds every width.", "",
+        markdown_table(pd.DataFrame(rows))])

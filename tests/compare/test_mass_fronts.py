@@ -103,3 +103,18 @@ def test_cli_bad_input_is_one_line_and_exit_2(args, word, capsys):
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and word in err
     assert "Traceback" not in err
+
+
+def test_report_section_tables_the_widest_box_and_the_limit(result, tmp_path):
+    from compare.reportmd import mass_fronts_section
+    assert "not computed" in mass_fronts_section(str(tmp_path))
+    cm.save_mass_fronts(str(tmp_path), result)
+    text = mass_fronts_section(str(tmp_path))
+    t = result["table"]
+    assert text.count("| 2 | ") == len(FRACTIONS) and text.count("| 3 | ") == len(FRACTIONS)
+    assert "| 20 d |" in text and "| 50 % |" in text and "| 99 % |" in text
+    lim = t[(t.aspect == 2.0) & ~np.isfinite(t.width) & (t.fraction == 0.5)].iloc[0]
+    assert f"{100 * lim['difference']:+.1f} %" in text
+    # the empty table (no width series) says so
+    t.iloc[0:0].to_csv(os.path.join(str(tmp_path), cm.MASS_TABLE), index=False)
+    assert "three box widths" in mass_fronts_section(str(tmp_path))

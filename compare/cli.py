@@ -524,10 +524,22 @@ def _print_result(args, res, files, to_json, to_markdown) -> None:
 
 
 def _profiles(args):
+    from .profiles import compare_profiles, save_profiles, to_json, to_markdown
+
+    def compute(data, iterations, preparation, setting, runner):
+        return compare_profiles(data, iterations, preparation,
+                                args.thicknesses or THICKNESSES_R0, setting,
+                                bootstrap=args.bootstrap, runner=runner)
+    _series_stage(args, "profiles", compute, save_profiles, to_json, to_markdown)
+
+
+def _series_stage(args, name, compute, save, to_json, to_markdown) -> None:
+    """A command on the grain width series with shallow water beside it (``profiles``,
+    ``mass-fronts``): check the inputs, run ``compute(data, iterations, preparation,
+    setting, runner)`` as one stage on the runner, save (``--out``) and print the result."""
     from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
     from .accuracy import get_setting
-    from .profiles import compare_profiles, save_profiles, to_json, to_markdown
     from .progress import Stages
     from .report import ensure_out_dir
     from .sweeps import Runner
@@ -542,46 +554,25 @@ def _profiles(args):
     stages.warm_up([setting.numerics])
     runner = Runner(setting.numerics, args.cache, args.workers, stages)
     try:
-        with stages.stage("profiles", f"{iterations} iterations, {preparation}; shallow water "
+        with stages.stage(name, f"{iterations} iterations, {preparation}; shallow water "
                           f"on the {setting.name} setting"):
-            res = compare_profiles(data, iterations, preparation,
-                                   args.thicknesses or THICKNESSES_R0, setting,
-                                   bootstrap=args.bootstrap, runner=runner)
+            res = compute(data, iterations, preparation, setting, runner)
     finally:
         runner.close()
-    files = save_profiles(args.out, res) if args.out is not None else None
+    files = save(args.out, res) if args.out is not None else None
     _print_result(args, res, files, to_json, to_markdown)
 
 
 def _mass_fronts(args):
-    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
     from grains.mass_fronts import MASS_FRACTIONS
 
-    from .accuracy import get_setting
     from .mass_fronts import compare_mass_fronts, save_mass_fronts, to_json, to_markdown
-    from .progress import Stages
-    from .report import ensure_out_dir
-    from .sweeps import Runner
 
-    data = _grains_dir(args)
-    if args.out is not None:
-        ensure_out_dir(args.out)
-    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
-    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
-    setting = get_setting(args.setting)
-    stages = Stages(quiet=args.quiet)
-    stages.warm_up([setting.numerics])
-    runner = Runner(setting.numerics, args.cache, args.workers, stages)
-    try:
-        with stages.stage("mass-fronts", f"{iterations} iterations, {preparation}; shallow "
-                          f"water on the {setting.name} setting"):
-            res = compare_mass_fronts(data, iterations, preparation,
-                                      args.fractions or MASS_FRACTIONS, setting,
-                                      bootstrap=args.bootstrap, runner=runner)
-    finally:
-        runner.close()
-    files = save_mass_fronts(args.out, res) if args.out is not None else None
-    _print_result(args, res, files, to_json, to_markdown)
+    def compute(data, iterations, preparation, setting, runner):
+        return compare_mass_fronts(data, iterations, preparation,
+                                   args.fractions or MASS_FRACTIONS, setting,
+                                   bootstrap=args.bootstrap, runner=runner)
+    _series_stage(args, "mass-fronts", compute, save_mass_fronts, to_json, to_markdown)
 
 
 def _shape(args):

@@ -745,8 +745,9 @@ def mass_fronts_section(out_dir) -> str:
             fixed = "" if flag(lim["limit_fixed"]) else "; no limit fixed"
             rows.append({"a": f"{aspect:g}", "fraction of the mass": f"{100 * q:g} %",
                          "widest box": f"{widest:g} d",
-                         "grains (widest box)": f"{_f(box['grain'], 4)} ± "
-                                                f"{_f(box['grain_scatter'], 2)}",
+                         "grains (widest box)": f"{_f(box['grain'], 4)}" + (
+                             f" ± {_f(box['grain_scatter'], 2)}"
+                             if np.isfinite(box["grain_scatter"]) else " (one seed)"),
                          "SW vs grains (widest box)": _pct(box["difference"]),
                          "grain limit W → ∞ [95 %]": f"**{_f(lim['grain'], 4)}** "
                                                      f"[{_f(lim['grain_low'], 4)}, "

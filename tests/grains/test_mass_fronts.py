@@ -212,3 +212,21 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, args, capsys):
         code = exc.code
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_a_stored_columns_mass_is_uniform_across_its_width():
+    # the starting frame of a stored run is a full-width column: half its mass within r0 / 2 and
+    # 90 % within 0.9 r0 of the axis (the mass runouts -0.5 and -0.1), up to about a grain (1 / r0)
+    import os
+
+    from grains.deposit import DepositMeasure
+    from grains.snapshots import load_run
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "data", "grains",
+                        "iter30_layers_a7.7_w30", "a7.7_w30_s0.npz")
+    run = load_run(path)
+    x, y, radius = (run.x[0].astype(float), run.y[0].astype(float), run.radius.astype(float))
+    r0 = float(run.meta["r0_d"])
+    m = DepositMeasure(x, y, radius, run.meta["params"]["front_gap"])
+    out = gm.deposit_mass_fronts(x, radius, m.mask, r0, (0.5, 0.9))
+    assert out["mass_0.5"] == pytest.approx(-0.5, abs=1.0 / r0)
+    assert out["mass_0.9"] == pytest.approx(-0.1, abs=1.0 / r0)

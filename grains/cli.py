@@ -226,6 +226,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the baseline series' preparation (default: as --iterations)")
     nt.add_argument("--sigmas", type=float, default=None,
                     help="errors the step left must clear (default 2)")
+    nt.add_argument("--mass", action="store_true",
+                    help="also the median of the deposit's mass (grains.mass_fronts), measured "
+                         "on the kept runs and the series' final frames")
     nt.add_argument("--json", action="store_true")
 
     pk = sub.add_parser("packing", help="packing fraction against column height, per numerics",
@@ -472,7 +475,8 @@ def _cmd_settle_probe(args) -> int:
 
 def _cmd_numerics_table(args) -> int:
     from .continuum import width_runs
-    from .width_step import SURVIVAL_SIGMAS, as_json, read_studies, read_study, to_markdown
+    from .width_step import (SURVIVAL_SIGMAS, as_json, read_studies, read_study,
+                             series_measures, to_markdown)
 
     sigmas = SURVIVAL_SIGMAS if args.sigmas is None else args.sigmas
     if not sigmas > 0:
@@ -484,7 +488,7 @@ def _cmd_numerics_table(args) -> int:
             raise ValueError("--step-from, --iterations and --preparation name one study's "
                              "series: give its CSV, not a directory")
         data = args.csv if args.data is None else args.data
-        result = read_studies(data, sigmas)
+        result = read_studies(data, sigmas, mass=args.mass)
         if not result["studies"] and not result["skipped"]:
             raise ValueError(f"no numerics_*.csv in {args.csv}")
         print(as_json(result) if args.json else "\n\n".join(
@@ -495,8 +499,9 @@ def _cmd_numerics_table(args) -> int:
     if not os.path.isfile(args.csv) or not args.csv.endswith(".csv"):
         raise ValueError(f"{args.csv}: not a study CSV or a directory")
     data = os.path.dirname(os.path.abspath(args.csv)) if args.data is None else args.data
-    result = read_study(args.csv, lambda it, prep: width_runs(data, it, prep), args.step_from,
-                        sigmas, args.iterations, args.preparation)
+    result = read_study(args.csv, lambda it, prep: width_runs(data, it, prep,
+                                                           per_run=series_measures(args.mass)),
+                        args.step_from, sigmas, args.iterations, args.preparation, mass=args.mass)
     print(as_json(result) if args.json else to_markdown(result))
     return 0
 

@@ -18,6 +18,11 @@ packing fraction, the measured aspect), and per variant v:
   the sign of ``step`` and is more than :data:`SURVIVAL_SIGMAS` of its
   errors from zero.
 
+With ``mass=True`` (``numerics-table --mass``) the median of the deposit's mass
+(:mod:`grains.mass_fronts`, the distance holding half of it, as a mass runout
+[r0]) joins the quantities, measured on the study's kept runs and on the
+series' runs (each run's final frame is read).
+
 The survival test is conservative: a variant is run at W only, so it is
 charged with the whole of its shift, as if it left the narrower box as it
 was. A variant that moved both boxes alike would leave the step whole.
@@ -36,9 +41,13 @@ from .continuum import sidecar_series
 
 #: Quantity -> column of the study CSV and of ``ensemble.csv`` (the same rows).
 QUANTITIES = {"runout": "runout", "t_inf": "duration_99", "h_inf": "final_height",
-              "packing": "packing_fraction", "aspect_measured": "aspect_measured"}
+              "packing": "packing_fraction", "aspect_measured": "aspect_measured",
+              "mass_median": "mass_0.5"}
 #: Units of :data:`QUANTITIES` for the table.
-UNITS = {"runout": "r0", "t_inf": "t0", "h_inf": "r0", "packing": "", "aspect_measured": ""}
+UNITS = {"runout": "r0", "t_inf": "t0", "h_inf": "r0", "packing": "", "aspect_measured": "",
+         "mass_median": "r0"}
+#: Mass fraction of ``mass=True`` (its column is ``QUANTITIES["mass_median"]``).
+MASS_FRACTION = 0.5
 #: The width trend survives a variant when the remaining step exceeds this many errors.
 SURVIVAL_SIGMAS = 2.0
 
@@ -61,8 +70,30 @@ def study_series(csv_path) -> tuple:
     return found.pop() if found else (None, None)
 
 
+def with_mass(study: pd.DataFrame, csv_path) -> pd.DataFrame:
+    """``study`` with the mass-median column, measured on its kept runs (``CSV_runs/file``);
+    ValueError if a run was not kept."""
+    from .mass_fronts import mass_name, run_mass_fronts
+    runs_dir = os.fspath(csv_path)[:-4] + "_runs"
+    values = []
+    for name in study["file"]:
+        path = os.path.join(runs_dir, str(name))
+        if not os.path.isfile(path):
+            raise ValueError(f"mass: the study's run {path} was not kept (numerics --keep-runs)")
+        values.append(run_mass_fronts(path, (MASS_FRACTION,))[mass_name(MASS_FRACTION)])
+    return study.assign(**{QUANTITIES["mass_median"]: values})
+
+
+def series_measures(mass: bool) -> dict | None:
+    """The ``per_run`` measures :func:`grains.continuum.width_runs` needs for ``mass``."""
+    if not mass:
+        return None
+    from .mass_fronts import mass_measure
+    return {"mass": mass_measure((MASS_FRACTION,))}
+
+
 def read_study(csv_path, series_of, step_from=None, sigmas: float = SURVIVAL_SIGMAS,
-               iterations=None, preparation=None) -> dict:
+               iterations=None, preparation=None, mass: bool = False) -> dict:
     """:func:`against_width_step` of one study CSV, its baseline's series found by itself.
 
     ``series_of(iterations, preparation)`` lists a width series
@@ -73,7 +104,9 @@ def read_study(csv_path, series_of, step_from=None, sigmas: float = SURVIVAL_SIG
     says, the baseline was ``python -m grains numerics``' default, the
     :class:`grains.params.RunParams` defaults (as :mod:`grains.packing` reads
     such studies). The result also holds ``study`` (the CSV's file name),
-    ``iterations`` and ``preparation``.
+    ``iterations`` and ``preparation``. ``mass``: the mass median joins the
+    quantities (:func:`with_mass`; ``series_of`` must then give its column,
+    :func:`series_measures`).
     """
     from .params import RunParams
 
@@ -83,14 +116,16 @@ def read_study(csv_path, series_of, step_from=None, sigmas: float = SURVIVAL_SIG
             raise ValueError(f"--{name} {a} contradicts the study's baseline runs ({k})")
     iterations = next(x for x in (iterations, kept[0], RunParams.iterations) if x is not None)
     preparation = next(x for x in (preparation, kept[1], RunParams.preparation) if x is not None)
-    result = against_width_step(pd.read_csv(csv_path), series_of(int(iterations), preparation),
-                                step_from, sigmas)
+    study = pd.read_csv(csv_path)
+    if mass:
+        study = with_mass(study, csv_path)
+    result = against_width_step(study, series_of(int(iterations), preparation), step_from, sigmas)
     result.update(study=os.path.basename(os.fspath(csv_path)), iterations=int(iterations),
                   preparation=str(preparation))
     return result
 
 
-def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS) -> dict:
+def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS, mass: bool = False) -> dict:
     """Every study ``numerics_*.csv`` in ``data_dir`` read by :func:`read_study`.
 
     Returns
@@ -105,14 +140,17 @@ def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS) -> dict:
 
     def series_of(iterations, preparation):
         if (iterations, preparation) not in listed:   # one listing per series
-            listed[iterations, preparation] = width_runs(data_dir, iterations, preparation)
+            # the measures only when asked: a plain listing reads no run file
+            extra = {"per_run": series_measures(mass)} if mass else {}
+            listed[iterations, preparation] = width_runs(data_dir, iterations, preparation,
+                                                         **extra)
         return listed[iterations, preparation]
 
     out = {"studies": {}, "skipped": {}}
     for csv in sorted(glob.glob(os.path.join(os.fspath(data_dir), "numerics_*.csv"))):
         name = os.path.basename(csv)
         try:
-            out["studies"][name] = read_study(csv, series_of, sigmas=sigmas)
+            out["studies"][name] = read_study(csv, series_of, sigmas=sigmas, mass=mass)
         except ValueError as exc:
             out["skipped"][name] = str(exc).splitlines()[0]
     return out

@@ -168,3 +168,35 @@ def test_read_studies_lists_each_series_once_and_says_why_a_study_is_skipped(tmp
     assert "`numerics_a7.7_w90.csv` (30 iterations, layers" in ws.to_markdown(r)
     with pytest.raises(ValueError, match="contradicts"):
         ws.read_study(tmp_path / "numerics_a7.7_w90.csv", fake, iterations=10)
+
+
+def test_the_mass_median_on_the_stored_90d_study_is_the_runs_own():
+    # --mass: the shift and the step are differences of the runs' own mass medians
+    import glob
+
+    from grains.continuum import width_runs
+    from grains.mass_fronts import run_mass_fronts
+    csv = os.path.join(DATA, "numerics_a7.7_w90.csv")
+    res = ws.read_study(csv, lambda it, prep: width_runs(DATA, it, prep,
+                                                         per_run=ws.series_measures(True)),
+                        mass=True)
+    rec = res["quantities"]["mass_median"]
+
+    def median(paths):
+        return np.mean([run_mass_fronts(p, (0.5,))["mass_0.5"] for p in paths])
+    kept = csv[:-4] + "_runs"
+    base = median(sorted(glob.glob(os.path.join(kept, "baseline_*.npz"))))
+    narrow = median(sorted(glob.glob(os.path.join(DATA, "iter30_layers_a7.7_w60", "*.npz"))))
+    assert rec["step"] == pytest.approx(base - narrow, rel=1e-12)
+    cloud = median(sorted(glob.glob(os.path.join(kept, "cloud_*.npz"))))
+    assert rec["variants"]["cloud"]["shift"] == pytest.approx(cloud - base, rel=1e-12)
+    # without --mass the quantity is not there
+    plain = ws.read_study(csv, lambda it, prep: width_runs(DATA, it, prep))
+    assert "mass_median" not in plain["quantities"]
+
+
+def test_the_mass_median_needs_the_kept_runs(tmp_path):
+    study = pd.DataFrame({"variant": ["baseline"], "aspect": [4.0], "width": [30.0], "seed": [0],
+                          "file": ["baseline_a4_w30_s0.npz"]})
+    with pytest.raises(ValueError, match="not kept"):
+        ws.with_mass(study, str(tmp_path / "numerics_x.csv"))

@@ -25,22 +25,28 @@ from .stagecache import file_digest
 NUMERICS_FILE = "grain_numerics.json"
 #: Quantities of the report's table, with their name in it and digits.
 COLUMNS = (("runout", "runout [r0]", 2), ("t_inf", "t∞ [t0]", 2), ("h_inf", "h∞ [r0]", 3),
-           ("packing", "packing", 4), ("aspect_measured", "measured a", 3))
+           ("packing", "packing", 4), ("aspect_measured", "measured a", 3),
+           ("mass_median", "mass median [r0]", 3))
+#: Quantities whose width trend the section judges in words, with their name in the text.
+JUDGED = (("runout", "Runout", "the runout"), ("mass_median", "Mass median", "the mass median"))
 
 
 def numerics_study_files(grains_dir) -> list:
     """[path, digest] of every file :func:`grains.width_step.read_studies` reads besides
-    the width series: the study CSVs and their kept baseline sidecars."""
+    the width series: the study CSVs, their kept baseline sidecars and the kept runs
+    (the mass median is measured on them)."""
     out = []
     for csv in sorted(glob.glob(os.path.join(os.fspath(grains_dir), "numerics_*.csv"))):
-        sides = sorted(glob.glob(os.path.join(csv[:-4] + "_runs", "baseline_*.json")))
-        out.extend([os.path.relpath(p, grains_dir), file_digest(p)] for p in [csv] + sides)
+        runs_dir = csv[:-4] + "_runs"
+        sides = sorted(glob.glob(os.path.join(runs_dir, "baseline_*.json")))
+        kept = sorted(glob.glob(os.path.join(runs_dir, "*.npz")))
+        out.extend([os.path.relpath(p, grains_dir), file_digest(p)] for p in [csv] + sides + kept)
     return out
 
 
 def save_numerics(out_dir, grains_dir) -> str:
     """Read every study of ``grains_dir``, write :data:`NUMERICS_FILE`; a one-line summary."""
-    result = read_studies(grains_dir)
+    result = read_studies(grains_dir, mass=True)
     path = os.path.join(out_dir, NUMERICS_FILE)
     atomic_write_bytes(path, (as_json(result) + "\n").encode())
     return (f"{len(result['studies'])} studies against a width step, "
@@ -98,22 +104,24 @@ def study_lines(r: dict) -> list:
                  else f"{v} ({r['seeds'][v]} seeds), shift")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     lines.append("")
-    run = r["quantities"].get("runout")
-    if run is not None and run["trend"]:
+    for q, title, name in JUDGED:
+        rec_q = r["quantities"].get(q)
+        if rec_q is None or not rec_q["trend"]:
+            continue
         verdicts = []
-        for v, rec in run["variants"].items():
+        for v, rec in rec_q["variants"].items():
             if v == "baseline":
                 continue
             if rec["survives"] is None:
                 verdicts.append(f"{v}: one seed, not judged")
                 continue
             verdicts.append(
-                f"{v} moves the runout by {_num(rec['ratio']):+.2f} of the step and the trend "
+                f"{v} moves {name} by {_num(rec['ratio']):+.2f} of the step and the trend "
                 + ("survives" if rec["survives"] else "**does not survive**")
                 + f" (step left {_num(rec['remaining']):+.2f} ± "
                   f"{_num(rec['remaining_error']):.2f} r0)")
         if verdicts:
-            lines += ["Runout: " + "; ".join(verdicts) + ".", ""]
+            lines += [f"{title}: " + "; ".join(verdicts) + ".", ""]
     return lines
 
 

@@ -75,6 +75,8 @@ def with_mass(study: pd.DataFrame, csv_path) -> pd.DataFrame:
     ValueError if a run was not kept."""
     from .mass_fronts import mass_name, run_mass_fronts
     runs_dir = os.fspath(csv_path)[:-4] + "_runs"
+    if "file" not in study:
+        raise ValueError("mass: the study names no run files, so its runs were not kept")
     values = []
     for name in study["file"]:
         path = os.path.join(runs_dir, str(name))
@@ -133,6 +135,8 @@ def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS, mass: bool = False) 
     dict
         ``studies`` (the results, by file name) and ``skipped`` (file name ->
         why it cannot be read against a width step, e.g. no narrower box).
+        With ``mass``, a study whose runs were not kept is read without the
+        mass median.
     """
     from .continuum import width_runs
 
@@ -150,7 +154,13 @@ def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS, mass: bool = False) 
     for csv in sorted(glob.glob(os.path.join(os.fspath(data_dir), "numerics_*.csv"))):
         name = os.path.basename(csv)
         try:
-            out["studies"][name] = read_study(csv, series_of, sigmas=sigmas, mass=mass)
+            try:
+                out["studies"][name] = read_study(csv, series_of, sigmas=sigmas, mass=mass)
+            except ValueError as exc:
+                if not (mass and "not kept" in str(exc)):
+                    raise
+                # a study without its runs is still read, on the quantities of its CSV
+                out["studies"][name] = read_study(csv, series_of, sigmas=sigmas)
         except ValueError as exc:
             out["skipped"][name] = str(exc).splitlines()[0]
     return out

@@ -27,7 +27,7 @@ def stored(tmp_path, monkeypatch):
     (tmp_path / "numerics_a7.7_w90_runs" / "baseline_a7.7_w90_s0.json").write_text(
         json.dumps({"params": {"iterations": 30, "preparation": "layers"}}))
     series = pd.DataFrame(_rows("", [15.6, 15.8, 15.7], 60.0) + _rows("", [16.4, 16.6], 90.0))
-    monkeypatch.setattr(gc, "width_runs", lambda d, it, prep: series)
+    monkeypatch.setattr(gc, "width_runs", lambda d, it, prep, **kw: series)
     return tmp_path
 
 
@@ -67,3 +67,19 @@ def test_a_variant_with_one_seed_is_listed_not_judged(stored, tmp_path_factory):
     assert "half_dt: one seed, not judged" in text and "half_dt (1 seeds), shift" in text
     assert "NaN" not in (out / gn.NUMERICS_FILE).read_text()
     assert np.isnan(gn._num(None))
+
+
+def test_the_mass_median_is_a_column_and_judged_in_words_when_the_study_has_it(stored,
+                                                                               tmp_path_factory):
+    out = tmp_path_factory.mktemp("report_mass")
+    gn.save_numerics(out, stored)
+    res = json.loads((out / gn.NUMERICS_FILE).read_text())
+    q = res["studies"]["numerics_a7.7_w90.csv"]["quantities"]
+    # the stored study kept no run files: read without the mass median
+    assert "mass_median" not in q and "runout" in q
+    assert "mass median" not in gn.numerics_section(out)
+    q["mass_median"] = json.loads(json.dumps(q["runout"]))
+    (out / gn.NUMERICS_FILE).write_text(json.dumps(res))
+    text = gn.numerics_section(out)
+    assert " | mass median [r0] |" in text
+    assert "Mass median: half_dt moves the mass median by +0.25 of the step" in text

@@ -34,7 +34,7 @@ from grains.mass_fronts import (MASS_FRACTIONS, mass_fronts, mass_measure, mass_
 from .accuracy import ACCURATE, get_setting, richardson_error
 from .calibrate import PAPER_MU
 from .continuum import BOOTSTRAP, shared_model
-from .profiles import json_scalar
+from .profiles import json_rows
 
 #: Columns of the table (one row per aspect, width or inf for the limit, and fraction).
 TABLE_COLUMNS = ("aspect", "width", "fraction", "quantity", "seeds", "grain", "grain_scatter",
@@ -117,15 +117,10 @@ def save_mass_fronts(out_dir, res) -> list:
 
 def to_json(res, files=None) -> dict:
     """``meta``, ``rows`` (the limit's width is ``"limit"``, NaN is null) and ``files``."""
-    rows = []
-    for rec in res["table"].to_dict(orient="records"):
-        row = {k: json_scalar(v) for k, v in rec.items()}
-        row["width"] = "limit" if not np.isfinite(rec["width"]) else float(rec["width"])
-        rows.append(row)
     meta = dict(res["meta"])
     meta["limits"] = {str(a): v for a, v in meta["limits"].items()}
     meta["too_few_widths"] = {str(a): v for a, v in meta["too_few_widths"].items()}
-    return {"meta": meta, "rows": rows, "files": files}
+    return {"meta": meta, "rows": json_rows(res["table"]), "files": files}
 
 
 def _pct(x) -> str:

@@ -449,12 +449,18 @@ def json_scalar(value):
     return value
 
 
-def to_json(res, files=None) -> dict:
-    """Machine-readable result: ``meta``, ``rows`` (the table; the limit's width is
-    ``"limit"``, NaN is null) and ``files`` (the written paths, or None)."""
+def json_rows(table: pd.DataFrame) -> list:
+    """The rows of a per-width table as JSON records: NaN as null, the limit's width
+    (inf) as ``"limit"``."""
     rows = []
-    for rec in res["table"].to_dict(orient="records"):
+    for rec in table.to_dict(orient="records"):
         row = {k: json_scalar(v) for k, v in rec.items()}
         row["width"] = "limit" if not np.isfinite(rec["width"]) else float(rec["width"])
         rows.append(row)
-    return {"meta": res["meta"], "rows": rows, "files": files}
+    return rows
+
+
+def to_json(res, files=None) -> dict:
+    """Machine-readable result: ``meta``, ``rows`` (the table; the limit's width is
+    ``"limit"``, NaN is null) and ``files`` (the written paths, or None)."""
+    return {"meta": res["meta"], "rows": json_rows(res["table"]), "files": files}

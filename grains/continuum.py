@@ -485,6 +485,31 @@ def form_label(lim: dict) -> str:
     return label
 
 
+def aspect_table_lines(aspect, res: dict, names, label_of, head: str = "quantity",
+                       note_of=None) -> list:
+    """One aspect's markdown table of a :func:`continuum` result: a row per quantity of
+    ``names`` (labelled ``label_of(name)``), its per-width mean ± sd, its limit, interval,
+    half-width and form (``note_of(name, limit)`` appended to the form, if given)."""
+    widths = res["widths"]
+    lines = [f"### a = {aspect:g}", "",
+             f"| {head} | " + " | ".join(f"{w:g} d" for w in widths)
+             + " | limit W → ∞ | 95 % interval | ± % | form |",
+             "|---|" + "---|" * len(widths) + "---|---|---|---|"]
+    for name in names:
+        cells = []
+        for w in widths:
+            v = res["per_width"][w][name]
+            cells.append(f"{v['mean']:.2f}" + (f" ± {v['std']:.2f}" if v["std"] is not None
+                                               else ""))
+        lim = res["limits"][name]
+        form = form_label(lim) + (note_of(name, lim) if note_of is not None else "")
+        lines.append(f"| {label_of(name)} | " + " | ".join(cells)
+                     + f" | {lim['limit']:.2f} | [{lim['interval'][0]:.2f}, "
+                       f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "
+                       f"| {form} |")
+    return lines + [""]
+
+
 def too_few_widths_lines(result: dict) -> list:
     """The markdown line naming the aspects a :func:`continuum` result has no limit for."""
     if not result["too_few_widths"]:

@@ -38,7 +38,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from .continuum import CONFIDENCE, continuum, form_label, too_few_widths_lines
+from .continuum import CONFIDENCE, aspect_table_lines, continuum, too_few_widths_lines
 from .deposit import DepositMeasure
 from .snapshots import load_run
 
@@ -193,25 +193,10 @@ def to_markdown(result: dict) -> str:
                   f"{result.get('preparation')} preparation. Runouts [r0] of the front where "
                   "the final deposit is at least h thick; h in d is a thinner and thinner "
                   "part of the profile in r0 as W grows (h/r0 = 2 h_d / W).", ""]
+    ladder = result["ladder"]
     for aspect, res in result["aspects"].items():
-        widths = res["widths"]
-        lines += [f"### a = {aspect:g}", "",
-                  "| front | " + " | ".join(f"{w:g} d" for w in widths)
-                  + " | limit W → ∞ | 95 % interval | ± % | form |",
-                  "|---|" + "---|" * len(widths) + "---|---|---|---|"]
-        for name in result["ladder"]:
-            cells = []
-            for w in widths:
-                v = res["per_width"][w][name]
-                cell = f"{v['mean']:.2f}" + (f" ± {v['std']:.2f}" if v["std"] is not None else "")
-                cells.append(cell)
-            lim = res["limits"][name]
-            form = form_label(lim) + crossing_note(lim, result["ladder"])
-            lines.append(f"| {label(name, result['ladder'])} | " + " | ".join(cells)
-                         + f" | {lim['limit']:.2f} | [{lim['interval'][0]:.2f}, "
-                           f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "
-                           f"| {form} |")
-        lines.append("")
+        lines += aspect_table_lines(aspect, res, ladder, lambda n: label(n, ladder), head="front",
+                                    note_of=lambda n, lim: crossing_note(lim, ladder))
     lines += too_few_widths_lines(result)
     return "\n".join(lines)
 

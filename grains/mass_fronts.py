@@ -34,7 +34,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from .continuum import continuum, form_label, too_few_widths_lines
+from .continuum import aspect_table_lines, continuum, too_few_widths_lines
 from .deposit import DepositMeasure
 from .snapshots import load_run
 
@@ -172,22 +172,7 @@ def to_markdown(result: dict) -> str:
                   "x_q holds the fraction q of the final deposit's contiguous mass (grains "
                   "weighted by area, both sides folded).", ""]
     for aspect, res in result["aspects"].items():
-        widths = res["widths"]
-        lines += [f"### a = {aspect:g}", "",
-                  "| quantity | " + " | ".join(f"{w:g} d" for w in widths)
-                  + " | limit W → ∞ | 95 % interval | ± % | form |",
-                  "|---|" + "---|" * len(widths) + "---|---|---|---|"]
-        for name, lim in res["limits"].items():
-            cells = []
-            for w in widths:
-                v = res["per_width"][w][name]
-                cells.append(f"{v['mean']:.2f}" + (f" ± {v['std']:.2f}" if v["std"] is not None
-                                                   else ""))
-            lines.append(f"| {quantity_label(name)} | " + " | ".join(cells)
-                         + f" | {lim['limit']:.2f} | [{lim['interval'][0]:.2f}, "
-                           f"{lim['interval'][1]:.2f}] | {100 * lim['half_width_relative']:.1f} "
-                           f"| {form_label(lim)} |")
-        lines.append("")
+        lines += aspect_table_lines(aspect, res, res["limits"], quantity_label)
     lines += too_few_widths_lines(result)
     return "\n".join(lines)
 

@@ -100,8 +100,9 @@ def study_lines(r: dict) -> list:
                 cells.append(f"{rec['mean']:.{d}f}")
             else:
                 cells.append(_shift(rec, s, d))
-        label = (f"baseline ({r['seeds'][v]} seeds), value" if v == "baseline"
-                 else f"{v} ({r['seeds'][v]} seeds), shift")
+        n = r["seeds"][v]
+        seeds = f"{n} seed" + ("" if n == 1 else "s")
+        label = f"baseline ({seeds}), value" if v == "baseline" else f"{v} ({seeds}), shift"
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     lines.append("")
     for q, title, name in JUDGED:

@@ -64,7 +64,7 @@ def test_a_variant_with_one_seed_is_listed_not_judged(stored, tmp_path_factory):
     out = tmp_path_factory.mktemp("report1")
     gn.save_numerics(out, stored)
     text = gn.numerics_section(out)
-    assert "half_dt: one seed, not judged" in text and "half_dt (1 seeds), shift" in text
+    assert "half_dt: one seed, not judged" in text and "half_dt (1 seed), shift" in text
     assert "NaN" not in (out / gn.NUMERICS_FILE).read_text()
     assert np.isnan(gn._num(None))
 

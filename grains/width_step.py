@@ -70,19 +70,28 @@ def study_series(csv_path) -> tuple:
     return found.pop() if found else (None, None)
 
 
+def _kept_run_paths(study: pd.DataFrame, csv_path) -> tuple:
+    """(paths of the study's runs in ``CSV_runs/``, None) if every one was kept, else
+    (None, why not)."""
+    runs_dir = os.fspath(csv_path)[:-4] + "_runs"
+    if "file" not in study:
+        return None, "mass: the study names no run files, so its runs were not kept"
+    paths = [os.path.join(runs_dir, str(name)) for name in study["file"]]
+    for path in paths:
+        if not os.path.isfile(path):
+            return None, f"mass: the study's run {path} was not kept (numerics --keep-runs)"
+    return paths, None
+
+
 def with_mass(study: pd.DataFrame, csv_path) -> pd.DataFrame:
     """``study`` with the mass-median column, measured on its kept runs (``CSV_runs/file``);
     ValueError if a run was not kept."""
     from .mass_fronts import mass_name, run_mass_fronts
-    runs_dir = os.fspath(csv_path)[:-4] + "_runs"
-    if "file" not in study:
-        raise ValueError("mass: the study names no run files, so its runs were not kept")
-    values = []
-    for name in study["file"]:
-        path = os.path.join(runs_dir, str(name))
-        if not os.path.isfile(path):
-            raise ValueError(f"mass: the study's run {path} was not kept (numerics --keep-runs)")
-        values.append(run_mass_fronts(path, (MASS_FRACTION,))[mass_name(MASS_FRACTION)])
+    paths, why_not = _kept_run_paths(study, csv_path)
+    if paths is None:
+        raise ValueError(why_not)
+    values = [run_mass_fronts(path, (MASS_FRACTION,))[mass_name(MASS_FRACTION)]
+              for path in paths]
     return study.assign(**{QUANTITIES["mass_median"]: values})
 
 
@@ -153,14 +162,10 @@ def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS, mass: bool = False) 
     out = {"studies": {}, "skipped": {}}
     for csv in sorted(glob.glob(os.path.join(os.fspath(data_dir), "numerics_*.csv"))):
         name = os.path.basename(csv)
+        # a study without its runs is still read, on the quantities of its CSV
+        kept = mass and _kept_run_paths(pd.read_csv(csv), csv)[0] is not None
         try:
-            try:
-                out["studies"][name] = read_study(csv, series_of, sigmas=sigmas, mass=mass)
-            except ValueError as exc:
-                if not (mass and "not kept" in str(exc)):
-                    raise
-                # a study without its runs is still read, on the quantities of its CSV
-                out["studies"][name] = read_study(csv, series_of, sigmas=sigmas)
+            out["studies"][name] = read_study(csv, series_of, sigmas=sigmas, mass=kept)
         except ValueError as exc:
             out["skipped"][name] = str(exc).splitlines()[0]
     return out

@@ -51,6 +51,19 @@ def _add_series_arguments(p, when="") -> None:
                         "(default grains.continuum.REFERENCE_PREPARATION)")
 
 
+def _add_sweep_arguments(p, *, setting_help, bootstrap_help, out_help, json_help) -> None:
+    """The shallow-water sweep and output options the grain-against-SW diagnostics share:
+    --setting, --bootstrap, --workers, --cache, --out, --json, --quiet."""
+    p.add_argument("--setting", choices=sorted(SETTINGS), default="accurate", help=setting_help)
+    p.add_argument("--bootstrap", type=_positive_int, default=400, help=bootstrap_help)
+    p.add_argument("--workers", type=_positive_int, default=2,
+                   help="processes for the shallow-water runs (default 2)")
+    p.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
+    p.add_argument("--out", default=None, help=out_help)
+    p.add_argument("--json", action="store_true", help=json_help)
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="python -m compare",
                       description="Grains against shallow water: the paper's figures, laws, "
@@ -136,18 +149,13 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--thicknesses", type=_thicknesses, default=None, metavar="LIST",
                     help="rungs [r0], comma-separated (default "
                          + ",".join(f"{t:g}" for t in THICKNESSES_R0) + ")")
-    pr.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
-                    help="shallow-water numerics (default 'accurate': MUSCL-Hancock MC, 3200 "
-                         "cells, error from 1600)")
-    pr.add_argument("--bootstrap", type=_positive_int, default=400,
-                    help="bootstrap resamples of the limits (default 400)")
-    pr.add_argument("--workers", type=_positive_int, default=2,
-                    help="processes for the shallow-water runs (default 2)")
-    pr.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
-    pr.add_argument("--out", default=None, help="write profiles.csv and profiles.npz here")
-    pr.add_argument("--json", action="store_true",
-                    help="print JSON (meta, rows: one per aspect, width or 'limit', rung; files)")
-    pr.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _add_sweep_arguments(pr,
+                         setting_help="shallow-water numerics (default 'accurate': "
+                                      "MUSCL-Hancock MC, 3200 cells, error from 1600)",
+                         bootstrap_help="bootstrap resamples of the limits (default 400)",
+                         out_help="write profiles.csv and profiles.npz here",
+                         json_help="print JSON (meta, rows: one per aspect, width or "
+                                   "'limit', rung; files)")
 
     mf = sub.add_parser("mass-fronts", help="the distance holding a fraction of the deposit's "
                                             "mass: grains per width and as W -> inf, against "
@@ -163,17 +171,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_series_arguments(mf)
     mf.add_argument("--fractions", type=_fractions, default=None, metavar="LIST",
                     help="mass fractions in (0, 1), comma-separated (default 0.5,0.9,0.95,0.99)")
-    mf.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
-                    help="shallow-water numerics (default 'accurate')")
-    mf.add_argument("--bootstrap", type=_positive_int, default=400,
-                    help="bootstrap resamples of the limits (default 400)")
-    mf.add_argument("--workers", type=_positive_int, default=2,
-                    help="processes for the shallow-water runs (default 2)")
-    mf.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
-    mf.add_argument("--out", default=None, help="write mass_fronts.csv here")
-    mf.add_argument("--json", action="store_true",
-                    help="print JSON (meta, rows: one per aspect, width or 'limit', fraction; files)")
-    mf.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _add_sweep_arguments(mf,
+                         setting_help="shallow-water numerics (default 'accurate')",
+                         bootstrap_help="bootstrap resamples of the limits (default 400)",
+                         out_help="write mass_fronts.csv here",
+                         json_help="print JSON (meta, rows: one per aspect, width or "
+                                   "'limit', fraction; files)")
 
     sh = sub.add_parser("shape", help="diagnostic: the deposit profile against the grains over "
                                       "a grid of earth-pressure coefficient K and mu",
@@ -196,18 +199,15 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("--mu", type=_floats, default=None, metavar="LIST",
                     help="friction coefficients, comma-separated (default compare.shape.MU_GRID, "
                          "profile_mu's 21 values from 0.1 to 2)")
-    sh.add_argument("--setting", choices=sorted(SETTINGS), default="accurate",
-                    help="shallow-water numerics (default 'accurate': MUSCL-Hancock MC, the "
-                         "calibration resolution >= 1600 cells, dx <= 0.0125 r0 x 0.45/mu)")
-    sh.add_argument("--bootstrap", type=_positive_int, default=400,
-                    help="bootstrap resamples of the grain limits' intervals (default 400)")
-    sh.add_argument("--workers", type=_positive_int, default=2,
-                    help="processes for the shallow-water runs (default 2)")
-    sh.add_argument("--cache", default=None, help="sweep cache directory (default: none)")
-    sh.add_argument("--out", default=None, help="write shape.csv here")
-    sh.add_argument("--json", action="store_true",
-                    help="print JSON (aspects with their three cases, joint, misfit_grid, meta)")
-    sh.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _add_sweep_arguments(sh,
+                         setting_help="shallow-water numerics (default 'accurate': "
+                                      "MUSCL-Hancock MC, the calibration resolution >= 1600 "
+                                      "cells, dx <= 0.0125 r0 x 0.45/mu)",
+                         bootstrap_help="bootstrap resamples of the grain limits' intervals "
+                                        "(default 400)",
+                         out_help="write shape.csv here",
+                         json_help="print JSON (aspects with their three cases, joint, "
+                                   "misfit_grid, meta)")
 
     rl = sub.add_parser("release", help="diagnostic: does the grain column fall freely? "
                                         "slowdown of its top and of its released mass",

@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,mass-fronts,front-history,thresholds,packing,settle-probe,park,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,mass-fronts,forecast,front-history,thresholds,packing,settle-probe,park,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -195,6 +195,30 @@ def build_parser() -> argparse.ArgumentParser:
     _add_series_arguments(fh, bootstrap=False)
     fh.add_argument("--times", type=_float_list, default=None, metavar="LIST",
                     help="increasing times [t0] (default 1,2,3,4,5,6,8,10)")
+
+    fc = sub.add_parser("forecast", help="what more runs would tell: each form's prediction "
+                        "at new widths, whether runs there fix the limit, their cost",
+                        description="A forecast, not a measurement (grains.forecast): per aspect "
+                        "of the width series, each candidate law (the continuum forms and c + b "
+                        "ln W, fitted on the stored runs) predicted at the new widths; synthetic "
+                        "runs there (the law plus the widest boxes' seed scatter) added to the "
+                        "stored ones and the limit re-fitted by continuum's rule: the median "
+                        "interval half-width and the share of draws that fix the limit within "
+                        "--target; and one run's wall time extrapolated from the sidecars.")
+    _add_series_arguments(fc, bootstrap=False)
+    fc.add_argument("--widths", type=_float_list, required=True, metavar="LIST",
+                    help="box widths [d] of the runs to forecast, added together (a stored "
+                         "width asks what more seeds there would do)")
+    fc.add_argument("--seeds", type=int, default=2, help="runs per new width (default 2)")
+    fc.add_argument("--quantity", default="runout",
+                    help="the quantity (default runout; also runout_thick_r0, duration_99, "
+                         "final_height, aspect_measured)")
+    fc.add_argument("--trials", type=int, default=10,
+                    help="noise draws per candidate law (default 10)")
+    fc.add_argument("--bootstrap", type=int, default=200,
+                    help="bootstrap resamples per limit (default 200)")
+    fc.add_argument("--target", type=float, default=0.05,
+                    help="half-width that counts as fixed, relative (default 0.05)")
 
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
                        description="Re-apply the gap rule, the thick-front threshold and the "
@@ -400,6 +424,28 @@ def _cmd_continuum(args) -> int:
     return 0
 
 
+def _cmd_forecast(args) -> int:
+    from .continuum import QUANTITIES, width_runs
+    from .forecast import forecast, to_markdown
+
+    if args.bootstrap < 10:
+        raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
+    if args.quantity not in QUANTITIES:
+        raise ValueError(f"unknown quantity {args.quantity!r}; one of {', '.join(QUANTITIES)}")
+    if not 0.0 < args.target < 1.0:
+        raise ValueError(f"target must be in (0, 1), got {args.target}")
+    if args.seeds < 1 or args.trials < 1:
+        raise ValueError(f"seeds and trials must be >= 1, got {args.seeds} and {args.trials}")
+    if not all(math.isfinite(w) and w > 0 for w in args.widths):
+        raise ValueError(f"widths must be finite and > 0, got {args.widths}")
+    iterations, preparation = _series_choice(args)
+    result = forecast(width_runs(args.directory, iterations, preparation), args.widths,
+                      seeds=args.seeds, quantity=args.quantity, data_dir=args.directory,
+                      trials=args.trials, bootstrap=args.bootstrap, target=args.target)
+    print(json.dumps(result, indent=1) if args.json else to_markdown(result))
+    return 0
+
+
 def _cmd_fronts(args) -> int:
     from .continuum import width_runs
     from .fronts import (THICKNESSES_D, THICKNESSES_R0, front_measure, fronts,
@@ -577,6 +623,7 @@ def _cmd_manifest(args) -> int:
 COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numerics,
             "fit": _cmd_fit, "summary": _cmd_summary, "continuum": _cmd_continuum,
             "fronts": _cmd_fronts, "mass-fronts": _cmd_mass_fronts,
+            "forecast": _cmd_forecast,
             "front-history": _cmd_front_history,
             "thresholds": _cmd_thresholds, "packing": _cmd_packing,
             "numerics-table": _cmd_numerics_table,

@@ -225,6 +225,10 @@ def test_invalid_fit_exit_2(tmp_path, case):
                                   ["mass-fronts", "/nonexistent-dir"],
                                   ["mass-fronts", "--fractions", "1"],
                                   ["mass-fronts", "--fractions", "nan,0.5"],
+                                  ["forecast", "/nonexistent-dir", "--widths", "180"],
+                                  ["forecast", "--widths", "nan"],
+                                  ["forecast", "--widths", "-5"],
+                                  ["forecast"],
                                   ["numerics-table", "/nonexistent.csv"],
                                   ["numerics-table", "OUT/study.txt"],
                                   [], ["frobnicate"], ["run"]],
@@ -232,6 +236,8 @@ def test_invalid_fit_exit_2(tmp_path, case):
                               "numerics-txt", "numerics-variant",
                               "numerics-width", "history-missing", "history-negative",
                               "history-nan", "mass-missing", "mass-one", "mass-nan",
+                              "forecast-missing", "forecast-nan", "forecast-negative",
+                              "forecast-no-widths",
                               "table-missing", "table-not-csv", "none", "unknown",
                               "run-no-aspect"])
 def test_other_grain_commands_bad_input(tmp_path, argv):

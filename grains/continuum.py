@@ -397,6 +397,28 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED,
             **({"samples": [float(v) for v in limits]} if keep_samples else {})}
 
 
+def aspect_series(runs: pd.DataFrame, min_widths: int = 3) -> tuple:
+    """The runs of each aspect with ``min_widths`` box widths or more.
+
+    Returns ``([(aspect, runs of it, sorted widths), ...], {aspect: widths}
+    of the aspects with fewer})``; raises if ``runs`` mix solver iterations or
+    preparations (a width series is at one numerics).
+    """
+    for name, what in (("iterations", "solver iterations"), ("preparation", "preparations")):
+        if name in runs and runs[name].nunique() > 1:
+            raise ValueError(f"runs made with different {what} "
+                             f"({sorted(str(i) for i in runs[name].unique())}): "
+                             "a width series must be at one numerics")
+    series, skipped = [], {}
+    for aspect, at in runs.groupby("aspect"):
+        widths = sorted(float(w) for w in at["width"].unique())
+        if len(widths) < min_widths:
+            skipped[float(aspect)] = widths
+        else:
+            series.append((float(aspect), at, widths))
+    return series, skipped
+
+
 def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTSTRAP,
               keep_samples: bool = False) -> dict:
     """Per aspect (with three widths or more): per-width statistics and each quantity's limit.
@@ -408,17 +430,9 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
         "limits": {q: limit(...)}}}``; aspects with fewer widths are listed
         under ``"too_few_widths"``.
     """
-    for name, what in (("iterations", "solver iterations"), ("preparation", "preparations")):
-        if name in runs and runs[name].nunique() > 1:
-            raise ValueError(f"runs made with different {what} "
-                             f"({sorted(str(i) for i in runs[name].unique())}): "
-                             "a width series must be at one numerics")
-    out, skipped = {}, {}
-    for aspect, at in runs.groupby("aspect"):
-        widths = sorted(float(w) for w in at["width"].unique())
-        if len(widths) < 3:
-            skipped[float(aspect)] = widths
-            continue
+    out = {}
+    series, skipped = aspect_series(runs)
+    for aspect, at, widths in series:
         per_width = {}
         for w, g in at.groupby("width"):
             per_width[float(w)] = {"seeds": int(len(g)), "grains": float(g["grains"].mean())}
@@ -430,7 +444,7 @@ def continuum(runs: pd.DataFrame, quantities=QUANTITIES, bootstrap: int = BOOTST
         limits = {q: limit(x, at[q].to_numpy(float), at["width"].to_numpy(), bootstrap,
                            keep_samples=keep_samples)
                   for q in quantities}
-        out[float(aspect)] = {"widths": widths, "per_width": per_width, "limits": limits}
+        out[aspect] = {"widths": widths, "per_width": per_width, "limits": limits}
     return {"aspects": out, "too_few_widths": skipped,
             "iterations": int(runs["iterations"].iloc[0]) if "iterations" in runs else None,
             "preparation": str(runs["preparation"].iloc[0]) if "preparation" in runs else None,

@@ -191,12 +191,9 @@ def forecast(runs: pd.DataFrame, new_widths, seeds: int = 2, quantity: str = "ru
     if not new_widths:
         raise ValueError("need at least one new width")
     costs = run_costs(data_dir, runs) if data_dir is not None else None
-    aspects, skipped = {}, {}
-    for aspect, at in runs.groupby("aspect"):
-        widths = sorted(float(w) for w in at["width"].unique())
-        if len(widths) < 3:
-            skipped[float(aspect)] = widths
-            continue
+    aspects = {}
+    series, skipped = gc.aspect_series(runs)
+    for aspect, at, widths in series:
         w = at["width"].to_numpy(float)
         y = at[quantity].to_numpy(float)
         stored = gc.limit(1.0 / w, y, w, bootstrap=bootstrap)
@@ -208,9 +205,9 @@ def forecast(runs: pd.DataFrame, new_widths, seeds: int = 2, quantity: str = "ru
                                                and stored["half_width_relative"] <= target)},
                **fixing(w, y, new_widths, seeds, trials, bootstrap, target)}
         if costs is not None:
-            mine = costs[costs["aspect"] == float(aspect)]
+            mine = costs[costs["aspect"] == aspect]
             res["cost_s"] = cost(mine, new_widths) if mine["width"].nunique() >= 2 else None
-        aspects[float(aspect)] = res
+        aspects[aspect] = res
     return {"quantity": quantity, "new_widths": new_widths, "seeds": int(seeds),
             "trials": int(trials), "bootstrap": int(bootstrap), "target": float(target),
             "aspects": aspects, "too_few_widths": skipped,

@@ -146,3 +146,11 @@ def test_forecast_per_aspect_skips_aspects_with_few_widths():
         gf.forecast(runs, [180.0], quantity="speed")
     with pytest.raises(ValueError, match="new width"):
         gf.forecast(runs, [])
+
+
+def test_a_forecast_never_mixes_numerics():
+    w, y = _runs(lambda x: 10.0 - 50.0 * x)
+    runs = pd.DataFrame({"aspect": 4.0, "width": w, "runout": y,
+                         "iterations": np.where(w > 60, 30, 10)})
+    with pytest.raises(ValueError, match="one numerics"):
+        gf.forecast(runs, [180.0], trials=1, bootstrap=10)

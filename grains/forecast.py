@@ -184,7 +184,12 @@ def forecast(runs: pd.DataFrame, new_widths, seeds: int = 2, quantity: str = "ru
              data_dir=None, trials: int = TRIALS, bootstrap: int = BOOTSTRAP,
              target: float = TARGET) -> dict:
     """Per aspect with three widths or more: :func:`fixing` of ``quantity`` and, with
-    ``data_dir``, :func:`cost` of one run at each new width."""
+    ``data_dir``, :func:`cost` of one run at each new width.
+
+    ``stored`` is the stored runs' own limit as :func:`grains.continuum.continuum`
+    gives it (its default bootstrap); ``bootstrap`` is the synthetic sets' (fewer
+    resamples, for speed: their half-widths carry that Monte Carlo error).
+    """
     if quantity not in runs:
         raise ValueError(f"unknown quantity {quantity!r}; one of {', '.join(gc.QUANTITIES)}")
     new_widths = [float(w) for w in new_widths]
@@ -196,7 +201,8 @@ def forecast(runs: pd.DataFrame, new_widths, seeds: int = 2, quantity: str = "ru
     for aspect, at, widths in series:
         w = at["width"].to_numpy(float)
         y = at[quantity].to_numpy(float)
-        stored = gc.limit(1.0 / w, y, w, bootstrap=bootstrap)
+        # the stored series' own limit exactly as `grains continuum` gives it
+        stored = gc.limit(1.0 / w, y, w, bootstrap=gc.BOOTSTRAP)
         res = {"widths": widths, "stored": {
                    "limit": stored["limit"], "form": stored["form"],
                    "half_width_relative": stored["half_width_relative"],
@@ -233,7 +239,8 @@ def to_markdown(result: dict) -> str:
                   f"Stored widths {', '.join(f'{w:g}' for w in res['widths'])} d: limit "
                   f"{st['limit']:.3f} ({st['form']}), ± {100 * st['half_width_relative']:.1f} %, "
                   f"{'' if st['fixed_within_target'] else 'not '}fixed within "
-                  f"{100 * result['target']:g} %; seed scatter used {res['sigma']:.3f}.", "",
+                  f"{100 * result['target']:g} % (as `grains continuum` gives it); seed "
+                  f"scatter used {res['sigma']:.3f}.", "",
                   f"| candidate law | predicted at {heads} | median ± % with the new runs "
                   "| trials fixed | median limit |",
                   "|---|---|---|---|---|"]

@@ -154,3 +154,14 @@ def test_a_forecast_never_mixes_numerics():
                          "iterations": np.where(w > 60, 30, 10)})
     with pytest.raises(ValueError, match="one numerics"):
         gf.forecast(runs, [180.0], trials=1, bootstrap=10)
+
+
+def test_the_stored_limit_is_the_continuum_one():
+    from grains import continuum as gc
+
+    w, y = _runs(lambda x: 10.0 - 50.0 * x ** 0.7)
+    runs = pd.DataFrame({"aspect": 4.0, "width": w, "runout": y, "grains": 1.0,
+                         **{q: y for q in gc.QUANTITIES if q != "runout"}})
+    st = gf.forecast(runs, [180.0], trials=1, bootstrap=10)["aspects"][4.0]["stored"]
+    lim = gc.continuum(runs)["aspects"][4.0]["limits"]["runout"]
+    assert st["limit"] == lim["limit"] and st["half_width_relative"] == lim["half_width_relative"]

@@ -14,7 +14,7 @@ Fixing
     For each candidate truth T (each form, and c + b ln W): ``trials`` sets of
     ``seeds`` synthetic runs at every new width, Q = T(x) + N(0, sigma),
     appended to the stored runs, and :func:`grains.continuum.limit` run on each
-    set with the same rule and bootstrap. sigma is the pooled within-width
+    set (the same rule; ``bootstrap`` resamples). sigma is the pooled within-width
     standard deviation of the two widest stored boxes (the scatter shrinks with
     W, so the widest boxes' is the one new, wider runs would have). Reported:
     the median interval half-width and the share of trials whose limit is fixed
@@ -159,17 +159,19 @@ def _power_fit(w, v):
 
 
 def cost(costs: pd.DataFrame, new_widths) -> dict:
-    """Wall seconds of one run at each new width (one aspect's :func:`run_costs`):
-    {"per_grain_step_held": [...], "wall_power_law": [...], "steps_exponent": s,
-    "wall_exponent": k,
-    "widest": W, "ns_per_grain_step": at the widest box}."""
+    """Wall seconds of one run at each new width, from one aspect's :func:`run_costs`.
+
+    Returns ``per_grain_step_held`` and ``wall_power_law`` (a list each, one value
+    per new width), ``steps_exponent`` s, ``wall_exponent`` k, ``widest`` W [d]
+    and ``ns_per_grain_step`` (the widest box's stepping cost).
+    """
     if costs["width"].nunique() < 2:
         raise ValueError("cost needs stored runs at two widths or more")
     new_widths = np.asarray(new_widths, float)
     widest = float(costs["width"].max())
     top = costs[costs["width"] == widest]
     per_grain_step = float((top["stepping_s"] / (top["grains"] * top["steps_total"])).mean())
-    c_steps, s = _power_fit(costs["width"], costs["steps_total"])
+    _, s = _power_fit(costs["width"], costs["steps_total"])
     c_wall, k = _power_fit(costs["width"], costs["wall_s"])
     scale = new_widths / widest
     held = per_grain_step * top["grains"].mean() * scale ** 2 * top["steps_total"].mean() * scale ** s

@@ -212,7 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
     fc.add_argument("--seeds", type=int, default=2, help="runs per new width (default 2)")
     fc.add_argument("--quantity", default="runout",
                     help="the quantity (default runout; also runout_thick_r0, duration_99, "
-                         "final_height, aspect_measured)")
+                         "final_height, aspect_measured, or mass_Q: the distance holding the "
+                         "fraction 0 < Q < 1 of the deposit's mass, as in mass-fronts)")
     fc.add_argument("--trials", type=int, default=10,
                     help="noise draws per candidate law (default 10)")
     fc.add_argument("--bootstrap", type=int, default=200,
@@ -427,11 +428,18 @@ def _cmd_continuum(args) -> int:
 def _cmd_forecast(args) -> int:
     from .continuum import QUANTITIES, width_runs
     from .forecast import forecast, to_markdown
+    from .mass_fronts import check_fraction, mass_measure, mass_name
 
     if args.bootstrap < 10:
         raise ValueError(f"bootstrap must be >= 10, got {args.bootstrap}")
-    if args.quantity not in QUANTITIES:
-        raise ValueError(f"unknown quantity {args.quantity!r}; one of {', '.join(QUANTITIES)}")
+    per_run, quantity = {}, args.quantity
+    if quantity.startswith("mass_"):
+        # the distance holding a fraction of the deposit's mass, measured on every run
+        fraction = check_fraction(quantity[len("mass_"):])
+        per_run, quantity = {"mass": mass_measure((fraction,))}, mass_name(fraction)
+    elif quantity not in QUANTITIES:
+        raise ValueError(f"unknown quantity {quantity!r}; one of {', '.join(QUANTITIES)} "
+                         "or mass_Q (0 < Q < 1)")
     if not 0.0 < args.target < 1.0:
         raise ValueError(f"target must be in (0, 1), got {args.target}")
     if args.seeds < 1 or args.trials < 1:
@@ -439,8 +447,8 @@ def _cmd_forecast(args) -> int:
     if not all(math.isfinite(w) and w > 0 for w in args.widths):
         raise ValueError(f"widths must be finite and > 0, got {args.widths}")
     iterations, preparation = _series_choice(args)
-    result = forecast(width_runs(args.directory, iterations, preparation), args.widths,
-                      seeds=args.seeds, quantity=args.quantity, data_dir=args.directory,
+    result = forecast(width_runs(args.directory, iterations, preparation, per_run=per_run),
+                      args.widths, seeds=args.seeds, quantity=quantity, data_dir=args.directory,
                       trials=args.trials, bootstrap=args.bootstrap, target=args.target)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
     return 0

@@ -123,6 +123,7 @@ def test_cli_on_the_stored_data():
 @pytest.mark.parametrize("args, word", [
     (["--widths", "abc"], "widths"),
     (["--widths", "180", "--quantity", "nope"], "quantity"),
+    (["--widths", "180", "--quantity", "mass_1.5"], "fraction"),
     (["--widths", "180", "--target", "2"], "target"),
     (["--widths", "180", "--bootstrap", "1"], "bootstrap"),
     (["--widths", "180", "--seeds", "0"], "seeds"),

@@ -220,6 +220,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="bootstrap resamples per limit (default 200)")
     fc.add_argument("--target", type=float, default=0.05,
                     help="half-width that counts as fixed, relative (default 0.05)")
+    fc.add_argument("--max-width", type=float, default=None, metavar="W",
+                    help="a hindcast: fit only the stored widths <= W [d], and show what the "
+                         "wider stored boxes measured at the new widths")
 
     t = sub.add_parser("thresholds", help="sensitivity of runout and t_inf to the thresholds",
                        description="Re-apply the gap rule, the thick-front threshold and the "
@@ -446,10 +449,13 @@ def _cmd_forecast(args) -> int:
         raise ValueError(f"seeds and trials must be >= 1, got {args.seeds} and {args.trials}")
     if not all(math.isfinite(w) and w > 0 for w in args.widths):
         raise ValueError(f"widths must be finite and > 0, got {args.widths}")
+    if args.max_width is not None and not (math.isfinite(args.max_width) and args.max_width > 0):
+        raise ValueError(f"max-width must be finite and > 0, got {args.max_width}")
     iterations, preparation = _series_choice(args)
     result = forecast(width_runs(args.directory, iterations, preparation, per_run=per_run),
                       args.widths, seeds=args.seeds, quantity=quantity, data_dir=args.directory,
-                      trials=args.trials, bootstrap=args.bootstrap, target=args.target)
+                      trials=args.trials, bootstrap=args.bootstrap, target=args.target,
+                      max_width=args.max_width)
     print(json.dumps(result, indent=1) if args.json else to_markdown(result))
     return 0
 

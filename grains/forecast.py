@@ -29,6 +29,10 @@ Cost
     grain-step has grown with N in the stored series (memory traffic, and
     runs that shared loaded cores), which the first leaves out and the second
     carries on; neither is a measurement.
+Hindcast
+    With ``max_width`` only the stored widths up to it are fitted, and each new
+    width the store holds beyond it shows what its runs measured: the forecast
+    held against boxes it did not see (``--max-width 90 --widths 120``).
 
 Nothing here changes a stored result or chooses a form: the choice stays
 :func:`grains.continuum.limit`'s, on measured runs only.
@@ -184,19 +188,27 @@ def cost(costs: pd.DataFrame, new_widths) -> dict:
 
 def forecast(runs: pd.DataFrame, new_widths, seeds: int = 2, quantity: str = "runout",
              data_dir=None, trials: int = TRIALS, bootstrap: int = BOOTSTRAP,
-             target: float = TARGET) -> dict:
+             target: float = TARGET, max_width: float | None = None) -> dict:
     """Per aspect with three widths or more: :func:`fixing` of ``quantity`` and, with
     ``data_dir``, :func:`cost` of one run at each new width.
 
     ``stored`` is the stored runs' own limit as :func:`grains.continuum.continuum`
     gives it (its default bootstrap); ``bootstrap`` is the synthetic sets' (fewer
     resamples, for speed: their half-widths carry that Monte Carlo error).
+
+    ``max_width`` makes it a hindcast: only the runs at widths <= ``max_width`` are
+    used, and a new width that ``runs`` holds beyond it gets its measured seed mean
+    and sd (``measured``), to hold the forecast against.
     """
     if quantity not in runs:
         raise ValueError(f"unknown quantity {quantity!r}; one of {', '.join(gc.QUANTITIES)}")
     new_widths = [float(w) for w in new_widths]
     if not new_widths:
         raise ValueError("need at least one new width")
+    held_out = runs.iloc[:0]
+    if max_width is not None:
+        held_out = runs[runs["width"] > max_width]
+        runs = runs[runs["width"] <= max_width]
     costs = run_costs(data_dir, runs) if data_dir is not None else None
     aspects = {}
     series, skipped = gc.aspect_series(runs)
@@ -212,17 +224,29 @@ def forecast(runs: pd.DataFrame, new_widths, seeds: int = 2, quantity: str = "ru
                    "fixed_within_target": bool(stored["limit_fixed"]
                                                and stored["half_width_relative"] <= target)},
                **fixing(w, y, new_widths, seeds, trials, bootstrap, target)}
+        later = held_out[held_out["aspect"] == aspect]
+        res["measured"] = [_measured(later[later["width"] == nw][quantity]) for nw in new_widths]
         if costs is not None:
             mine = costs[costs["aspect"] == aspect]
             res["cost_s"] = cost(mine, new_widths) if mine["width"].nunique() >= 2 else None
         aspects[aspect] = res
     return {"quantity": quantity, "new_widths": new_widths, "seeds": int(seeds),
+            "max_width": None if max_width is None else float(max_width),
             "trials": int(trials), "bootstrap": int(bootstrap), "target": float(target),
             "aspects": aspects, "too_few_widths": skipped,
             "iterations": int(runs["iterations"].iloc[0]) if "iterations" in runs else None,
             "preparation": str(runs["preparation"].iloc[0]) if "preparation" in runs else None,
             "note": "a forecast from synthetic runs (each candidate law plus the widest boxes' "
                     "seed scatter), not a measurement"}
+
+
+def _measured(values) -> dict | None:
+    """Seed mean, sd and count of held-out runs at one width (None if there are none)."""
+    v = np.asarray(values, float)
+    if not len(v):
+        return None
+    return {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if len(v) > 1 else None,
+            "seeds": int(len(v))}
 
 
 def to_markdown(result: dict) -> str:
@@ -234,7 +258,9 @@ def to_markdown(result: dict) -> str:
              f"{result['seeds']} more run(s) at each of {', '.join(f'{w:g}' for w in nw)} d, "
              f"{result['trials']} noise draws per candidate law, bootstrap "
              f"{result['bootstrap']}; fixed = limit fixed with a half-width <= "
-             f"{100 * result['target']:g} %.", ""]
+             f"{100 * result['target']:g} %."
+             + (f" Hindcast: fitted on the stored widths <= {result['max_width']:g} d only."
+                if result.get("max_width") is not None else ""), ""]
     for aspect, res in result["aspects"].items():
         st = res["stored"]
         lines += [f"### a = {aspect:g}", "",
@@ -251,6 +277,12 @@ def to_markdown(result: dict) -> str:
             lines.append(f"| {'c + b ln W' if name == LOG else name} | {pred} | "
                          f"{100 * t['median_half_width']:.1f} | {t['share_fixed']:.0%} | "
                          f"{t['median_limit']:.3f} |")
+        seen = [(w, m) for w, m in zip(nw, res.get("measured", [])) if m is not None]
+        if seen:
+            lines += ["", "Hindcast: measured on the held-out runs "
+                      + "; ".join(f"{w:g} d: {m['mean']:.3f}"
+                                  + (f" ± {m['std']:.3f}" if m["std"] is not None else "")
+                                  + f" ({m['seeds']} seeds)" for w, m in seen) + "."]
         c = res.get("cost_s")
         if c:
             lines += ["", "Wall time of one run, extrapolated from the stored sidecars "

@@ -127,6 +127,7 @@ def test_cli_on_the_stored_data():
     (["--widths", "180", "--target", "2"], "target"),
     (["--widths", "180", "--bootstrap", "1"], "bootstrap"),
     (["--widths", "180", "--seeds", "0"], "seeds"),
+    (["--widths", "180", "--max-width", "-3"], "max-width"),
     (["/nonexistent-dir", "--widths", "180"], ""),
 ])
 def test_cli_bad_input_is_one_line(args, word):
@@ -166,3 +167,18 @@ def test_the_stored_limit_is_the_continuum_one():
     st = gf.forecast(runs, [180.0], trials=1, bootstrap=10)["aspects"][4.0]["stored"]
     lim = gc.continuum(runs)["aspects"][4.0]["limits"]["runout"]
     assert st["limit"] == lim["limit"] and st["half_width_relative"] == lim["half_width_relative"]
+
+
+def test_a_hindcast_fits_only_the_narrower_boxes_and_shows_the_held_out_ones():
+    w, y = _runs(lambda x: 10.0 - 50.0 * x)
+    runs = pd.DataFrame({"aspect": 4.0, "width": w, "runout": y})
+    out = gf.forecast(runs, [120.0, 180.0], trials=1, bootstrap=10, max_width=90.0)
+    a = out["aspects"][4.0]
+    assert a["widths"] == [30.0, 40.0, 60.0, 90.0] and out["max_width"] == 90.0
+    at_120 = y[w == 120.0]
+    assert a["measured"][0] == {"mean": pytest.approx(at_120.mean()),
+                                "std": pytest.approx(at_120.std(ddof=1)), "seeds": 3}
+    assert a["measured"][1] is None                       # no stored 180 d box
+    ref = gf.forecast(runs[runs["width"] <= 90.0], [120.0, 180.0], trials=1, bootstrap=10)
+    assert ref["aspects"][4.0]["predictions"] == a["predictions"]
+    assert "Hindcast" in gf.to_markdown(out) and "Hindcast" not in gf.to_markdown(ref)

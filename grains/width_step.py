@@ -162,9 +162,9 @@ def read_studies(data_dir, sigmas: float = SURVIVAL_SIGMAS, mass: bool = False) 
     out = {"studies": {}, "skipped": {}}
     for csv in sorted(glob.glob(os.path.join(os.fspath(data_dir), "numerics_*.csv"))):
         name = os.path.basename(csv)
-        # a study without its runs is still read, on the quantities of its CSV
-        kept = mass and _kept_run_paths(pd.read_csv(csv), csv)[0] is not None
         try:
+            # a study without its runs is still read, on the quantities of its CSV
+            kept = mass and _kept_run_paths(pd.read_csv(csv), csv)[0] is not None
             out["studies"][name] = read_study(csv, series_of, sigmas=sigmas, mass=kept)
         except ValueError as exc:
             out["skipped"][name] = str(exc).splitlines()[0]

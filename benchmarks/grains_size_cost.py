@@ -134,10 +134,11 @@ def main(argv=None) -> int:
     ap.add_argument("--copies", default="1,2", help="copies stepping at once")
     args = ap.parse_args(argv)
     orders = args.orders.split(",")
-    copies = [int(c) for c in args.copies.split(",")]
-    if not set(orders) <= {"stored", "shuffled"} or not all(c in (1, 2) for c in copies):
+    copies = args.copies.split(",")
+    if not set(orders) <= {"stored", "shuffled"} or not set(copies) <= {"1", "2"}:
         print("grains_size_cost: --orders takes stored,shuffled and --copies 1,2", file=sys.stderr)
         return 2
+    copies = [int(c) for c in copies]
     started = datetime.datetime.now()
     load_before = machine_load()
     rows = []

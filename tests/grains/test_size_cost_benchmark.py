@@ -49,5 +49,6 @@ def test_main_writes_a_table_and_refuses_bad_input(bench, tmp_path, monkeypatch,
                        "--orders", "stored", "--copies", "1,2"]) == 0
     text = (tmp_path / "grains_size_cost.txt").read_text()
     assert text.count("1821") == 2 and "ns / contact-iteration" in text
-    assert bench.main(["--runs", SMALL_RUN, "--orders", "sideways"]) == 2
-    assert "--orders" in capsys.readouterr().err
+    for bad in (["--orders", "sideways"], ["--copies", "x"], ["--copies", "3"]):
+        assert bench.main(["--runs", SMALL_RUN, *bad]) == 2
+        assert "--orders" in capsys.readouterr().err

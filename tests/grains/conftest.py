@@ -13,6 +13,16 @@ DATA = os.path.join(REPO, "data", "grains")
 TINY = {"aspect": 2.0, "width": 10.0}
 
 
+def load_benchmark(name):
+    """Import ``benchmarks/NAME.py`` (not a package) as a module."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, os.path.join(REPO, "benchmarks", name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def run_cli(*args, timeout=300):
     """Run ``python -m grains ARGS`` in the repository; return the CompletedProcess."""
     env = dict(os.environ, PYTHONPATH=REPO)

@@ -1,21 +1,17 @@
 """benchmarks/grains_size_cost.py: its work count is pymunk's, and it runs end to end."""
 
-import importlib.util
 import os
 
 import pytest
 
-ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
-SCRIPT = os.path.join(ROOT, "benchmarks", "grains_size_cost.py")
-SMALL_RUN = os.path.join(ROOT, "data", "grains", "iter30_layers_a4_w30", "a4_w30_s0.npz")
+from .conftest import DATA, load_benchmark
+
+SMALL_RUN = os.path.join(DATA, "iter30_layers_a4_w30", "a4_w30_s0.npz")
 
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("grains_size_cost", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("grains_size_cost")
 
 
 def test_contact_count_matches_the_arbiters_seen_from_the_bodies(bench):

@@ -1,22 +1,17 @@
 """benchmarks/grains_speed.py on a tiny column: its bare stepping pickles in linear time."""
 
-import importlib.util
-import os
 import pickle
 
 import pytest
 
 from grains.params import RunParams
 
-SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "benchmarks", "grains_speed.py")
+from .conftest import load_benchmark
 
 
 @pytest.fixture(scope="module")
 def speed():
-    spec = importlib.util.spec_from_file_location("grains_speed", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("grains_speed")
 
 
 def test_bare_stepping_copies_are_pymunks_own_pickle(speed, monkeypatch):

@@ -533,10 +533,11 @@ def _profiles(args):
     _series_stage(args, "profiles", compute, save_profiles, to_json, to_markdown)
 
 
-def _series_stage(args, name, compute, save, to_json, to_markdown) -> None:
+def _series_stage(args, name, compute, save, to_json, to_markdown, detail="") -> None:
     """A command on the grain width series with shallow water beside it (``profiles``,
-    ``mass-fronts``): check the inputs, run ``compute(data, iterations, preparation,
-    setting, runner)`` as one stage on the runner, save (``--out``) and print the result."""
+    ``mass-fronts``, ``shape``): check the inputs, run ``compute(data, iterations,
+    preparation, setting, runner)`` as one stage on the runner (its progress line adds
+    ``detail``), save (``--out``) and print the result."""
     from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
 
     from .accuracy import get_setting
@@ -554,8 +555,8 @@ def _series_stage(args, name, compute, save, to_json, to_markdown) -> None:
     stages.warm_up([setting.numerics])
     runner = Runner(setting.numerics, args.cache, args.workers, stages)
     try:
-        with stages.stage(name, f"{iterations} iterations, {preparation}; shallow water "
-                          f"on the {setting.name} setting"):
+        with stages.stage(name, f"{iterations} iterations, {preparation}; {detail}shallow "
+                          f"water on the {setting.name} setting"):
             res = compute(data, iterations, preparation, setting, runner)
     finally:
         runner.close()
@@ -576,34 +577,16 @@ def _mass_fronts(args):
 
 
 def _shape(args):
-    from grains.continuum import REFERENCE_ITERATIONS, REFERENCE_PREPARATION
-
-    from .accuracy import get_setting
-    from .progress import Stages
-    from .report import ensure_out_dir
     from .shape import K_GRID, MU_GRID, check_grid, save_shape, shape, to_json, to_markdown
-    from .sweeps import Runner
 
-    data = _grains_dir(args)
     Ks = check_grid(args.K if args.K is not None else K_GRID, "K", upper=1e3)
     mus = check_grid(args.mu if args.mu is not None else MU_GRID, "mu")
-    if args.out is not None:
-        ensure_out_dir(args.out)
-    iterations = REFERENCE_ITERATIONS if args.iterations is None else args.iterations
-    preparation = REFERENCE_PREPARATION if args.preparation is None else args.preparation
-    setting = get_setting(args.setting)
-    stages = Stages(quiet=args.quiet)
-    stages.warm_up([setting.numerics])
-    runner = Runner(setting.numerics, args.cache, args.workers, stages)
-    try:
-        with stages.stage("shape", f"{iterations} iterations, {preparation}; {len(Ks)} K x "
-                          f"{len(mus)} mu on the {setting.name} setting"):
-            res = shape(data, iterations, preparation, Ks, mus, setting=setting,
-                        bootstrap=args.bootstrap, runner=runner)
-    finally:
-        runner.close()
-    files = save_shape(args.out, res) if args.out is not None else None
-    _print_result(args, res, files, to_json, to_markdown)
+
+    def compute(data, iterations, preparation, setting, runner):
+        return shape(data, iterations, preparation, Ks, mus, setting=setting,
+                     bootstrap=args.bootstrap, runner=runner)
+    _series_stage(args, "shape", compute, save_shape, to_json, to_markdown,
+                  detail=f"{len(Ks)} K x {len(mus)} mu, ")
 
 
 def _release(args):

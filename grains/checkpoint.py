@@ -82,13 +82,19 @@ def load_checkpoint(path):
             blob = fh.read()
     except OSError as exc:
         raise CheckpointError(f"cannot read checkpoint {path}: {exc.strerror}") from None
+    return loads_checkpoint(blob, path)
+
+
+def loads_checkpoint(blob: bytes, name: str):
+    """Return the state in the checkpoint bytes ``blob`` (read from ``name``, for messages);
+    raise CheckpointError if they are corrupted."""
     head = len(MAGIC)
     if not blob.startswith(MAGIC) or len(blob) < head + 65 or blob[head + 64:head + 65] != b"\n":
-        raise CheckpointError(f"corrupted checkpoint {path}: bad header")
+        raise CheckpointError(f"corrupted checkpoint {name}: bad header")
     digest, payload = blob[head:head + 64], blob[head + 65:]
     if hashlib.sha256(payload).hexdigest().encode() != digest:
-        raise CheckpointError(f"corrupted checkpoint {path}: checksum mismatch")
+        raise CheckpointError(f"corrupted checkpoint {name}: checksum mismatch")
     try:
         return pickle.loads(payload)
     except Exception as exc:
-        raise CheckpointError(f"corrupted checkpoint {path}: {exc}") from None
+        raise CheckpointError(f"corrupted checkpoint {name}: {exc}") from None

@@ -1,4 +1,4 @@
-"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,mass-fronts,forecast,front-history,thresholds,packing,settle-probe,park,manifest} ...``.
+"""Command line: ``python -m grains {run,ensemble,numerics,numerics-table,fit,summary,continuum,fronts,mass-fronts,forecast,front-history,thresholds,packing,settle-probe,park,status,manifest} ...``.
 
 Bad input prints one line ``error: ...`` on stderr and exits with code 2; an
 unstable run prints ``unstable: ...`` and exits with code 3; nothing is written.
@@ -297,6 +297,16 @@ def build_parser() -> argparse.ArgumentParser:
                                      "Safe while the runs are running.")
     pk2.add_argument("directory")
     pk2.add_argument("--json", action="store_true")
+
+    st = sub.add_parser("status", help="how far the unfinished runs under a directory have got",
+                        description="Read the checkpoint that --resume would continue from "
+                                    "(the work directory's, else the parked file's) of every "
+                                    "unfinished run under DIRECTORY and print its phase, "
+                                    "preparation or collapse progress (front, rest rule) and "
+                                    "cost so far. Writes and restores nothing; safe while the "
+                                    "runs are running (grains.status).")
+    st.add_argument("directory")
+    st.add_argument("--json", action="store_true")
 
     m = sub.add_parser("manifest", help="write/verify a sha256 manifest of a data directory")
     m.add_argument("directory")
@@ -622,6 +632,17 @@ def _cmd_park(args) -> int:
     return 0
 
 
+def _cmd_status(args) -> int:
+    from .status import status, to_lines
+
+    rows = status(args.directory)
+    if args.json:
+        print(json.dumps(rows))
+    else:
+        print("\n".join(to_lines(rows)) if rows else f"no unfinished run under {args.directory}")
+    return 0
+
+
 def _cmd_manifest(args) -> int:
     from .manifest import verify_manifest, write_manifest
 
@@ -641,7 +662,7 @@ COMMANDS = {"run": _cmd_run, "ensemble": _cmd_ensemble, "numerics": _cmd_numeric
             "front-history": _cmd_front_history,
             "thresholds": _cmd_thresholds, "packing": _cmd_packing,
             "numerics-table": _cmd_numerics_table,
-            "settle-probe": _cmd_settle_probe, "park": _cmd_park,
+            "settle-probe": _cmd_settle_probe, "park": _cmd_park, "status": _cmd_status,
             "manifest": _cmd_manifest}
 
 

@@ -81,18 +81,37 @@ def unpark_run(out) -> bool:
         return False
     try:
         with tarfile.open(target, mode="r:gz") as tar:
-            members = tar.getmembers()
-            names = [m.name for m in members]
-            if (CHECKPOINT_NAME not in names or
-                    any(not m.isfile() or os.path.basename(m.name) != m.name
-                        or m.name in ("", ".", "..") for m in members)):
-                raise ValueError(f"{target}: not a parked run (members {names})")
+            members = _checked_members(tar, target)
             os.makedirs(wd, exist_ok=True)
             for m in members:
                 atomic_write_bytes(os.path.join(wd, m.name), tar.extractfile(m).read())
     except (tarfile.TarError, OSError, EOFError) as exc:
         raise ValueError(f"{target}: cannot restore the parked run: {exc}") from None
     return True
+
+
+def read_parked_checkpoint(out) -> bytes:
+    """The checkpoint bytes inside the parked file of the run writing ``out``, read
+    without restoring anything (ValueError if it is missing or not a parked run)."""
+    target = parked_path(out)
+    try:
+        with tarfile.open(target, mode="r:gz") as tar:
+            _checked_members(tar, target)
+            return tar.extractfile(CHECKPOINT_NAME).read()
+    except (tarfile.TarError, OSError, EOFError) as exc:
+        raise ValueError(f"{target}: cannot read the parked run: {exc}") from None
+
+
+def _checked_members(tar, target) -> list:
+    """The archive's members if it is a parked run: plain files with bare names, the
+    checkpoint among them; otherwise ValueError."""
+    members = tar.getmembers()
+    names = [m.name for m in members]
+    if (CHECKPOINT_NAME not in names or
+            any(not m.isfile() or os.path.basename(m.name) != m.name
+                or m.name in ("", ".", "..") for m in members)):
+        raise ValueError(f"{target}: not a parked run (members {names})")
+    return members
 
 
 def discard_parked(out) -> None:

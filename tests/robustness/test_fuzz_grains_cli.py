@@ -231,6 +231,7 @@ def test_invalid_fit_exit_2(tmp_path, case):
                                   ["forecast"],
                                   ["numerics-table", "/nonexistent.csv"],
                                   ["numerics-table", "OUT/study.txt"],
+                                  ["status", "/nonexistent-dir"], ["status"],
                                   [], ["frobnicate"], ["run"]],
                          ids=["summary-missing", "manifest-missing", "manifest-verify-empty",
                               "numerics-txt", "numerics-variant",
@@ -238,7 +239,8 @@ def test_invalid_fit_exit_2(tmp_path, case):
                               "history-nan", "mass-missing", "mass-one", "mass-nan",
                               "forecast-missing", "forecast-nan", "forecast-negative",
                               "forecast-no-widths",
-                              "table-missing", "table-not-csv", "none", "unknown",
+                              "table-missing", "table-not-csv", "status-missing",
+                              "status-no-directory", "none", "unknown",
                               "run-no-aspect"])
 def test_other_grain_commands_bad_input(tmp_path, argv):
     count("grains other commands (cli)", False)

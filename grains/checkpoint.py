@@ -4,9 +4,17 @@ File layout: the magic line ``MAGIC``, the hex sha256 of the payload and a
 newline, then the pickled payload. Written atomically. A missing magic, a hash
 mismatch or an unpicklable payload raises :class:`grains.errors.CheckpointError`.
 
-pymunk does not export its cached contact impulses (warm starting), so a
-resumed run is close to, but not bitwise identical with, an uninterrupted one.
-Only load checkpoints this package wrote: the payload is a pickle.
+A resumed run is close to, but not bitwise identical with, an uninterrupted one
+(``tests/grains/test_checkpoint.py`` measures how close). Only load checkpoints
+this package wrote: the payload is a pickle.
+
+Loading does not let pymunk rebuild the pickled contact arbiters: rebuilt one
+``malloc`` at a time, outside chipmunk's pooled blocks, they made every later
+step of a resumed run about three times slower for as long as the contacts
+lasted, which in a packing at rest is the rest of the run. The space is
+restored without them and its first steps are given their contact impulses
+(:func:`_pooled_arbiter_unpickling`): the same steps as pymunk's own restore,
+bit for bit for the first two and to rounding after.
 
 pymunk's ``Space.__getstate__`` serialises each contact arbiter with
 ``pymunk.arbiter._arbiter_to_dict``, which rebuilds a map of *every* body and
@@ -22,7 +30,9 @@ import hashlib
 import os
 import pickle
 
+import pymunk
 import pymunk.space
+from pymunk._chipmunk_cffi import ffi, lib
 
 from .atomic import atomic_path
 from .errors import CheckpointError
@@ -57,6 +67,87 @@ def _linear_arbiter_pickling():
         yield
     finally:
         pymunk.space._arbiter_to_dict = original
+
+
+def _pointer(cdata) -> int:
+    return int(ffi.cast("uintptr_t", cdata))
+
+
+class _WarmStart:
+    """Replays, on a space unpickled without its arbiters, what pymunk's restored arbiters
+    would do in the first ``collision_persistence`` steps, then steps aside.
+
+    pymunk's restore puts every pickled arbiter in the space's cache and arbiter list
+    (``cpSpaceAddCachedArbiter``), so each step's start sets it NORMAL; a pair in touch
+    at the first step is then warm-started from its pickled impulses (copied contact by
+    contact where the contact hash matches, as ``cpArbiterUpdate`` does). A pickled pair
+    that comes into touch later, while chipmunk still caches it, gets its pickled
+    impulses but no warm start (its state is FIRST_COLLISION). Here the arbiters the
+    space makes itself are given the same values in ``pre_solve``; afterwards the
+    collision handler is chipmunk's own again (no Python callback on any step).
+    """
+
+    def __init__(self, arbiters):
+        self.impulses = {}
+        for d in arbiters:
+            pair = frozenset((_pointer(d["a"]._shape), _pointer(d["b"]._shape)))
+            self.impulses[pair] = {c["hash"]: (c["jnAcc"], c["jtAcc"]) for c in d["contacts"]}
+        self.stamp = None
+        self.persistence = 0
+
+    def install(self, space) -> None:
+        if not self.impulses:
+            return
+        self.stamp = lib.cpSpaceGetTimestamp(space._space)
+        self.persistence = space.collision_persistence
+        space.on_collision(None, None, pre_solve=self.pre_solve)
+
+    def pre_solve(self, arbiter, space, data) -> None:
+        ticks = lib.cpSpaceGetTimestamp(space._space) - self.stamp
+        if ticks >= self.persistence:
+            space.add_post_step_callback(self.uninstall, self)
+        arb = arbiter._arbiter
+        saved = self.impulses.pop(frozenset((_pointer(arb.a), _pointer(arb.b))), None)
+        if saved is None or ticks > self.persistence:
+            return          # a new contact, or one chipmunk itself now carries on: as in a run
+        for i in range(arb.count):
+            con = arb.contacts[i]
+            if con.hash in saved:
+                con.jnAcc, con.jtAcc = saved[con.hash]
+        if ticks == 1:
+            arb.state = lib.CP_ARBITER_STATE_NORMAL
+
+    def uninstall(self, space, key) -> None:
+        space.on_collision(None, None, pre_solve=pymunk.empty_callback)
+        self.impulses = {}
+
+
+@contextlib.contextmanager
+def _pooled_arbiter_unpickling():
+    """While inside, unpickled spaces do not rebuild their arbiters, and warm-start
+    their first step from the pickled arbiters' impulses instead (:class:`_WarmStart`).
+
+    pymunk's ``Space.__setstate__`` rebuilds each pickled arbiter with
+    ``cpArbiterNew``, one ``malloc`` each, where chipmunk's own come from pooled
+    blocks. In a packing at rest the contacts never end, so those scattered arbiters
+    stay for the rest of the run and every solver iteration pays for the scatter:
+    measured on a 31 543-grain checkpoint at 90 iterations, 4.7 s per step after
+    pymunk's restore against 1.3-1.6 s after this one (docs/grains.md, "Resumed runs
+    stepped three times slower").
+    """
+    original = pymunk.space.Space.__setstate__
+
+    def setstate(space, state):
+        special = [(k, v) for k, v in state["special"] if k != "arbiters"]
+        arbiters = [v for k, v in state["special"] if k == "arbiters"]
+        original(space, dict(state, special=special))
+        _WarmStart(arbiters[0] if arbiters else []).install(space)
+
+    pymunk.space.Space.__setstate__ = setstate
+    try:
+        yield
+    finally:
+        pymunk.space.Space.__setstate__ = original
 
 
 def dumps(state) -> bytes:
@@ -95,6 +186,7 @@ def loads_checkpoint(blob: bytes, name: str):
     if hashlib.sha256(payload).hexdigest().encode() != digest:
         raise CheckpointError(f"corrupted checkpoint {name}: checksum mismatch")
     try:
-        return pickle.loads(payload)
+        with _pooled_arbiter_unpickling():
+            return pickle.loads(payload)
     except Exception as exc:
         raise CheckpointError(f"corrupted checkpoint {name}: {exc}") from None

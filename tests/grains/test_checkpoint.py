@@ -147,3 +147,59 @@ def test_linear_pickling_is_byte_identical_to_pymunks(tiny_params):
     assert dumps(scene) == pickle.dumps(scene, protocol=pickle.HIGHEST_PROTOCOL)
     again = pickle.loads(dumps(scene))
     assert np.array_equal(np.array(again.state_arrays()), np.array(scene.state_arrays()))
+
+
+def _restored(payload, pooled):
+    """The scene of a pickled scene, restored by pymunk (pooled False) or by loads_checkpoint's
+    pooled-arbiter path."""
+    import pickle
+
+    from grains import checkpoint
+
+    if not pooled:
+        return pickle.loads(payload)
+    with checkpoint._pooled_arbiter_unpickling():
+        return pickle.loads(payload)
+
+
+def _settled_scene(tiny_params):
+    from grains.prepare import advance_preparation, start_preparation
+
+    scene, state = start_preparation(tiny_params)
+    for _ in range(20):  # grains landed and in contact: warm-start impulses to restore
+        advance_preparation(scene, state, tiny_params)
+    return scene
+
+
+def test_restore_without_pymunks_arbiters_steps_as_pymunks_restore(tiny_params):
+    """The pooled restore (no arbiter rebuilt one malloc at a time) replays pymunk's warm
+    start: the first steps bit for bit, later ones to rounding; without that replay (no
+    impulses, a cold start) the states part at once. Afterwards no Python callback is left
+    on the space, and the space pickles again."""
+    import pickle
+
+    import pymunk
+
+    from grains.checkpoint import dumps
+
+    scene = _settled_scene(tiny_params)
+    payload = dumps(scene)
+    saved = [v for k, v in scene.space.__getstate__()["special"] if k == "arbiters"][0]
+    assert sum(c["jnAcc"] != 0 for d in saved for c in d["contacts"]) > 10
+
+    def state_after(restored, steps):
+        restored.step(tiny_params.dt, steps)
+        return np.array(restored.state_arrays()[:4])
+
+    for steps, tol in ((2, 0.0), (20, 1e-9)):
+        ours = _restored(payload, pooled=True)
+        want = state_after(_restored(payload, pooled=False), steps)
+        got = state_after(ours, steps)
+        assert np.abs(got - want).max() <= tol, (steps, np.abs(got - want).max())
+    handler = ours.space._handlers.get((None, None))
+    assert handler is not None and handler.pre_solve is None       # chipmunk's own again
+    cold = _restored(payload, pooled=True)
+    cold.space.on_collision(None, None, pre_solve=pymunk.empty_callback)
+    assert np.abs(state_after(cold, 2) - state_after(_restored(payload, pooled=False), 2)).max() > 1e-6
+    again = pickle.loads(dumps(ours))
+    assert np.array_equal(np.array(again.state_arrays()), np.array(ours.state_arrays()))

@@ -14,7 +14,7 @@ step of a resumed run about three times slower for as long as the contacts
 lasted, which in a packing at rest is the rest of the run. The space is
 restored without them and its first steps are given their contact impulses
 (:func:`_pooled_arbiter_unpickling`): the same steps as pymunk's own restore,
-bit for bit for the first two and to rounding after.
+bit for bit (``tests/grains/test_checkpoint.py``: 20 steps).
 
 pymunk's ``Space.__getstate__`` serialises each contact arbiter with
 ``pymunk.arbiter._arbiter_to_dict``, which rebuilds a map of *every* body and
@@ -78,20 +78,22 @@ class _WarmStart:
     would do in the first ``collision_persistence`` steps, then steps aside.
 
     pymunk's restore puts every pickled arbiter in the space's cache and arbiter list
-    (``cpSpaceAddCachedArbiter``), so each step's start sets it NORMAL; a pair in touch
-    at the first step is then warm-started from its pickled impulses (copied contact by
-    contact where the contact hash matches, as ``cpArbiterUpdate`` does). A pickled pair
-    that comes into touch later, while chipmunk still caches it, gets its pickled
-    impulses but no warm start (its state is FIRST_COLLISION). Here the arbiters the
-    space makes itself are given the same values in ``pre_solve``; afterwards the
-    collision handler is chipmunk's own again (no Python callback on any step).
-    """
+    (``cpSpaceAddCachedArbiter``), so the first step's start sets it NORMAL; a pair in
+    touch at the first step is then warm-started from its pickled impulses (copied
+    contact by contact where the contact hash matches, as ``cpArbiterUpdate`` does). A
+    pickled pair that comes into touch later gets its pickled impulses but no warm
+    start (its state is FIRST_COLLISION), if chipmunk still caches it: until it has gone
+    ``collision_persistence`` steps untouched, counted from its own time stamp. Here the
+    arbiters the space makes itself are given the same values in ``pre_solve``;
+    afterwards the collision handler is chipmunk's own again (no Python callback on any
+    step)."""
 
     def __init__(self, arbiters):
         self.impulses = {}
         for d in arbiters:
             pair = frozenset((_pointer(d["a"]._shape), _pointer(d["b"]._shape)))
-            self.impulses[pair] = {c["hash"]: (c["jnAcc"], c["jtAcc"]) for c in d["contacts"]}
+            self.impulses[pair] = (d["stamp"],
+                                   {c["hash"]: (c["jnAcc"], c["jtAcc"]) for c in d["contacts"]})
         self.stamp = None
         self.persistence = 0
 
@@ -108,8 +110,11 @@ class _WarmStart:
             space.add_post_step_callback(self.uninstall, self)
         arb = arbiter._arbiter
         saved = self.impulses.pop(frozenset((_pointer(arb.a), _pointer(arb.b))), None)
-        if saved is None or ticks > self.persistence:
+        if saved is None:
             return          # a new contact, or one chipmunk itself now carries on: as in a run
+        touched, saved = saved
+        if ticks > 1 and (self.stamp - touched) + ticks - 1 >= self.persistence:
+            return          # pymunk's cache had dropped it (untouched for collision_persistence)
         for i in range(arb.count):
             con = arb.contacts[i]
             if con.hash in saved:
@@ -131,9 +136,9 @@ def _pooled_arbiter_unpickling():
     ``cpArbiterNew``, one ``malloc`` each, where chipmunk's own come from pooled
     blocks. In a packing at rest the contacts never end, so those scattered arbiters
     stay for the rest of the run and every solver iteration pays for the scatter:
-    measured on a 31 543-grain checkpoint at 90 iterations, 4.7 s per step after
-    pymunk's restore against 1.3-1.6 s after this one (docs/grains.md, "Resumed runs
-    stepped three times slower").
+    on a 30 703-grain checkpoint at 90 iterations, 4.1 s per step after pymunk's
+    restore against 0.69 s after this one (``benchmarks/grains_resume_cost.py``;
+    docs/grains.md, "Resumed runs stepped three times slower").
     """
     original = pymunk.space.Space.__setstate__
 

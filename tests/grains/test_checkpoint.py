@@ -173,8 +173,8 @@ def _settled_scene(tiny_params):
 
 def test_restore_without_pymunks_arbiters_steps_as_pymunks_restore(tiny_params):
     """The pooled restore (no arbiter rebuilt one malloc at a time) replays pymunk's warm
-    start: the first steps bit for bit, later ones to rounding; without that replay (no
-    impulses, a cold start) the states part at once. Afterwards no Python callback is left
+    start: 2 and 20 steps later the state is pymunk's restore's bit for bit; without that
+    replay (no impulses, a cold start) the states part at once. Afterwards no Python callback is left
     on the space, and the space pickles again."""
     import pickle
 
@@ -191,7 +191,7 @@ def test_restore_without_pymunks_arbiters_steps_as_pymunks_restore(tiny_params):
         restored.step(tiny_params.dt, steps)
         return np.array(restored.state_arrays()[:4])
 
-    for steps, tol in ((2, 0.0), (20, 1e-9)):
+    for steps, tol in ((2, 0.0), (20, 0.0)):
         ours = _restored(payload, pooled=True)
         want = state_after(_restored(payload, pooled=False), steps)
         got = state_after(ours, steps)

@@ -4,7 +4,7 @@ pymunk's ``Space.__setstate__`` rebuilds each pickled contact arbiter with its
 own ``malloc``; in a packing at rest those arbiters last for the rest of the
 run and every solver iteration touches them. ``grains.checkpoint`` restores a
 space without them and replays their warm start instead (docs/grains.md,
-"Resumed runs stepped three times slower"). For one checkpoint (a run's work
+"Resumed runs stepped four times slower"). For one checkpoint (a run's work
 directory ``checkpoint.pkl`` or the one inside a parked ``.parked.tar.gz``)
 this benchmark steps, each in its own process so that nothing but the
 restore differs:
@@ -107,6 +107,11 @@ def measure(payload: bytes, mode: str, steps: int, repeats: int) -> dict:
     return {"n": n, "iterations": iterations, "step_s": step_s, "state": state}
 
 
+def _gap(state, ref) -> str:
+    """max |state - ref|, and "0 (bit for bit)" when the arrays are equal."""
+    return "0 (bit for bit)" if np.array_equal(state, ref) else f"{np.abs(state - ref).max():.2e}"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("checkpoint", help="checkpoint.pkl or OUT.npz.parked.tar.gz")
@@ -127,7 +132,7 @@ def main(argv=None) -> int:
     res = {mode: measure(payload, mode, args.steps, args.repeats) for mode in MODES}
     ref = res["pymunk"]["state"]
     rows = [[mode, m["n"], m["iterations"], m["step_s"], m["step_s"] / res["pooled"]["step_s"],
-             float(np.abs(m["state"] - ref).max())] for mode, m in res.items()]
+             _gap(m["state"], ref)] for mode, m in res.items()]
     lines = [f"## {started:%Y-%m-%d %H:%M} UTC  {args.checkpoint}  (load before "
              f"{load_before:.2f}, after {machine_load():.2f}; 1 untimed step, then "
              f"{args.steps} steps x {args.repeats} blocks, median)", "",

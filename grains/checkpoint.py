@@ -138,7 +138,7 @@ def _pooled_arbiter_unpickling():
     stay for the rest of the run and every solver iteration pays for the scatter:
     on a 30 703-grain checkpoint at 90 iterations, 4.1 s per step after pymunk's
     restore against 0.69 s after this one (``benchmarks/grains_resume_cost.py``;
-    docs/grains.md, "Resumed runs stepped three times slower").
+    docs/grains.md, "Resumed runs stepped four times slower").
     """
     original = pymunk.space.Space.__setstate__
 

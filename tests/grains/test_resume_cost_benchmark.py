@@ -39,6 +39,7 @@ def test_the_pooled_restore_continues_pymunks_and_the_table_is_written(
     assert bench.main([parking.parked_path(killed), "--steps", "1", "--repeats", "1"]) == 0
     text = (tmp_path / "grains_resume_cost.txt").read_text()
     assert all(mode in text for mode in bench.MODES) and "x pooled" in text
+    assert text.count("0 (bit for bit)") == 2           # pymunk against itself, and pooled
 
 
 @pytest.mark.parametrize("args", [["/nonexistent/checkpoint.pkl"], ["CK", "--steps", "0"],

@@ -10,11 +10,12 @@ this package wrote: the payload is a pickle.
 
 Loading does not let pymunk rebuild the pickled contact arbiters: rebuilt one
 ``malloc`` at a time, outside chipmunk's pooled blocks, they made every later
-step of a resumed run about three times slower for as long as the contacts
+step of a resumed run about four times slower for as long as the contacts
 lasted, which in a packing at rest is the rest of the run. The space is
 restored without them and its first steps are given their contact impulses
 (:func:`_pooled_arbiter_unpickling`): the same steps as pymunk's own restore,
-bit for bit (``tests/grains/test_checkpoint.py``: 20 steps).
+bit for bit (``tests/grains/test_checkpoint.py``: 20 steps; checked on spaces
+without sleeping bodies, the ``sleeping`` effect's runs not included).
 
 pymunk's ``Space.__getstate__`` serialises each contact arbiter with
 ``pymunk.arbiter._arbiter_to_dict``, which rebuilds a map of *every* body and
@@ -136,8 +137,8 @@ def _pooled_arbiter_unpickling():
     ``cpArbiterNew``, one ``malloc`` each, where chipmunk's own come from pooled
     blocks. In a packing at rest the contacts never end, so those scattered arbiters
     stay for the rest of the run and every solver iteration pays for the scatter:
-    on a 30 703-grain checkpoint at 90 iterations, 4.1 s per step after pymunk's
-    restore against 0.69 s after this one (``benchmarks/grains_resume_cost.py``;
+    on a 30 703-grain checkpoint at 90 iterations, 4.60 s per step after pymunk's
+    restore against 1.03 s after this one (``benchmarks/grains_resume_cost.py``;
     docs/grains.md, "Resumed runs stepped four times slower").
     """
     original = pymunk.space.Space.__setstate__

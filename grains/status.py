@@ -23,8 +23,8 @@ t0 = sqrt(2 r0/g), lengths in r0):
   stepping cost per grain-step averaged over the steps (the rain's early steps
   have fewer grains, so it is below the cost of a step now).
 
-Loading a checkpoint unpickles its pymunk space: about 20 s of a core for a
-30 000-grain run.
+Loading a checkpoint unpickles its pymunk space: 10.8 s of CPU for two runs of
+31 543 and 26 000 grains (measured 21 Dec 2026 beside two grain runs).
 """
 from __future__ import annotations
 

@@ -126,9 +126,23 @@ def park(directory) -> list:
 
     Returns one :func:`park_run` dict per run, in path order.
     """
+    return [park_run(out) for out in checkpointed_runs(directory)]
+
+
+def checkpointed_runs(directory) -> list:
+    """``OUT.npz`` of every run below ``directory`` whose work directory holds a
+    checkpoint, in path order (ValueError if ``directory`` does not exist)."""
+    return _runs_with(directory, WORK_SUFFIX,
+                      lambda path: os.path.isfile(os.path.join(path, CHECKPOINT_NAME)))
+
+
+def parked_runs(directory) -> list:
+    """``OUT.npz`` of every run below ``directory`` with a parked file, in path order."""
+    return _runs_with(directory, PARKED_SUFFIX, os.path.isfile)
+
+
+def _runs_with(directory, suffix, keep) -> list:
     if not os.path.isdir(directory):
         raise ValueError(f"directory {directory} does not exist")
-    pattern = os.path.join(os.fspath(directory), "**", "*.npz" + WORK_SUFFIX)
-    outs = [p[:-len(WORK_SUFFIX)] for p in sorted(glob.glob(pattern, recursive=True))
-            if os.path.isfile(os.path.join(p, CHECKPOINT_NAME))]
-    return [park_run(out) for out in outs]
+    pattern = os.path.join(os.fspath(directory), "**", "*.npz" + suffix)
+    return [p[:-len(suffix)] for p in sorted(glob.glob(pattern, recursive=True)) if keep(p)]

@@ -29,12 +29,12 @@ Loading a checkpoint unpickles its pymunk space: 10.8 s of CPU for two runs of
 from __future__ import annotations
 
 import datetime
-import glob
 import os
 
 from .checkpoint import CHECKPOINT_NAME, load_checkpoint, loads_checkpoint
 from .errors import CheckpointError
-from .parking import PARKED_SUFFIX, WORK_SUFFIX, read_parked_checkpoint
+from .parking import (PARKED_SUFFIX, WORK_SUFFIX, checkpointed_runs, parked_runs,
+                      read_parked_checkpoint)
 
 #: Where a run's checkpoint was read from.
 WORK, PARKED = "work directory", "parked file"
@@ -43,15 +43,8 @@ WORK, PARKED = "work directory", "parked file"
 def unfinished_runs(directory) -> list:
     """``[(out, source)]`` of every unfinished run below ``directory``, in path order:
     a work directory with a checkpoint, else a parked file."""
-    if not os.path.isdir(directory):
-        raise ValueError(f"directory {directory} does not exist")
-    root = os.fspath(directory)
-    found = {}
-    for path in glob.glob(os.path.join(root, "**", "*.npz" + PARKED_SUFFIX), recursive=True):
-        found[path[:-len(PARKED_SUFFIX)]] = PARKED
-    for path in glob.glob(os.path.join(root, "**", "*.npz" + WORK_SUFFIX), recursive=True):
-        if os.path.isfile(os.path.join(path, CHECKPOINT_NAME)):
-            found[path[:-len(WORK_SUFFIX)]] = WORK
+    found = {out: PARKED for out in parked_runs(directory)}
+    found.update({out: WORK for out in checkpointed_runs(directory)})
     return sorted(found.items())
 
 

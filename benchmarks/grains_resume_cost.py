@@ -19,8 +19,12 @@ It prints seconds per step (median of ``--repeats`` blocks of ``--steps``
 steps, after one untimed step), the ratio to ``pooled``, and how far each
 state is, after the timed steps, from the state pymunk's restore reaches
 (positions [d] and velocities [sqrt(g d)], max abs): the check that ``pooled``
-continues the same run. Copies run one after the other; other load on the
-machine lands in the numbers alike.
+continues the same run. It is pymunk's bit for bit unless a pickled pair out of
+touch at the pickled step touches at the first one, which pymunk's restore
+warm-starts with an ended contact's impulse and ``pooled``, as chipmunk, does
+not (``grains.checkpoint._WarmStart``; in a packing at rest no such pair).
+Copies run one after the other; other load on the machine lands in the
+numbers alike.
 
 Run: ``python benchmarks/grains_resume_cost.py CHECKPOINT [--steps 3]
 [--repeats 2]``; printed and appended to

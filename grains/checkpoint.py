@@ -5,8 +5,8 @@ newline, then the pickled payload. Written atomically. A missing magic, a hash
 mismatch or an unpicklable payload raises :class:`grains.errors.CheckpointError`.
 
 A resumed run is close to, but not bitwise identical with, an uninterrupted one
-(``tests/grains/test_checkpoint.py`` measures how close). Only load checkpoints
-this package wrote: the payload is a pickle.
+(``tests/grains/test_checkpoint.py`` measures how close; see below). Only load
+checkpoints this package wrote: the payload is a pickle.
 
 Loading does not let pymunk rebuild the pickled contact arbiters: rebuilt one
 ``malloc`` at a time, outside chipmunk's pooled blocks, they made every later
@@ -14,8 +14,17 @@ step of a resumed run about four times slower for as long as the contacts
 lasted, which in a packing at rest is the rest of the run. The space is
 restored without them and its first steps are given their contact impulses
 (:func:`_pooled_arbiter_unpickling`): the same steps as pymunk's own restore,
-bit for bit (``tests/grains/test_checkpoint.py``: 20 steps; checked on spaces
-without sleeping bodies, the ``sleeping`` effect's runs not included).
+bit for bit, in a settled packing (``tests/grains/test_checkpoint.py``: 20
+steps; checked on spaces without sleeping bodies, the ``sleeping`` effect's runs
+not included); in a flowing one nearer the uninterrupted space than pymunk's
+restore, which warm-starts contacts that had ended (:class:`_WarmStart`).
+
+No restore steps exactly as the uninterrupted space: it rebuilds the spatial
+index and meets the contacts in another order, which, where the solver has not
+converged, changes single grains at once (a 152-grain collapse, one step after a
+restore: up to 1.7 √(g d) at 10 iterations, 0.014 at 30); a resumed run is another
+realisation of the same run, within the seed scatter of its deposit
+(``tests/grains/test_checkpoint.py``).
 
 pymunk's ``Space.__getstate__`` serialises each contact arbiter with
 ``pymunk.arbiter._arbiter_to_dict``, which rebuilds a map of *every* body and
@@ -75,25 +84,35 @@ def _pointer(cdata) -> int:
 
 
 class _WarmStart:
-    """Replays, on a space unpickled without its arbiters, what pymunk's restored arbiters
-    would do in the first ``collision_persistence`` steps, then steps aside.
+    """Replays, on a space unpickled without its arbiters, what the pickled space's own
+    arbiters would have done in the first ``collision_persistence`` steps, then steps aside.
 
-    pymunk's restore puts every pickled arbiter in the space's cache and arbiter list
-    (``cpSpaceAddCachedArbiter``), so the first step's start sets it NORMAL; a pair in
-    touch at the first step is then warm-started from its pickled impulses (copied
-    contact by contact where the contact hash matches, as ``cpArbiterUpdate`` does). A
-    pickled pair that comes into touch later gets its pickled impulses but no warm
-    start (its state is FIRST_COLLISION), if chipmunk still caches it: until it has gone
-    ``collision_persistence`` steps untouched, counted from its own time stamp. Here the
-    arbiters the space makes itself are given the same values in ``pre_solve``;
-    afterwards the collision handler is chipmunk's own again (no Python callback on any
-    step)."""
+    A pair in touch at the pickled step (state NORMAL or FIRST_COLLISION, stamped
+    with that step) and in touch at the first step is warm-started from its pickled
+    impulses (copied contact by contact where the contact hash matches, as
+    ``cpArbiterUpdate`` does). A pickled pair that comes into touch later, or that was
+    out of touch at the pickled step (CACHED), is in chipmunk a first collision: it
+    gets its pickled impulses but no warm start, if chipmunk still caches it: until it
+    has gone ``collision_persistence`` steps untouched, counted from its own time stamp.
+    Here the arbiters the space makes itself are given the same values in
+    ``pre_solve``; afterwards the collision handler is chipmunk's own again (no Python
+    callback on any step).
+
+    This differs from pymunk's own restore in one case: pymunk puts every pickled
+    arbiter, CACHED ones too, in the first step's arbiter list
+    (``cpSpaceAddCachedArbiter``), so a CACHED pair that touches at the first step is
+    warm-started with impulses from a contact that had ended: a kick the uninterrupted
+    space never gets (``tests/grains/test_checkpoint.py``, a flowing collapse at a
+    converged solver: never farther from the uninterrupted space than pymunk's restore,
+    and at some steps 1e-3 against 0.3-0.7 √(g d) off). Where no CACHED pair
+    touches, as in a settled packing, the two restores are equal bit for bit.
+    """
 
     def __init__(self, arbiters):
         self.impulses = {}
         for d in arbiters:
             pair = frozenset((_pointer(d["a"]._shape), _pointer(d["b"]._shape)))
-            self.impulses[pair] = (d["stamp"],
+            self.impulses[pair] = (d["stamp"], d["state"] != lib.CP_ARBITER_STATE_CACHED,
                                    {c["hash"]: (c["jnAcc"], c["jtAcc"]) for c in d["contacts"]})
         self.stamp = None
         self.persistence = 0
@@ -113,14 +132,14 @@ class _WarmStart:
         saved = self.impulses.pop(frozenset((_pointer(arb.a), _pointer(arb.b))), None)
         if saved is None:
             return          # a new contact, or one chipmunk itself now carries on: as in a run
-        touched, saved = saved
+        touched, in_touch, saved = saved
         if ticks > 1 and (self.stamp - touched) + ticks - 1 >= self.persistence:
             return          # pymunk's cache had dropped it (untouched for collision_persistence)
         for i in range(arb.count):
             con = arb.contacts[i]
             if con.hash in saved:
                 con.jnAcc, con.jtAcc = saved[con.hash]
-        if ticks == 1:
+        if ticks == 1 and in_touch:
             arb.state = lib.CP_ARBITER_STATE_NORMAL
 
     def uninstall(self, space, key) -> None:
@@ -162,13 +181,22 @@ def dumps(state) -> bytes:
         return pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
 
 
-def save_checkpoint(path, state) -> None:
-    """Atomically write ``state`` (any picklable object) to ``path``."""
+def encode_checkpoint(state) -> bytes:
+    """Return the checkpoint bytes of ``state`` (header and pickled payload)."""
     payload = dumps(state)
-    digest = hashlib.sha256(payload).hexdigest().encode()
+    return MAGIC + hashlib.sha256(payload).hexdigest().encode() + b"\n" + payload
+
+
+def write_checkpoint(path, blob: bytes) -> None:
+    """Atomically write checkpoint bytes from :func:`encode_checkpoint` to ``path``."""
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
-            fh.write(MAGIC + digest + b"\n" + payload)
+            fh.write(blob)
+
+
+def save_checkpoint(path, state) -> None:
+    """Atomically write ``state`` (any picklable object) to ``path``."""
+    write_checkpoint(path, encode_checkpoint(state))
 
 
 def load_checkpoint(path):

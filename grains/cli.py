@@ -60,6 +60,14 @@ def _add_physics(p):
                    help="column preparation: the whole rain cloud at once (default, as the "
                         "first series was made) or batches released just above the pile (the "
                         "reference series' preparation, with --iterations 30; docs/grains.md)")
+    p.add_argument("--rebuild-steps", type=int, default=RunParams.rebuild_steps, metavar="N",
+                   help="numerics: every N steps go on from a fresh pymunk space restored from "
+                        "the run's own checkpoint bytes (default 0 = never, as every stored run "
+                        "was made). Keeps a long run's stepping cost at a fresh space's, and a "
+                        "killed and resumed run then steps exactly as an uninterrupted one "
+                        "(checkpoints are written only at rebuilds, when --checkpoint-every "
+                        "says one is due); the realisation differs from the same seed's "
+                        "without rebuilds")
 
 
 def _physics_kw(args) -> dict:
@@ -67,7 +75,8 @@ def _physics_kw(args) -> dict:
             "monitor_interval": args.monitor_interval, "snapshot_interval": args.snapshot_interval, "velocity_dtype": args.velocity_dtype,
             "snapshots": not args.no_snapshots, "max_time": args.max_time,
             "rough_floor": args.rough_floor, "rolling_resistance": args.rolling_resistance,
-            "sleeping": args.sleeping, "preparation": args.preparation}
+            "sleeping": args.sleeping, "preparation": args.preparation,
+            "rebuild_steps": args.rebuild_steps}
 
 
 def build_parser() -> argparse.ArgumentParser:

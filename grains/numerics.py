@@ -16,6 +16,8 @@ from .params import PREPARATIONS, RunParams
 
 #: Rolling-resistance coefficient of the ``rolling_resistance`` variant.
 ROLLING_RESISTANCE_VARIANT = 0.02
+#: Steps between rebuilds of the ``rebuild`` variant (``RunParams.rebuild_steps``).
+REBUILD_VARIANT_STEPS = 500
 
 VARIANTS = {
     "baseline": lambda p: p,
@@ -25,6 +27,7 @@ VARIANTS = {
     "rolling_resistance": lambda p: dataclasses.replace(
         p, rolling_resistance=ROLLING_RESISTANCE_VARIANT),
     "sleeping": lambda p: dataclasses.replace(p, sleeping=True),
+    "rebuild": lambda p: dataclasses.replace(p, rebuild_steps=REBUILD_VARIANT_STEPS),
     # one variant per preparation, named after it (``layers``, ``cloud``)
     **{prep: (lambda p, prep=prep: dataclasses.replace(p, preparation=prep))
        for prep in PREPARATIONS},

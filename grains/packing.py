@@ -40,7 +40,7 @@ COLUMNS = ("iterations", "dt", "preparation", "other", "aspect", "width", "seed"
 #: Parameters that change the settled packing besides the numerics; a run with
 #: any of them off its default is its own group (``other`` names them).
 OTHER = ("collision_slop", "polydispersity", "settle_energy", "rough_floor",
-         "rolling_resistance", "sleeping")
+         "rolling_resistance", "sleeping", "rebuild_steps")
 #: Edges of the column-height bins [d].
 HEIGHT_BINS = (0.0, 100.0, 150.0, 200.0, 250.0, 300.0, 400.0, 600.0)
 NUMERICS = ["iterations", "dt", "preparation", "other"]

@@ -23,6 +23,9 @@ PREPARATIONS = ("cloud", "layers")
 #: The preparation of every run stored before the field existed: a parameter dict
 #: without ``preparation`` is read as this, whatever :class:`RunParams` defaults to.
 PREPARATION_BEFORE_FIELD = "cloud"
+#: What every run stored (or checkpointed) before a field existed had: a parameter
+#: dict or pickle without the field is read with this value, whatever the default.
+BEFORE_FIELD = {"preparation": PREPARATION_BEFORE_FIELD, "rebuild_steps": 0}
 
 
 def _finite(value) -> bool:
@@ -90,6 +93,17 @@ class RunParams:
         ``"layers"`` (rained in batches released a fixed small height above
         the current top of the pile, so every grain lands at about the same
         speed whatever the column's height); see :mod:`grains.prepare`.
+    rebuild_steps : int
+        Numerics: every this many steps the run replaces its pymunk space with
+        one restored from its own checkpoint bytes (0 = never: every run stored
+        before the field existed). A space that has stepped for long through a
+        flowing collapse steps about twice as slowly as the same state restored
+        (docs/grains.md, "A long-running process slows down too"); rebuilding
+        keeps the cost at a fresh space's, and because a run with rebuilds
+        checkpoints only where it rebuilds, a killed and resumed run steps
+        exactly as an uninterrupted one. A restore changes the order in which
+        chipmunk meets the contacts, so the realisation differs from the same
+        seed's without rebuilds: a numerics setting, not a free speed-up.
     """
 
     aspect: float
@@ -113,6 +127,7 @@ class RunParams:
     rolling_resistance: float = 0.0
     sleeping: bool = False
     preparation: str = "cloud"
+    rebuild_steps: int = 0
 
     def __post_init__(self):
         def bad(name, what):
@@ -125,7 +140,7 @@ class RunParams:
             if isinstance(getattr(self, name), bool) or not _finite(getattr(self, name)):
                 bad(name, "must be a finite number")
             object.__setattr__(self, name, float(getattr(self, name)))
-        for name in ("seed", "iterations"):
+        for name in ("seed", "iterations", "rebuild_steps"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int):
                 bad(name, "must be an integer")
@@ -138,6 +153,8 @@ class RunParams:
             bad("width", f"must be at least {MIN_WIDTH:g} grain diameters")
         if self.seed < 0:
             bad("seed", "must be >= 0")
+        if self.rebuild_steps < 0:
+            bad("rebuild_steps", "must be >= 0 (0 = never)")
         if not 1 <= self.iterations <= 1000:
             bad("iterations", "must be in 1..1000")
         if not 0 <= self.polydispersity < 0.5:
@@ -207,8 +224,12 @@ class RunParams:
     def from_dict(cls, data: dict) -> "RunParams":
         """Build parameters from a dict, ignoring unknown keys.
 
-        A dict without ``preparation`` predates that field: :data:`PREPARATION_BEFORE_FIELD`.
+        A dict without a field of :data:`BEFORE_FIELD` predates it and gets its value there.
         """
         names = {f.name for f in fields(cls)}
-        data = {"preparation": PREPARATION_BEFORE_FIELD, **data}
+        data = {**BEFORE_FIELD, **data}
         return cls(**{k: v for k, v in data.items() if k in names})
+
+    def __setstate__(self, state):
+        # a checkpoint pickled before a field existed resumes with the value it ran with
+        self.__dict__.update({**BEFORE_FIELD, **state})

@@ -10,6 +10,15 @@ about 4 ms: docs/grains.md's cost notes), so pacing them by wall clock bounds th
 size. They do not touch the simulation: a run's results do not depend on
 when, or whether, it was checkpointed.
 
+Rebuilds (``RunParams.rebuild_steps`` > 0, a numerics setting): once at least
+that many steps have passed since the last rebuild (checked where a checkpoint
+could be written, so at step counts fixed by the parameters alone), the run
+encodes its state as checkpoint bytes, writes them as its checkpoint if one
+is due by the policy, and goes on from the state decoded from those bytes, a
+fresh pymunk space. Such a run checkpoints only where it rebuilds, so a
+resume decodes the very bytes the uninterrupted run went on from: killed and
+resumed, it steps exactly as it would have (``tests/grains/test_rebuild.py``).
+
 Test hook (fault injection): with ``GRAINS_FAULT_KILL_AFTER_T0=T`` in the
 environment (a finite number > 0, read once per :func:`run`), the process
 SIGKILLs itself right after the first checkpoint of the collapse phase at a
@@ -33,7 +42,8 @@ from dataclasses import dataclass, field
 from tqdm import tqdm
 
 from .atomic import check_writable
-from .checkpoint import CHECKPOINT_NAME, load_checkpoint, save_checkpoint
+from .checkpoint import (CHECKPOINT_NAME, encode_checkpoint, load_checkpoint,
+                         loads_checkpoint, write_checkpoint)
 from .parking import discard_parked, unpark_run
 from .collapse import begin_collapse, monitor, steps_per_monitor, summarise
 from .errors import CheckpointError, GrainsInputError, InstabilityError
@@ -104,23 +114,49 @@ class _Checkpointer:
         self.kill_after_t0 = kill_after_t0
 
     def __call__(self, state: "RunState") -> None:
+        """Checkpoint, and with ``rebuild_steps`` rebuild, ``state`` if due (in place)."""
+        every = state.params.rebuild_steps
+        if every:
+            if state.scene.steps_total - state.rebuilt_at_steps >= every:
+                self._rebuild(state)
+            return
         if self.out is None:
             return
         now = time.perf_counter()
         if now < self.due:
             return
+        self._write(state, now)
+
+    def _write(self, state: "RunState", now: float) -> bytes:
+        """Encode ``state`` (with the wall time so far) as checkpoint bytes, write them
+        if a checkpoint is due, and return them."""
         if state.writer is not None:
             state.writer.flush()
         wall = state.wall_s
         state.wall_s = wall + now - self.wall_start
-        save_checkpoint(os.path.join(work_dir(self.out), CHECKPOINT_NAME), state)
-        state.wall_s = wall
-        if (self.kill_after_t0 is not None and state.phase == "collapse"
-                and state.collapse.times[-1] >= self.kill_after_t0):
-            os.kill(os.getpid(), signal.SIGKILL)  # test hook: the checkpoint is on disk
-        done = time.perf_counter()
-        if self.policy.every_s > 0:  # 0: at every monitor time, whatever it costs (tests)
-            self.due = done + max(self.policy.every_s, (done - now) / self.policy.max_fraction)
+        try:
+            blob = encode_checkpoint(state)
+        finally:
+            state.wall_s = wall
+        if self.out is not None and now >= self.due:
+            write_checkpoint(os.path.join(work_dir(self.out), CHECKPOINT_NAME), blob)
+            if (self.kill_after_t0 is not None and state.phase == "collapse"
+                    and state.collapse.times[-1] >= self.kill_after_t0):
+                os.kill(os.getpid(), signal.SIGKILL)  # test hook: the checkpoint is on disk
+            done = time.perf_counter()
+            if self.policy.every_s > 0:  # 0: at every chance, whatever it costs (tests)
+                self.due = done + max(self.policy.every_s,
+                                      (done - now) / self.policy.max_fraction)
+        return blob
+
+    def _rebuild(self, state: "RunState") -> None:
+        state.rebuilt_at_steps = state.scene.steps_total
+        state.rebuilds += 1
+        blob = self._write(state, time.perf_counter())
+        fresh = loads_checkpoint(blob, "the run's own state (rebuild)")
+        # the live writer carries on (the decoded one would reopen the same files)
+        fresh.writer, fresh.wall_s = state.writer, state.wall_s
+        state.__dict__.update(fresh.__dict__)
 
 
 @dataclass
@@ -137,6 +173,10 @@ class RunState:
     frame_times: list = field(default_factory=list)
     wall_s: float = 0.0
     resumed: int = 0
+    #: ``scene.steps_total`` at the last rebuild (``RunParams.rebuild_steps``), and how
+    #: many there have been
+    rebuilt_at_steps: int = 0
+    rebuilds: int = 0
 
 
 def work_dir(out) -> str:
@@ -201,24 +241,24 @@ def _prepare(state: RunState, checkpoint: _Checkpointer, progress) -> None:
 
 def _collapse(state: RunState, checkpoint: _Checkpointer, progress) -> None:
     p = state.params
-    scene, col = state.scene, state.collapse
     n = steps_per_monitor(p)
     bar = tqdm(desc=f"collapse a={p.aspect:g} seed={p.seed}", unit="t0", total=p.max_time,
                disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} t0 [{elapsed}<{remaining}]")
-    bar.update(col.times[-1])
+    bar.update(state.collapse.times[-1])
     arrays = None
-    while not col.done:
-        scene.step(p.dt, n, p.rolling_resistance)
-        arrays = monitor(scene, col, p)
+    while not state.collapse.done:
+        col = state.collapse     # re-read: a rebuild replaces the scene and the monitor
+        state.scene.step(p.dt, n, p.rolling_resistance)
+        arrays = monitor(state.scene, col, p)
         if p.snapshots and (len(col.times) - 1) % p.monitors_per_snapshot == 0:
             _append_frame(state, arrays)
         bar.update(col.times[-1] - bar.n)
         checkpoint(state)
     bar.close()
-    if not state.frame_times or state.frame_times[-1] != col.times[-1]:
+    if not state.frame_times or state.frame_times[-1] != state.collapse.times[-1]:
         # the final state is always stored
-        _append_frame(state, arrays if arrays is not None else scene.state_arrays())
+        _append_frame(state, arrays if arrays is not None else state.scene.state_arrays())
     state.phase = "done"
 
 
@@ -229,7 +269,7 @@ def _meta(state: RunState, wall_s: float) -> dict:
         "width": p.width, "grains": c.grains, "r0_d": c.r0, "h0_d": c.h0,
         "t0": col.t0, "g": GRAVITY, "aspect_measured": c.aspect,
         "packing_fraction": c.packing_fraction, "settle_time_t0": c.settle_time / col.t0,
-        "wall_s": wall_s, "resumed": state.resumed,
+        "wall_s": wall_s, "resumed": state.resumed, "rebuilds": state.rebuilds,
         "steps_total": state.scene.steps_total, "stepping_s": state.scene.stepping_s,
         "monitor_interval_t0": steps_per_monitor(p) * p.dt / col.t0,
         "snapshot_interval_t0": (p.monitors_per_snapshot * steps_per_monitor(p) * p.dt / col.t0

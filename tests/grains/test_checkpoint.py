@@ -15,6 +15,7 @@ from grains.errors import CheckpointError
 from grains.params import RunParams
 from grains.runner import FAULT_KILL_ENV, run, work_dir
 from grains.snapshots import load_run
+from pymunk._chipmunk_cffi import lib
 
 from .conftest import REPO, run_cli
 
@@ -173,7 +174,8 @@ def _settled_scene(tiny_params):
 
 def test_restore_without_pymunks_arbiters_steps_as_pymunks_restore(tiny_params):
     """The pooled restore (no arbiter rebuilt one malloc at a time) replays pymunk's warm
-    start: 2 and 20 steps later the state is pymunk's restore's bit for bit; without that
+    start: in a settled packing, where every pickled pair is in touch, 2 and 20 steps
+    later the state is pymunk's restore's bit for bit; without that
     replay (no impulses, a cold start) the states part at once. Afterwards no Python callback is left
     on the space, and the space pickles again."""
     import pickle
@@ -203,3 +205,55 @@ def test_restore_without_pymunks_arbiters_steps_as_pymunks_restore(tiny_params):
     assert np.abs(state_after(cold, 2) - state_after(_restored(payload, pooled=False), 2)).max() > 1e-6
     again = pickle.loads(dumps(ours))
     assert np.array_equal(np.array(again.state_arrays()), np.array(ours.state_arrays()))
+
+
+def _flowing_scene(iterations):
+    """A collapsing tiny column (aspect 3, 10 d, seed 0) 5 steps after its solver was set
+    to ``iterations``: contacts are made and broken, so some pickled pairs are cached but
+    out of touch."""
+    from grains.collapse import begin_collapse
+    from grains.prepare import advance_preparation, start_preparation
+
+    params = RunParams(aspect=3.0, width=10.0)
+    scene, prep = start_preparation(params)
+    while not prep.settled:
+        advance_preparation(scene, prep, params)
+    begin_collapse(scene, params)
+    scene.step(params.dt, 200)
+    scene.space.iterations = iterations
+    scene.step(params.dt, 5)
+    return scene, params.dt
+
+
+def test_restore_of_a_flowing_space_steps_as_chipmunk_not_as_pymunks_restore():
+    """A pickled pair out of touch at the pickled step (chipmunk's CACHED) that touches
+    again is, in chipmunk, a first collision: impulses copied, no warm start. pymunk's
+    restore puts it in the step's arbiter list, so it is warm-started with stale
+    impulses; the pooled restore does not. With a converged solver (2 000 iterations),
+    over 30 successive steps of a collapse, the pooled restore's next step is never
+    farther from the uninterrupted space's than pymunk's restore's, and at least 10 times
+    nearer at 3 or more of them (6 of 30 when written: 1e-3 against 0.3-0.7 √(g d)).
+    Both part from it at other steps (up to 3 √(g d) on one grain): a contact one space
+    makes and the other just misses, after a difference a step earlier; not pymunk's."""
+    from grains.checkpoint import dumps
+
+    scene, dt = _flowing_scene(2000)
+    ours_off, theirs_off, cached = [], [], 0
+    for _ in range(STEPS_CHECKED):
+        payload = dumps(scene)
+        saved = [v for k, v in scene.space.__getstate__()["special"] if k == "arbiters"][0]
+        cached += sum(d["state"] == lib.CP_ARBITER_STATE_CACHED for d in saved)
+        ours, theirs = _restored(payload, pooled=True), _restored(payload, pooled=False)
+        for s in (scene, ours, theirs):
+            s.step(dt, 1)
+        want = np.array(scene.state_arrays())
+        ours_off.append(np.abs(np.array(ours.state_arrays()) - want).max())
+        theirs_off.append(np.abs(np.array(theirs.state_arrays()) - want).max())
+    assert cached > 0
+    ours_off, theirs_off = np.array(ours_off), np.array(theirs_off)
+    assert np.all(ours_off <= theirs_off + 1e-12), (ours_off, theirs_off)
+    assert np.count_nonzero(10 * ours_off < theirs_off) >= 3, (ours_off, theirs_off)
+
+
+#: Successive steps of the collapse restored and compared.
+STEPS_CHECKED = 30

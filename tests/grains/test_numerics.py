@@ -38,6 +38,20 @@ def test_study_tasks_change_one_thing():
     assert its == {"baseline": 30, "half_dt": 30, "triple_iterations": 90, "layers": 30}
 
 
+def test_every_variant_changes_exactly_one_parameter_of_the_baseline():
+    import dataclasses
+
+    from grains.numerics import VARIANTS
+    from grains.params import RunParams
+
+    base = RunParams(aspect=4.0, width=30.0, iterations=30, preparation="layers")
+    for name, variant in VARIANTS.items():
+        changed = [f.name for f in dataclasses.fields(RunParams)
+                   if getattr(variant(base), f.name) != getattr(base, f.name)]
+        assert len(changed) == (0 if name in ("baseline", "layers") else 1), (name, changed)
+    assert VARIANTS["rebuild"](base).rebuild_steps > 0 == base.rebuild_steps
+
+
 def test_study_on_a_layered_baseline_varies_the_preparation_back_to_the_cloud():
     tasks = study_tasks(7.7, 90.0, [0, 1], ["half_dt", "cloud"], "/tmp", iterations=30,
                         preparation="layers")

@@ -81,6 +81,8 @@ def _physics_kw(args) -> dict:
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of ``python -m grains``."""
+    from .numerics import VARIANTS
+
     parser = _Parser(prog="python -m grains",
                      description="pymunk discrete-grain collapses of planar columns "
                                  "(lengths in r0, times in t0 = sqrt(2 r0/g)).")
@@ -131,8 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--width", type=float, default=40.0)
     n.add_argument("--seeds", type=int, default=3)
     n.add_argument("--variants", default="baseline,half_dt,triple_iterations",
-                   help="comma list from: baseline,half_dt,triple_iterations,rough_floor,"
-                        "rolling_resistance,sleeping,layers,cloud")
+                   help="comma list from: " + ",".join(VARIANTS))
     n.add_argument("--workers", type=int, default=1)
     n.add_argument("--out", required=True, help="output CSV (run files go to CSV_runs/)")
     n.add_argument("--keep-runs", action="store_true", help="keep the run files")

@@ -84,3 +84,11 @@ def test_numerics_study_from_scratch(tmp_path):
     run_study(4.0, 30.0, range(3), ["half_dt", "triple_iterations"], csv_path, progress=False)
     out = compare_variants(pd.read_csv(csv_path))
     assert out["half_dt"]["within_scatter"] and out["triple_iterations"]["within_scatter"]
+
+
+def test_the_command_line_lists_every_variant():
+    from grains.cli import build_parser
+    from grains.numerics import VARIANTS
+
+    text = build_parser()._subparsers._group_actions[0].choices["numerics"].format_help()
+    assert all(name in "".join(text.split()) for name in VARIANTS)  # argparse wraps mid-word

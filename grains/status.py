@@ -74,6 +74,7 @@ def _describe(out, source, written, state) -> dict:
            "phase": state.phase, "aspect": p.aspect, "width": p.width, "seed": p.seed,
            "iterations": p.iterations, "dt": p.dt, "preparation": p.preparation,
            "grains": grains, "wall_s": float(state.wall_s), "resumed": int(state.resumed),
+           "rebuild_steps": int(p.rebuild_steps), "rebuilds": int(state.rebuilds),
            "steps": int(scene.steps_total),
            "us_per_grain_step": (1e6 * scene.stepping_s / (scene.steps_total * grains)
                                  if scene.steps_total and grains else None)}
@@ -104,8 +105,17 @@ def _describe(out, source, written, state) -> dict:
 
 
 def status(directory) -> list:
-    """:func:`run_status` of every unfinished run below ``directory``."""
-    return [run_status(out, source) for out, source in unfinished_runs(directory)]
+    """:func:`run_status` of every unfinished run below ``directory``; a run that finishes
+    (its work directory and parked file gone) between the listing and the reading is left
+    out, as a listing a moment later would."""
+    rows = []
+    for out, source in unfinished_runs(directory):
+        try:
+            rows.append(run_status(out, source))
+        except CheckpointError:
+            if os.path.exists(out + WORK_SUFFIX) or os.path.exists(out + PARKED_SUFFIX):
+                raise
+    return rows
 
 
 def to_lines(rows) -> list:
@@ -128,6 +138,8 @@ def to_lines(rows) -> list:
                      f"{c['rest_hold_t0']:g} t0")
         cost = (f"{r['wall_s'] / 3600:.2f} h wall so far, resumed {r['resumed']} times, "
                 f"{r['steps']} steps")
+        if r["rebuild_steps"]:
+            cost += f", rebuilt {r['rebuilds']} times (every {r['rebuild_steps']} steps)"
         if r["us_per_grain_step"] is not None:
             cost += f", {r['us_per_grain_step']:.1f} us per grain-step on average"
         if r["checkpoint_written_utc"]:

@@ -10,6 +10,7 @@ import signal
 import numpy as np
 import pytest
 
+from grains import status
 from grains.checkpoint import CHECKPOINT_NAME, load_checkpoint
 from grains.params import RunParams
 from grains.runner import FAULT_KILL_ENV, run, work_dir
@@ -39,6 +40,10 @@ def test_killed_and_resumed_rebuilding_run_is_the_uninterrupted_one_bit_for_bit(
     state = load_checkpoint(os.path.join(work_dir(killed), CHECKPOINT_NAME))
     assert state.phase == "collapse" and state.collapse.times[-1] >= kill_after_t0
     assert state.rebuilt_at_steps == state.scene.steps_total   # checkpointed at a rebuild
+    row = status.run_status(killed)
+    assert (row["rebuild_steps"], row["rebuilds"]) == (REBUILD_STEPS, state.rebuilds)
+    assert state.rebuilds > 0
+    assert f"rebuilt {state.rebuilds} times" in status.to_lines([row])[0]
     res = _cli(*RUN_ARGS, "--out", str(killed), "--resume")
     assert res.returncode == 0, res.stderr
     meta = json.loads(killed.with_suffix(".json").read_text())

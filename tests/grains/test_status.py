@@ -103,3 +103,15 @@ def test_status_cli_bad_input_is_one_line(tmp_path):
     empty.mkdir()
     res = _cli("status", str(empty))
     assert res.returncode == 0 and "no unfinished run" in res.stdout
+
+
+def test_a_run_that_finishes_between_the_listing_and_the_reading_is_left_out(
+        tmp_path, monkeypatch):
+    gone, live = tmp_path / "gone.npz", tmp_path / "live.npz"
+    _fake_work(live)                           # unreadable: a checkpoint of one byte
+    monkeypatch.setattr(status, "unfinished_runs",
+                        lambda directory: [(str(gone), status.WORK), (str(live), status.WORK)])
+    with pytest.raises(ValueError, match="live"):
+        status.status(tmp_path)                # a run still there that cannot be read: an error
+    shutil.rmtree(work_dir(live))
+    assert status.status(tmp_path) == []       # both finished meanwhile: nothing to report

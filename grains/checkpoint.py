@@ -104,7 +104,7 @@ class _WarmStart:
     warm-started with impulses from a contact that had ended: a kick the uninterrupted
     space never gets (``tests/grains/test_checkpoint.py``, a flowing collapse at a
     converged solver: never farther from the uninterrupted space than pymunk's restore,
-    and at some steps 1e-3 against 0.3-0.7 √(g d) off). Where no CACHED pair
+    and at some steps 1e-3 to 3e-2 against 0.33-0.74 √(g d) off). Where no CACHED pair
     touches, as in a settled packing, the two restores are equal bit for bit.
     """
 

@@ -232,7 +232,7 @@ def test_restore_of_a_flowing_space_steps_as_chipmunk_not_as_pymunks_restore():
     impulses; the pooled restore does not. With a converged solver (2 000 iterations),
     over 30 successive steps of a collapse, the pooled restore's next step is never
     farther from the uninterrupted space's than pymunk's restore's, and at least 10 times
-    nearer at 3 or more of them (6 of 30 when written: 1e-3 against 0.3-0.7 √(g d)).
+    nearer at 3 or more of them (6 of 30 when written: 1e-3 to 3e-2 against 0.33-0.74 √(g d)).
     Both part from it at other steps (up to 3 √(g d) on one grain): a contact one space
     makes and the other just misses, after a difference a step earlier; not pymunk's."""
     from grains.checkpoint import dumps

@@ -33,6 +33,8 @@ WIDTH_COLUMNS = ("grains", "runout", "runout_thick", "final_height", "duration_9
 #: (the paper's numbers: :mod:`infra.paper`).
 LAW_PREFACTOR, LAW_EXPONENT = GRAINS_LAW
 PAPER_RUNOUT_77, PAPER_TINF_77 = GRAINS_A77["runout"], GRAINS_A77["duration"]
+#: Target aspects a sweep needs for its power-law fits in a.
+MIN_SWEEP_ASPECTS = 2
 
 
 def _stats(values):
@@ -50,13 +52,16 @@ def summarise_data(data_dir, iterations: int = REFERENCE_ITERATIONS,
     out = {"iterations": int(iterations), "preparation": str(preparation),
            "sweep_width": width}
     sweep = runs[runs["width"] == width].sort_values(["aspect", "seed"])
-    for column in ("runout", "runout_thick", "final_height", "duration_99", "duration",
-                   "t_front99"):
-        fit = fit_power_law(sweep["aspect_measured"], sweep[column])
-        out[f"sweep_fit_{column}"] = fit.to_dict()
     small = sweep[sweep["aspect"] <= 10]
-    out["sweep_fit_runout_a_le_10"] = fit_power_law(small["aspect_measured"],
-                                                    small["runout"]).to_dict()
+    # a law in a needs aspects apart: at one target aspect the measured aspects
+    # differ by the packing's seed scatter only, and the fit is ill-posed
+    out["sweep_aspects"] = sorted(float(a) for a in sweep["aspect"].unique())
+    fits = {f"sweep_fit_{c}": (sweep, c) for c in ("runout", "runout_thick", "final_height",
+                                                   "duration_99", "duration", "t_front99")}
+    fits["sweep_fit_runout_a_le_10"] = (small, "runout")
+    for key, (table, column) in fits.items():
+        out[key] = (fit_power_law(table["aspect_measured"], table[column]).to_dict()
+                    if table["aspect"].nunique() >= MIN_SWEEP_ASPECTS else None)
     out["sweep_per_aspect"] = {float(a): {c: _stats(g[c]) for c in PER_RUN}
                                for a, g in sweep.groupby("aspect")}
     out["law_at_sweep"] = {float(a): LAW_PREFACTOR * s["aspect_measured"]["mean"] ** LAW_EXPONENT
@@ -104,7 +109,10 @@ def to_markdown(s: dict) -> str:
                       ("sweep_fit_duration_99", "t∞/t0 (99 % at rest)"),
                       ("sweep_fit_duration", "t∞/t0 (all at rest)"),
                       ("sweep_fit_t_front99", "t∞/t0 (thick front at 99 % of final)")):
-        lines.append(f"| {name} | {_fmt_fit(s[key])} |")
+        fit = s[key]
+        lines.append(f"| {name} | " + (_fmt_fit(fit) if fit is not None else
+                                        f"not fitted: fewer than {MIN_SWEEP_ASPECTS} aspects "
+                                        "in the sweep") + " |")
     lines += ["", "### Aspect sweep per aspect (mean ± std over seeds)", "",
               "| a (target) | a measured | N | runout | 3.25 a^0.7 | runout thick | h∞/r0 "
               "| t∞ (all) | t∞ (99 %) | t∞ (front) | strays | wall s |", "|---" * 12 + "|"]

@@ -58,3 +58,14 @@ def test_summary_cli_bad_series_is_one_line_and_exit_2(capsys):
     assert main(["summary", DATA, "--iterations", "7"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error:")
+
+
+def test_a_series_at_one_aspect_fits_no_law_in_a():
+    # iter90_layers_a4_w*: the a = 4 width series at 90 iterations, one aspect only;
+    # a power law in a over one target aspect would be fitted on the packing's scatter
+    one = summarise_data(DATA, iterations=90, preparation="layers")
+    assert one["sweep_aspects"] == [4.0]
+    assert all(one[k] is None for k in one if k.startswith("sweep_fit_"))
+    assert {30.0, 40.0, 60.0, 90.0} <= set(one["width_study"][4.0])
+    text = to_markdown(one)
+    assert "not fitted: fewer than 2 aspects" in text and "inf" not in text

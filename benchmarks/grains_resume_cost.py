@@ -5,7 +5,7 @@ own ``malloc``; in a packing at rest those arbiters last for the rest of the
 run and every solver iteration touches them. ``grains.checkpoint`` restores a
 space without them and replays their warm start instead (docs/grains.md,
 "Resumed runs stepped four times slower"). For one checkpoint (a run's work
-directory ``checkpoint.pkl`` or the one inside a parked ``.parked.tar.gz``)
+directory ``checkpoint.pkl`` or the one inside a parked ``.parked.tar.xz`` or ``.parked.tar.gz``)
 this benchmark steps, each in its own process so that nothing but the
 restore differs:
 
@@ -53,10 +53,11 @@ HEAD = ["restore", "grains", "iterations", "s / step", "x pooled", "max |state -
 def read_payload(path: str) -> bytes:
     """The pickled state of a checkpoint file or of a parked run's archive."""
     from grains.checkpoint import MAGIC
-    from grains.parking import PARKED_SUFFIX, read_parked_checkpoint
+    from grains.parking import PARKED_SUFFIXES, read_parked_checkpoint
 
-    if path.endswith(PARKED_SUFFIX):
-        blob = read_parked_checkpoint(path[:-len(PARKED_SUFFIX)])
+    suffix = next((s for s in PARKED_SUFFIXES if path.endswith(s)), None)
+    if suffix is not None:
+        blob = read_parked_checkpoint(path[:-len(suffix)])
     else:
         with open(path, "rb") as fh:
             blob = fh.read()
@@ -118,7 +119,7 @@ def _gap(state, ref) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("checkpoint", help="checkpoint.pkl or OUT.npz.parked.tar.gz")
+    ap.add_argument("checkpoint", help="checkpoint.pkl or OUT.npz.parked.tar.xz (or .tar.gz)")
     ap.add_argument("--steps", type=int, default=3, help="steps per timed block")
     ap.add_argument("--repeats", type=int, default=2, help="timed blocks per restore")
     args = ap.parse_args(argv)

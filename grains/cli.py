@@ -299,7 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pk2 = sub.add_parser("park", help="pack unfinished runs into committable files",
                          description="Pack the work directory (checkpoint and frames) of every "
-                                     "unfinished run under DIRECTORY into OUT.npz.parked.tar.gz, "
+                                     "unfinished run under DIRECTORY into OUT.npz.parked.tar.xz, "
                                      "a file git keeps (the work directories are ignored), so a "
                                      "run longer than a session can be committed and continued "
                                      "elsewhere: --resume restores a parked run whose work "

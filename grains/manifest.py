@@ -4,7 +4,7 @@ import json
 import os
 
 from .atomic import sha256_file, write_json
-from .parking import PARKED_SUFFIX
+from .parking import PARKED_SUFFIXES
 
 MANIFEST_NAME = "MANIFEST.json"
 
@@ -14,7 +14,7 @@ def _files(directory):
         dirs[:] = sorted(d for d in dirs if not d.endswith(".partial"))
         for name in sorted(files):
             # parked unfinished runs are transient, like their work directories
-            if name == MANIFEST_NAME or name.startswith(".") or name.endswith(PARKED_SUFFIX):
+            if name == MANIFEST_NAME or name.startswith(".") or name.endswith(PARKED_SUFFIXES):
                 continue
             path = os.path.join(root, name)
             yield os.path.relpath(path, directory).replace(os.sep, "/"), path

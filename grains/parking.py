@@ -4,7 +4,7 @@ A run streams its frames and checkpoints to ``OUT.npz.partial/``
 (:func:`grains.runner.work_dir`), which git ignores: a machine that keeps only
 what is committed loses it, and a run longer than a working session (a 120 d
 box at a = 7.7 takes about 5 h of a core) could then never finish.
-:func:`park_run` packs that directory into ``OUT.npz.parked.tar.gz``
+:func:`park_run` packs that directory into ``OUT.npz.parked.tar.xz``
 (:data:`PARKED_SUFFIX`), a file that can be committed; ``--resume``
 (:func:`grains.runner.run`) restores it when the work directory has no
 checkpoint, and a finished run deletes it.
@@ -14,28 +14,44 @@ file is then at least as long as the checkpoint says, and the frames a live run
 writes after it are dropped on resume (``FrameWriter`` truncates to the
 checkpoint's count), so a run can be parked while it runs. Members are plain
 file names, read back only from archives this module wrote (names are checked,
-nothing outside the work directory is written). gzip's header carries no time,
-so parking the same files twice gives the same bytes.
+nothing outside the work directory is written). Neither xz's container nor the
+members carry a time, so parking the same files twice gives the same bytes.
+
+xz, not gzip: a 65 000-grain checkpoint (60 MB) packs to 15.0 MB against
+gzip's 17.4 (23 Dec 2026), and two such parked runs must fit the data budget
+beside the stored runs. Files parked with gzip (``OUT.npz.parked.tar.gz``,
+:data:`OLD_PARKED_SUFFIXES`) are still found, restored and discarded; parking
+such a run again writes the xz file and removes the gzip one.
 """
 from __future__ import annotations
 
 import glob
-import gzip
 import io
+import lzma
 import os
 import tarfile
 
 from .atomic import atomic_path, atomic_write_bytes
 from .checkpoint import CHECKPOINT_NAME
 
-#: Suffix of a parked run, after the run's ``.npz``.
-PARKED_SUFFIX = ".parked.tar.gz"
+#: Suffix of a parked run, after the run's ``.npz`` (what :func:`park_run` writes).
+PARKED_SUFFIX = ".parked.tar.xz"
+#: Suffixes of runs parked by earlier versions (read, never written).
+OLD_PARKED_SUFFIXES = (".parked.tar.gz",)
+#: Every suffix a parked run may have, the current one first.
+PARKED_SUFFIXES = (PARKED_SUFFIX,) + OLD_PARKED_SUFFIXES
+#: xz preset of a parked file (6: xz's default; 9 packs a checkpoint hardly smaller).
+XZ_PRESET = 6
 #: Suffix of a run's work directory (:func:`grains.runner.work_dir`).
 WORK_SUFFIX = ".partial"
 
 
 def parked_path(out) -> str:
-    """``OUT.npz.parked.tar.gz`` of the run writing ``out``."""
+    """The parked file of the run writing ``out``: the one that exists (the current
+    suffix first), else ``OUT.npz`` + :data:`PARKED_SUFFIX`."""
+    for suffix in PARKED_SUFFIXES:
+        if os.path.isfile(os.fspath(out) + suffix):
+            return os.fspath(out) + suffix
     return os.fspath(out) + PARKED_SUFFIX
 
 
@@ -55,17 +71,20 @@ def park_run(out) -> dict:
         raise ValueError(f"{out}: no checkpoint in {wd} to park")
     others = sorted(n for n in os.listdir(wd)
                     if n != CHECKPOINT_NAME and os.path.isfile(os.path.join(wd, n)))
-    target = parked_path(out)
+    target = os.fspath(out) + PARKED_SUFFIX
     with atomic_path(target) as tmp:
         with open(tmp, "wb") as raw, \
-                gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0) as gz, \
-                tarfile.open(fileobj=gz, mode="w", format=tarfile.PAX_FORMAT) as tar:
+                lzma.LZMAFile(raw, mode="wb", preset=XZ_PRESET) as xz, \
+                tarfile.open(fileobj=xz, mode="w", format=tarfile.PAX_FORMAT) as tar:
             for name in [CHECKPOINT_NAME] + others:
                 with open(os.path.join(wd, name), "rb") as fh:
                     data = fh.read()     # the checkpoint first: see the module docstring
                 info = tarfile.TarInfo(name)
                 info.size, info.mtime, info.mode = len(data), 0, 0o644
                 tar.addfile(info, io.BytesIO(data))
+    for suffix in OLD_PARKED_SUFFIXES:      # one parked file per run: the newest
+        if os.path.exists(os.fspath(out) + suffix):
+            os.remove(os.fspath(out) + suffix)
     return {"run": os.fspath(out), "parked": target, "bytes": os.path.getsize(target)}
 
 
@@ -80,7 +99,7 @@ def unpark_run(out) -> bool:
     if not os.path.isfile(target) or os.path.isfile(os.path.join(wd, CHECKPOINT_NAME)):
         return False
     try:
-        with tarfile.open(target, mode="r:gz") as tar:
+        with tarfile.open(target, mode="r:*") as tar:    # xz, or gzip if parked before
             members = _checked_members(tar, target)
             os.makedirs(wd, exist_ok=True)
             for m in members:
@@ -95,7 +114,7 @@ def read_parked_checkpoint(out) -> bytes:
     without restoring anything (ValueError if it is missing or not a parked run)."""
     target = parked_path(out)
     try:
-        with tarfile.open(target, mode="r:gz") as tar:
+        with tarfile.open(target, mode="r:*") as tar:
             _checked_members(tar, target)
             return tar.extractfile(CHECKPOINT_NAME).read()
     except (tarfile.TarError, OSError, EOFError) as exc:
@@ -115,10 +134,10 @@ def _checked_members(tar, target) -> list:
 
 
 def discard_parked(out) -> None:
-    """Remove the parked file of a finished run, if any."""
-    target = parked_path(out)
-    if os.path.exists(target):
-        os.remove(target)
+    """Remove the parked file of a finished run, if any (of every suffix)."""
+    for suffix in PARKED_SUFFIXES:
+        if os.path.exists(os.fspath(out) + suffix):
+            os.remove(os.fspath(out) + suffix)
 
 
 def park(directory) -> list:
@@ -138,7 +157,8 @@ def checkpointed_runs(directory) -> list:
 
 def parked_runs(directory) -> list:
     """``OUT.npz`` of every run below ``directory`` with a parked file, in path order."""
-    return _runs_with(directory, PARKED_SUFFIX, os.path.isfile)
+    return sorted(set().union(*(_runs_with(directory, suffix, os.path.isfile)
+                                for suffix in PARKED_SUFFIXES)))
 
 
 def _runs_with(directory, suffix, keep) -> list:

@@ -5,7 +5,7 @@ sessions (:mod:`grains.parking`), shows nothing of its progress but its
 checkpoint. :func:`status` reads, for every unfinished run under a directory,
 the checkpoint its ``--resume`` would continue from: the work directory's
 ``OUT.npz.partial/checkpoint.pkl`` if there is one, else the one inside
-``OUT.npz.parked.tar.gz`` (the same precedence as :func:`grains.runner.run`).
+``OUT.npz.parked.tar.xz`` (the same precedence as :func:`grains.runner.run`).
 Nothing is written or restored.
 
 Reported per run (times of the preparation in sqrt(d/g), of the collapse in
@@ -33,7 +33,7 @@ import os
 
 from .checkpoint import CHECKPOINT_NAME, load_checkpoint, loads_checkpoint
 from .errors import CheckpointError
-from .parking import (PARKED_SUFFIX, WORK_SUFFIX, checkpointed_runs, parked_runs,
+from .parking import (WORK_SUFFIX, checkpointed_runs, parked_path, parked_runs,
                       read_parked_checkpoint)
 
 #: Where a run's checkpoint was read from.
@@ -60,7 +60,7 @@ def run_status(out, source=None) -> dict:
                                                   datetime.timezone.utc)
         written = written.isoformat(timespec="seconds")
     else:
-        state = loads_checkpoint(read_parked_checkpoint(out), out + PARKED_SUFFIX)
+        state = loads_checkpoint(read_parked_checkpoint(out), parked_path(out))
         written = None                       # an archive holds no time (reproducible bytes)
     if not hasattr(state, "params") or not hasattr(state, "phase"):
         raise CheckpointError(f"checkpoint of {out}: not a run state")
@@ -113,7 +113,7 @@ def status(directory) -> list:
         try:
             rows.append(run_status(out, source))
         except CheckpointError:
-            if os.path.exists(out + WORK_SUFFIX) or os.path.exists(out + PARKED_SUFFIX):
+            if os.path.exists(out + WORK_SUFFIX) or os.path.exists(parked_path(out)):
                 raise
     return rows
 

@@ -126,3 +126,32 @@ def test_a_parked_run_resumes_as_its_work_directory_would(tmp_path):
 def test_park_cli_bad_directory_is_one_line():
     res = _cli("park", "/nonexistent-dir")
     assert res.returncode == 2 and res.stderr.count("\n") == 1
+
+
+def _gzip_park(out, wd):
+    """Park ``wd`` as earlier versions did: a gzip tar, the checkpoint first."""
+    with tarfile.open(str(out) + ".parked.tar.gz", "w:gz") as tar:
+        for name in [CHECKPOINT_NAME] + sorted(n for n in os.listdir(wd) if n != CHECKPOINT_NAME):
+            tar.add(os.path.join(wd, name), arcname=name)
+
+
+def test_a_run_parked_with_gzip_is_still_found_restored_and_replaced(tmp_path):
+    # runs parked before the xz format (OUT.npz.parked.tar.gz, committed) must resume
+    out, wd = _work(tmp_path)
+    before = _contents(wd)
+    _gzip_park(out, wd)
+    shutil.rmtree(wd)
+    assert parking.parked_path(out) == str(out) + ".parked.tar.gz"
+    assert parking.parked_runs(tmp_path) == [str(out)]
+    assert parking.read_parked_checkpoint(out) == before[CHECKPOINT_NAME]
+    assert parking.unpark_run(out) is True and _contents(wd) == before
+    info = parking.park_run(out)               # parked again: xz, and the gzip file goes
+    assert info["parked"] == str(out) + parking.PARKED_SUFFIX
+    assert sorted(os.listdir(tmp_path)) == sorted([os.path.basename(wd),
+                                                   os.path.basename(info["parked"])])
+    assert not os.path.exists(str(out) + ".parked.tar.gz")
+    with open(info["parked"], "rb") as fh:
+        assert fh.read(6) == b"\xfd7zXZ\x00"    # the xz magic
+    _gzip_park(out, wd)                         # both present: discard removes both
+    parking.discard_parked(out)
+    assert not any(os.path.exists(str(out) + s) for s in parking.PARKED_SUFFIXES)

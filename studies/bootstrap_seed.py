@@ -17,6 +17,8 @@ import numpy as np
 
 from grains import continuum as gc
 
+from _emit import emit
+
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -42,12 +44,7 @@ def main(argv=None):
             lines.append(f"| {aspect:g} | {q} | {100 * ref['half_width_relative']:.1f} | "
                          f"{hw.min():.1f} | {np.median(hw):.1f} | {hw.max():.1f} | "
                          f"{fixed}/{args.seeds} |")
-    text = "\n".join(lines)
-    print(text)
-    if args.out:
-        with open(args.out, "w") as fh:
-            fh.write(text + "\n")
-    return 0
+    return emit(lines, args.out)
 
 
 if __name__ == "__main__":

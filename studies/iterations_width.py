@@ -22,6 +22,8 @@ import numpy as np
 
 from grains import continuum as gc
 
+from _emit import emit
+
 QUANTITIES = ("runout", "runout_thick_r0", "duration_99", "final_height", "packing_fraction")
 
 
@@ -107,12 +109,7 @@ def main(argv=None):
         if set(ref["width"]) != set(widths):
             lines.append(fit_line(f"{n_ref} it, all {len(set(ref['width']))} widths", ref, q,
                                   args.bootstrap))
-    text = "\n".join(lines)
-    print(text)
-    if args.out:
-        with open(args.out, "w") as fh:
-            fh.write(text + "\n")
-    return 0
+    return emit(lines, args.out)
 
 
 if __name__ == "__main__":

@@ -17,9 +17,10 @@ file names, read back only from archives this module wrote (names are checked,
 nothing outside the work directory is written). Neither xz's container nor the
 members carry a time, so parking the same files twice gives the same bytes.
 
-xz, not gzip: a 65 000-grain checkpoint (60 MB) packs to 15.0 MB against
-gzip's 17.4 (23 Dec 2026), and two such parked runs must fit the data budget
-beside the stored runs. Files parked with gzip (``OUT.npz.parked.tar.gz``,
+xz, not gzip: a 59 MB checkpoint of a 65 000-grain run packed to 15.0 MB
+with ``xz -6`` against 17.4 with ``gzip -6`` (the command-line tools, 23 Dec
+2026), and two such parked runs must fit the data budget beside the stored
+runs. Files parked with gzip (``OUT.npz.parked.tar.gz``,
 :data:`OLD_PARKED_SUFFIXES`) are still found, restored and discarded; parking
 such a run again writes the xz file and removes the gzip one.
 """
@@ -40,7 +41,7 @@ PARKED_SUFFIX = ".parked.tar.xz"
 OLD_PARKED_SUFFIXES = (".parked.tar.gz",)
 #: Every suffix a parked run may have, the current one first.
 PARKED_SUFFIXES = (PARKED_SUFFIX,) + OLD_PARKED_SUFFIXES
-#: xz preset of a parked file (6: xz's default; 9 packs a checkpoint hardly smaller).
+#: xz preset of a parked file (xz's default).
 XZ_PRESET = 6
 #: Suffix of a run's work directory (:func:`grains.runner.work_dir`).
 WORK_SUFFIX = ".partial"

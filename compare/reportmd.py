@@ -458,8 +458,10 @@ def continuum_status(r, q) -> dict:
         why.append(f"the interval, ± {100 * half:.1f} %, is wider than ± "
                    f"{100 * FIXED_HALF_WIDTH:g} %")
     if not limit_fixed:
-        why.append("the widths prefer a form without a limit (a power exponent at its bound, "
-                   "or growth as ln W)")
+        # both bounds count: at P_MIN the approach is slower than any allowed power
+        # (towards ln W), at P_MAX the fit is pinned by the narrowest boxes
+        why.append("the widths do not fix the form (a power exponent at a bound of its "
+                   "grid, or growth as ln W predicting better)")
     return {"where": where, "difference": (s - lim) / lim, "half_width": half,
             "fixed": not why, "why_not_fixed": "; ".join(why), "sw": s, "sw_error": e,
             "limit": lim, "interval": (lo, hi)}

@@ -379,11 +379,13 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED,
     # fits c + b ln W as well as a line, with b ~ 0, and has a limit
     s_lo, s_hi = growth["slope_interval"]
     growth["preferred"] = _log_beats(scored, fit["form"], growth, y) and (s_lo > 0 or s_hi < 0)
-    at_bound = fit["form"] == "power" and (fit["p"] <= P_MIN + 1e-9 or fit["p"] >= P_MAX - 1e-9)
+    p_bound = power_bound(fit)
+    at_bound = p_bound is not None
     return {"form": fit["form"], "limit": fit["limit"], "p": fit["p"],
             # the power form's exponent at the edge of its grid: the data want a
             # slower (or faster) approach than any allowed power, the limit is not fixed
             "p_at_bound": bool(at_bound),
+            "p_bound": p_bound,
             # Q = c + b ln W, the unbounded alternative: preferred means no limit is shown
             "log_growth": growth,
             "limit_fixed": not at_bound and not growth["preferred"],
@@ -489,11 +491,25 @@ def to_markdown(result: dict) -> str:
     return "\n".join(lines)
 
 
+def power_bound(fit: dict):
+    """``"lower"`` or ``"upper"`` when a power-form fit's exponent sits at that edge of
+    its grid (``P_MIN``: an approach slower than any allowed power, towards ln W;
+    ``P_MAX``: faster than any, the fit pinned by the narrowest widths), else None."""
+    if fit["form"] != "power":
+        return None
+    if fit["p"] <= P_MIN + 1e-9:
+        return "lower"
+    if fit["p"] >= P_MAX - 1e-9:
+        return "upper"
+    return None
+
+
 def form_label(lim: dict) -> str:
     """The chosen form of a :func:`limit`, with why its limit is not fixed, if it is not."""
     label = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "")
     if lim["p_at_bound"]:
-        label += " (p at its bound: limit not fixed)"
+        where = lim.get("p_bound")          # absent in results stored before the key
+        label += f" (p at its {where + ' ' if where else ''}bound: limit not fixed)"
     if lim["log_growth"]["preferred"]:
         label += " (c + b ln W predicts better: the widths show no convergence)"
     return label

@@ -104,6 +104,25 @@ def test_converging_data_keep_their_limit():
     assert res["log_growth"]["lowo"] > res["forms"][res["form"]]["lowo"]
 
 
+@pytest.mark.parametrize("law, bound", [
+    (lambda x: 10.0 - 4.0 * x ** 0.1, "lower"),    # slower than any allowed power
+    (lambda x: 10.0 + 1e7 * x ** 5, "upper"),      # faster: pinned by the narrow boxes
+])
+def test_a_power_pinned_at_either_bound_says_which_and_fixes_no_limit(law, bound):
+    w = np.repeat(np.append(WIDTHS, 180.0), 2)
+    res = gc.limit(1.0 / w, law(1.0 / w), w, bootstrap=20)
+    assert res["form"] == "power" and res["p_bound"] == bound
+    assert res["p_at_bound"] and not res["limit_fixed"]
+    assert f"p at its {bound} bound" in gc.form_label(res)
+
+
+def test_a_power_inside_its_grid_has_no_bound():
+    assert gc.power_bound({"form": "power", "p": 1.0}) is None
+    assert gc.power_bound({"form": "linear", "p": None}) is None
+    assert gc.power_bound({"form": "power", "p": gc.P_MIN}) == "lower"
+    assert gc.power_bound({"form": "power", "p": gc.P_MAX}) == "upper"
+
+
 def test_leave_one_width_out_needs_enough_widths():
     assert gc.usable_forms(2) == []
     assert gc.usable_forms(3) == ["linear"]

@@ -384,7 +384,7 @@ def limit(x, y, groups, bootstrap: int = BOOTSTRAP, seed: int = BOOTSTRAP_SEED,
     return {"form": fit["form"], "limit": fit["limit"], "p": fit["p"],
             # the power form's exponent at the edge of its grid: the data want a
             # slower (or faster) approach than any allowed power, the limit is not fixed
-            "p_at_bound": bool(at_bound),
+            "p_at_bound": at_bound,
             "p_bound": p_bound,
             # Q = c + b ln W, the unbounded alternative: preferred means no limit is shown
             "log_growth": growth,
@@ -508,8 +508,7 @@ def form_label(lim: dict) -> str:
     """The chosen form of a :func:`limit`, with why its limit is not fixed, if it is not."""
     label = lim["form"] + (f" p = {lim['p']:.2f}" if lim["p"] else "")
     if lim["p_at_bound"]:
-        where = lim.get("p_bound")          # absent in results stored before the key
-        label += f" (p at its {where + ' ' if where else ''}bound: limit not fixed)"
+        label += f" (p at its {lim['p_bound']} bound: limit not fixed)"
     if lim["log_growth"]["preferred"]:
         label += " (c + b ln W predicts better: the widths show no convergence)"
     return label

@@ -83,9 +83,7 @@ def park_run(out) -> dict:
                 info = tarfile.TarInfo(name)
                 info.size, info.mtime, info.mode = len(data), 0, 0o644
                 tar.addfile(info, io.BytesIO(data))
-    for suffix in OLD_PARKED_SUFFIXES:      # one parked file per run: the newest
-        if os.path.exists(os.fspath(out) + suffix):
-            os.remove(os.fspath(out) + suffix)
+    _remove_parked(out, OLD_PARKED_SUFFIXES)     # one parked file per run: the newest
     return {"run": os.fspath(out), "parked": target, "bytes": os.path.getsize(target)}
 
 
@@ -136,7 +134,11 @@ def _checked_members(tar, target) -> list:
 
 def discard_parked(out) -> None:
     """Remove the parked file of a finished run, if any (of every suffix)."""
-    for suffix in PARKED_SUFFIXES:
+    _remove_parked(out, PARKED_SUFFIXES)
+
+
+def _remove_parked(out, suffixes) -> None:
+    for suffix in suffixes:
         if os.path.exists(os.fspath(out) + suffix):
             os.remove(os.fspath(out) + suffix)
 

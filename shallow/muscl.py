@@ -46,7 +46,7 @@ CFL_MAX = 0.5
 LIMITERS = {"minmod": 0, "mc": 1}
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def limited_slope(d_minus, d_plus, limiter):
     """Limited cell slope (times dx) from the one-sided differences."""
     s = 1.0 if d_plus > 0.0 else -1.0

@@ -60,9 +60,10 @@ def sources_table() -> str:
     return "\n".join(lines)
 
 
-def to_json(table, meta, path=None) -> dict:
-    """Everything the command prints with --json (laws with sources, per law, claims)."""
-    claims = build_claims(table)
+def to_json(table, meta, path=None, claims=None) -> dict:
+    """Everything the command prints with --json (laws with sources, per law, claims);
+    ``claims``: :func:`build_claims` of ``table`` when the caller has them."""
+    claims = build_claims(table) if claims is None else claims
     return {"table": path, "table_meta": {k: meta.get(k) for k in (
                 "setting", "resolution", "fine_resolution", "mu_grid", "made", "versions",
                 "matched_mu_on_grid", "error")},
@@ -72,9 +73,9 @@ def to_json(table, meta, path=None) -> dict:
             "claims": [c.as_dict() for c in claims]}
 
 
-def section(table, meta, figure_name=FIGURE_NAME) -> list:
-    """The report section's markdown lines."""
-    claims = build_claims(table)
+def section(table, meta, figure_name=FIGURE_NAME, claims=None) -> list:
+    """The report section's markdown lines (``claims`` as in :func:`to_json`)."""
+    claims = build_claims(table) if claims is None else claims
     res = meta.get("resolution", {})
     n_claims = sum(c.verdict != NO_CLAIM for c in claims)
     n_hold = sum(c.verdict == HOLDS for c in claims)
@@ -96,17 +97,27 @@ def section(table, meta, figure_name=FIGURE_NAME) -> list:
             "`python -m compare experiments --json` prints).", ""]
 
 
-def add_to_report(out_dir, path=DEFAULT_PATH) -> list:
-    """Draw the figure and write the JSON into ``out_dir``; the section's markdown lines."""
+def add_to_report(out_dir, path=DEFAULT_PATH, draw_once=None) -> list:
+    """Draw the figure and write the JSON into ``out_dir``; the section's markdown lines.
+
+    ``draw_once(target, files, modules, plot)`` (the report's
+    :func:`compare.report.stagecache.draw_once`) may skip a figure already drawn from the
+    same saved table by the same code; without it the figure is always drawn.
+    """
     from .figure import plot
     try:
         table, meta = load(path)
     except ValueError as exc:
         return ["## Against the laboratory experiments (issue 38)", "",
                 f"Not shown: {exc} (`python -m compare experiments --compute` makes it).", ""]
-    plot(table, meta, os.path.join(out_dir, FIGURE_NAME))
+    claims = build_claims(table)
+    target = os.path.join(out_dir, FIGURE_NAME)
+    if draw_once is None:
+        plot(table, meta, target)
+    else:
+        draw_once(target, [path], (plot.__module__,), lambda: plot(table, meta, target))
     from shallow.storage import atomic_write_bytes
     atomic_write_bytes(os.path.join(out_dir, JSON_NAME),
-                       (json.dumps(to_json(table, meta, path), indent=1, default=float)
+                       (json.dumps(to_json(table, meta, path, claims), indent=1, default=float)
                         + "\n").encode())
-    return section(table, meta)
+    return section(table, meta, claims=claims)

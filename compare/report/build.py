@@ -82,6 +82,7 @@ from ..calibrate import PAPER_MU, calibrate
 from .animate import ANIMATION_ASPECT, save_animation_profiles
 from ..dynamics import (COMPARISON_COLUMNS, GRAIN_T_INF, comparison_rows, dynamics, pick_width,
                        setting_summary)
+from ..experiments.report import JSON_NAME as EXPERIMENTS_JSON
 from ..grainruns import default_data_dir, find_runs, reference_width
 from ..laws import fit_laws
 from ..saved import DYNAMICS_KIND, dynamics_path, has_profiles
@@ -197,16 +198,28 @@ def _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner, studie
     with stages.stage("calibration", f"mu at the measured aspects, {scheme_name(setting.numerics)},"
                       f" {cells.describe()}") as st:
         if len(runs):
-            cal = calibrate(reference_width(runs), n_boot=100 if quick else n_boot,
-                            model=SweepModel(runner, cells))
-            cal["grains_dir"] = os.path.abspath(grains_dir)
-            cal["setting"] = setting.as_dict()
+            ref, boot = reference_width(runs), 100 if quick else n_boot
+
+            def calibration():
+                cal = calibrate(ref, n_boot=boot, model=SweepModel(runner, cells))
+                cal["grains_dir"] = os.path.abspath(grains_dir)
+                cal["setting"] = setting.as_dict()
+                write_json(os.path.join(out_dir, "calibration.json"), cal)
+                # what the later stages read, as the JSON file holds it
+                with open(os.path.join(out_dir, "calibration.json")) as fh:
+                    return json.load(fh)
+            # its bootstrap re-minimises the misfit hundreds of times: a warm report's
+            # largest stage when recomputed, so it is cached like the solver's stages
+            cal = cache.run("calibration", out_dir, {"runs": ref, "n_boot": boot,
+                                                     "setting": setting,
+                                                     "grains_dir": os.path.abspath(grains_dir)},
+                            STAGE_MODULES, calibration)
             st["done"] = f"mu = {cal['mu']:.4f}"
         else:
             cal = {"mu": None, "interval": [None, None], "n_runs": 0,
                    "note": f"no grain runs found in {os.path.abspath(grains_dir)}"}
             st["done"] = "no grain runs"
-        write_json(os.path.join(out_dir, "calibration.json"), cal)
+            write_json(os.path.join(out_dir, "calibration.json"), cal)
 
     specs = sweep_specs(quick, cells, cal["mu"])
     with stages.stage("sweeps", f"{sum(len(p) for p in specs.values())} runs on "
@@ -469,6 +482,8 @@ def ensure_out_dir(out_dir) -> None:
 #: The figures' code (their key in :func:`figures_key`): the figure modules and the film.
 FIGURE_MODULES = ("compare.report.figures", "compare.report.animate")
 source_digest(FIGURE_MODULES)       # now: the sources of the code this process runs
+#: Result files written after the figures (by report.md's sections), which no figure reads.
+AFTER_FIGURES = (EXPERIMENTS_JSON,)
 #: The stamp, in the output directory, of the results the figures there were drawn from.
 FIGURES_STAMP = ".figures.sha256"
 
@@ -479,6 +494,10 @@ def figures_key(out_dir, names) -> str:
     items = []
     for n in sorted(os.listdir(out_dir)):
         path = os.path.join(out_dir, n)
+        # AFTER_FIGURES are written by report.md's sections, after the figures, which do not
+        # read them: counted, a first report's figures would never be reused by the second
+        if n in AFTER_FIGURES:
+            continue
         if os.path.isfile(path) and n.endswith((".csv", ".json", ".npz")):
             items.append([n, file_digest(path, arrays=n.endswith(".npz"))])
     blob = json.dumps({"results": items, "figures": sorted(names),

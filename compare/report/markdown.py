@@ -426,9 +426,10 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
     else:
         lines += ["Not done: " + cal.get("note", "no grain runs") + ".", ""]
     from compare.experiments.report import add_to_report    # issue 38: its own saved table
-    lines += add_to_report(out_dir)
+    from .stagecache import draw_once        # their figures drawn again only when changed
+    lines += add_to_report(out_dir, draw_once=draw_once)
     from compare.studies.predict.report import add_to_report as add_prediction    # issue 37: saved
-    lines += add_prediction(out_dir)
+    lines += add_prediction(out_dir, draw_once=draw_once)
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "
               "(+ `.deposits.npz`), `dynamics_a*.npz`, `laws.csv`, `extra_fits.csv`, "
               "`comparison.csv`, `accuracy.csv`, `width_study.csv`, `continuum*.csv`, "

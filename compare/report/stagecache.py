@@ -64,8 +64,23 @@ def _module_file(name, root, packages):
     return None
 
 
+_IMPORTS: dict = {}
+
+
 def _imports(path, module):
-    """Names of every module ``path`` (module ``module``) imports, anywhere in its body."""
+    """Names of every module ``path`` (module ``module``) imports, anywhere in its body.
+
+    Kept per (path, module, size, mtime): every digest of a process walks the same
+    few hundred files, and parsing each once is most of a warm report's digest time.
+    """
+    st = os.stat(path)
+    memo = (path, module, st.st_size, st.st_mtime_ns)
+    if memo not in _IMPORTS:
+        _IMPORTS[memo] = _parse_imports(path, module)
+    return list(_IMPORTS[memo])
+
+
+def _parse_imports(path, module):
     with open(path, "rb") as fh:
         tree = ast.parse(fh.read(), filename=path)
     package = module if path.endswith("__init__.py") else module.rpartition(".")[0]
@@ -193,6 +208,28 @@ def fingerprint(obj):
                 "fields": {f.name: fingerprint(getattr(obj, f.name))
                            for f in dataclasses.fields(obj)}}
     raise TypeError(f"inputs: no fingerprint for {type(obj).__name__} (give plain data)")
+
+
+def draw_once(target, files, modules, plot) -> bool:
+    """Call ``plot()`` to write the figure ``target`` unless it was drawn before from these
+    very ``files`` (their bytes) by this code (the sources of ``modules``).
+
+    The key is stamped beside the figure (``.NAME.sha256``), removed before drawing and
+    written after, so a drawing cut short is drawn again. Returns whether it drew.
+    """
+    key = hashlib.sha256(json.dumps({
+        "figure": os.path.basename(target), "files": [file_digest(f) for f in files],
+        "code": source_digest(tuple(modules))}, sort_keys=True).encode()).hexdigest()
+    stamp = os.path.join(os.path.dirname(target) or ".", f".{os.path.basename(target)}.sha256")
+    if os.path.exists(target) and os.path.exists(stamp):
+        with open(stamp) as fh:
+            if fh.read().strip() == key:
+                return False
+    with contextlib.suppress(FileNotFoundError):
+        os.unlink(stamp)
+    plot()
+    atomic_write_bytes(stamp, (key + "\n").encode())
+    return True
 
 
 def stage_key(name, inputs, modules, root=ROOT, packages=PACKAGES) -> str:

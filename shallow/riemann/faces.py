@@ -40,7 +40,7 @@ FaceArrays.__doc__ = """Outputs and scratch at the N+1 faces: mass and momentum 
 held faces, s_max / w, and the faces the regular formulas could not decide."""
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def face_flux(solver_id, L, R, gK, h_dry):
     """The registered solver ``solver_id`` (see shallow.riemann.SOLVERS) at one face,
     between the cell states L, R = (h, hu, u, sqrt h, c): (Fh, Fhu, smax, fallback)."""
@@ -52,7 +52,7 @@ def face_flux(solver_id, L, R, gK, h_dry):
     return Fh, Fhu, smax, 0
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def _store(j, flux, averages_l, averages_r, hold_slope, inv_face_width, Fh, Fhu, held, ratio):
     """Face j's flux (Fh, Fhu, smax), held if both cell averages (h, hu) are at rest
     and differ by at most ``hold_slope`` in depth. Plain arrays (not the

@@ -16,7 +16,7 @@ from numba import njit
 from .states import JIT, cell_state, momentum_carried
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def hlle_from_averages(L, R, ubar, cbar, gK, h_dry):
     """HLLE flux given the Roe averages ubar, cbar (shared with the Roe solver).
 
@@ -43,7 +43,7 @@ def hlle_from_averages(L, R, ubar, cbar, gK, h_dry):
     return (0.0 if empty else Fh), (0.0 if empty else Fhu), (0.0 if empty else smax)
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def hlle_flux_cells(L, R, gK, h_dry):
     """HLLE flux from two cell states with their derived quantities.
 

@@ -39,7 +39,7 @@ from .states import JIT, cell_state
 MARGIN = 1.0 - 1e-9   # the division-free transonic pre-test is looser than the exact one
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def roe_waves(L, R, gK):
     """Roe averages and wave strengths of the cell states L, R: (ubar, cbar, a1, a2)."""
     hL, huL, uL, sqL, _ = L
@@ -56,7 +56,7 @@ def roe_waves(L, R, gK):
     return ubar, cbar, a1, a2
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def roe_wet(L, R, gK, efix):
     r"""Roe flux between two wet cells in the regular case, without branches.
 
@@ -97,7 +97,7 @@ def roe_wet(L, R, gK, efix):
     return Fh, Fhu, smax, regular
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def roe_dry(L, R, gK, h_dry):
     """The flux the Roe solver takes where a side is dry: HLLE with Roe's averages.
 
@@ -107,13 +107,13 @@ def roe_dry(L, R, gK, h_dry):
     return hlle_from_averages(L, R, ubar, cbar, gK, h_dry)
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def is_dry_face(hL, hR, h_dry):
     """A face with a side at or below the dry tolerance (Roe takes HLLE there)."""
     return (hL <= h_dry) | (hR <= h_dry)
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def roe_regular(L, R, gK, h_dry, efix):
     """Roe flux at any face in the regular case, without branches.
 
@@ -135,7 +135,7 @@ def roe_regular(L, R, gK, h_dry, efix):
             dry | regular)
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def roe_flux_cells(L, R, gK, h_dry, efix):
     """Roe flux from two cell states with their derived quantities.
 

@@ -16,19 +16,19 @@ JIT = dict(cache=True, error_model="numpy")
 PASS = dict(JIT, _nrt=False)
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def momentum_carried(h, hu, h_dry):
     """Momentum a cell carries: zero in near-dry cells (h <= h_dry)."""
     return hu if h > h_dry else 0.0
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def velocity(h, hu, h_dry):
     """Depth-averaged velocity, zero in near-dry cells."""
     return hu / h if h > h_dry else 0.0
 
 
-@njit(inline="always", **JIT)
+@njit(forceinline=True, **JIT)
 def cell_state(h, hu, h_dry, sqrt_gK):
     """Derived quantities of one cell.
 

@@ -175,3 +175,23 @@ def test_the_many_grain_limit_is_keyed_by_the_runs_it_reads(tmp_path):
     assert width_series_files(tmp_path) == first
     (d / "a_s0.json").write_bytes(b'{"x": 1}')                     # a listed run's sidecar
     assert width_series_files(tmp_path) != first
+
+
+def test_draw_once_draws_again_only_when_its_input_or_the_figure_changes(tmp_path):
+    from compare.report.stagecache import draw_once
+    source, target, drawn = tmp_path / "table.csv", tmp_path / "fig.png", []
+    source.write_text("a\n1\n")
+
+    def plot():
+        drawn.append(1)
+        target.write_bytes(b"png")
+    mods = ("compare.experiments.figure",)
+    assert draw_once(str(target), [str(source)], mods, plot) is True
+    assert draw_once(str(target), [str(source)], mods, plot) is False      # same input: kept
+    source.write_text("a\n2\n")
+    assert draw_once(str(target), [str(source)], mods, plot) is True       # input changed
+    target.unlink()
+    assert draw_once(str(target), [str(source)], mods, plot) is True       # figure gone
+    assert draw_once(str(target), [str(source)], ("infra.paper",),
+                     plot) is True                                         # other code
+    assert len(drawn) == 4

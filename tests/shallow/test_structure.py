@@ -105,7 +105,8 @@ def compiled_calls():
                 continue
             for dec in node.decorator_list:
                 if isinstance(dec, ast.Call) and getattr(dec.func, "id", None) == "njit":
-                    inline = any(k.arg == "inline" and getattr(k.value, "value", None) == "always"
+                    inline = any((k.arg == "inline" and getattr(k.value, "value", None) == "always")
+                                 or (k.arg == "forceinline" and getattr(k.value, "value", None))
                                  for k in dec.keywords)
                     decorated[node.name] = inline
                     bodies.append(node)

@@ -60,8 +60,11 @@ FIGURE_NAME = "prediction.png"
 INCLINE_FIGURE_NAME = "incline_law.png"
 
 
-def add_to_report(out_dir, path=None, law_path=None) -> list:
-    """Draw the figures from the saved results into ``out_dir``; the section's markdown lines."""
+def add_to_report(out_dir, path=None, law_path=None, draw_once=None) -> list:
+    """Draw the figures from the saved results into ``out_dir``; the section's markdown lines.
+
+    ``draw_once`` as in :func:`compare.experiments.report.add_to_report`.
+    """
     import json
 
     from .core import LAW_FILE, RESULT_FILE
@@ -77,7 +80,13 @@ def add_to_report(out_dir, path=None, law_path=None) -> list:
         fit = json.load(fh)
     from .figure import draw
     from .incline_figure import draw as draw_incline
-    draw(result, os.path.join(out_dir, FIGURE_NAME))
-    draw_incline(fit, os.path.join(out_dir, INCLINE_FIGURE_NAME))
+    for target, plot, data, source in ((os.path.join(out_dir, FIGURE_NAME), draw, result, path),
+                                       (os.path.join(out_dir, INCLINE_FIGURE_NAME), draw_incline,
+                                        fit, law_path)):
+        if draw_once is None:
+            plot(data, target)
+        else:
+            draw_once(target, [source], (plot.__module__,),
+                      lambda plot=plot, data=data, target=target: plot(data, target))
     return [section(result, FIGURE_NAME).rstrip(), "",
             f"![the law measured on the incline]({INCLINE_FIGURE_NAME})", ""]

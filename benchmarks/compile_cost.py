@@ -1,0 +1,120 @@
+"""What numba's compilation of the solver costs, in a fresh cache, function by function.
+
+Issue 39 asks for the kernels compiled in a fresh clone in <= 15 s. This script
+measures it the way a fresh clone pays it: a new process, an empty
+``NUMBA_CACHE_DIR``, one small run of each scheme (first order and MUSCL, the
+dam break with Coulomb friction and rain: every effect of a report's column
+is compiled, since the effects are runtime switches of the one loop).
+
+It prints, per tree and run, the wall time to the first result, and for this
+tree numba's own per-function compile times (the ``numba:compile`` events,
+exclusive of the callees they compile), so what to cut next is visible.
+With ``--against TREE`` another checkout is timed round-robin beside this one
+(fresh process and cache per run), with the ratio. Usage::
+
+    python benchmarks/compile_cost.py --repeats 2 --against /path/to/other/checkout
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+SNIPPET = r"""
+import collections, json, sys, time
+t0 = time.perf_counter()
+from numba.core import event
+stack, own = [], collections.Counter()
+class Listener(event.Listener):
+    def on_start(self, e):
+        d = e.data.get("dispatcher")
+        stack.append([d.py_func.__module__ + "." + d.py_func.__qualname__ if d else "?",
+                      time.perf_counter(), 0.0])
+    def on_end(self, e):
+        name, start, children = stack.pop()
+        dt = time.perf_counter() - start
+        own[name] += dt - children
+        if stack:
+            stack[-1][2] += dt
+event.register("numba:compile", Listener())
+from shallow import Numerics, run
+from shallow.problems import dambreak_scene
+t_import = time.perf_counter() - t0
+sc = dambreak_scene(cells=50, t_end=0.01)
+run(sc)
+t_first = time.perf_counter() - t0
+run(sc, Numerics(order=2))
+t_both = time.perf_counter() - t0
+json.dump({"import": t_import, "first_order": t_first, "both": t_both, "own": own},
+          open(sys.argv[1], "w"))
+"""
+
+
+def one(tree):
+    """Compile from nothing with ``tree``'s package, in a fresh process and cache."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "out.json")
+        env = dict(os.environ, PYTHONPATH=tree, NUMBA_CACHE_DIR=os.path.join(tmp, "cache"))
+        done = subprocess.run([sys.executable, "-c", SNIPPET, out], cwd=tree, env=env,
+                              capture_output=True, text=True, timeout=1800)
+        if done.returncode != 0:
+            raise SystemExit(f"{tree}: {done.stderr.strip().splitlines()[-1]}")
+        with open(out) as fh:
+            return json.load(fh)
+
+
+def commit(tree):
+    got = subprocess.run(["git", "-C", tree, "rev-parse", "--short", "HEAD"],
+                         capture_output=True, text=True).stdout.strip() or "(not a git tree)"
+    dirty = subprocess.run(["git", "-C", tree, "status", "--porcelain", "shallow"],
+                           capture_output=True, text=True).stdout.strip()
+    return got + (" + uncommitted shallow/ edits" if dirty else "")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeats", type=int, default=2)
+    p.add_argument("--against", metavar="TREE", help="another checkout, timed beside this one")
+    p.add_argument("--top", type=int, default=15, help="functions listed (default 15)")
+    a = p.parse_args(argv)
+    trees = {"this tree": HERE}
+    if a.against:
+        trees["other tree"] = os.path.abspath(a.against)
+    load = os.getloadavg()[0]
+    print(f"fresh numba cache and process per run, round-robin, {a.repeats} runs per tree; "
+          f"load average {load:.2f} on {os.cpu_count()} cores at the start")
+    for name, tree in trees.items():
+        print(f"  {name}: {tree} at {commit(tree)}")
+    runs = {k: [] for k in trees}
+    for _ in range(a.repeats):
+        for k, tree in trees.items():
+            runs[k].append(one(tree))
+    print(f"\n{'tree':>10}  {'import s':>8}  {'to first result s':>17}  {'both schemes s':>14}  "
+          f"{'ratio to this tree':>18}")
+    base = float(np.median([r["both"] for r in runs["this tree"]]))
+    for k in trees:
+        med = {q: float(np.median([r[q] for r in runs[k]])) for q in ("import", "first_order",
+                                                                       "both")}
+        print(f"{k:>10}  {med['import']:8.1f}  {med['first_order']:17.1f}  {med['both']:14.1f}  "
+              f"{med['both'] / base:18.3f}")
+    own = {}
+    for r in runs["this tree"]:
+        for name, v in r["own"].items():
+            own.setdefault(name, []).append(v)
+    total = sum(float(np.median(v)) for v in own.values())
+    print(f"\nthis tree: numba compile time per function, exclusive of callees (median; "
+          f"{len(own)} functions, {total:.1f} s in all)")
+    for name, v in sorted(own.items(), key=lambda kv: -float(np.median(kv[1])))[:a.top]:
+        print(f"  {float(np.median(v)):6.2f} s  {name}")
+    print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
+
+
+if __name__ == "__main__":
+    main()

@@ -136,6 +136,12 @@ class ChuteScene(Scene):
         t = math.radians(theta_deg)
         self.space.gravity = (GRAVITY * math.sin(t), -GRAVITY * math.cos(t))
 
+    def open_upstream(self) -> None:
+        """Remove the upstream wall (x < 0): the drain of ``InclineParams.drain == "open"``."""
+        upstream = [w for w in self.walls if w.a.x < 0]
+        self.space.remove(*upstream)
+        self.walls = [w for w in self.walls if w.a.x > 0]
+
     def open_downstream(self) -> None:
         """Remove the downstream wall (x > 0), keep the upstream one."""
         downstream = [w for w in self.walls if w.a.x > 0]
@@ -180,5 +186,6 @@ def start_chute(p: InclineParams):
 
 
 def leaving(x, y, p: InclineParams):
-    """Mask of grains that have left the chute (past its open end, or fallen off it)."""
-    return (x > 0.5 * p.length + EXIT_MARGIN) | (y < -2.0)
+    """Mask of grains that have left the chute (past an open end, or fallen off it)."""
+    return ((x > 0.5 * p.length + EXIT_MARGIN) | (x < -0.5 * p.length - EXIT_MARGIN)
+            | (y < -2.0))

@@ -43,6 +43,9 @@ def add_parsers(sub) -> None:
                    help=f"chute lengths [d] (default {_DEFAULTS.length:g})")
     p.add_argument("--feed-time", type=float, default=_DEFAULTS.feed_time,
                    help=f"recirculating phase [sqrt(d/g)] (default {_DEFAULTS.feed_time:g})")
+    p.add_argument("--drain", choices=("wall", "open"), default=_DEFAULTS.drain,
+                   help="upstream end in the drain: the wall stays (default) or is removed "
+                        "when the feed stops (the tail drains away, Pouliquen's protocol)")
     p.add_argument("--max-time", type=float, default=_DEFAULTS.max_time,
                    help=f"longest drain phase [sqrt(d/g)] (default {_DEFAULTS.max_time:g})")
     p.add_argument("--steady-span", type=float, default=_DEFAULTS.steady_span,
@@ -83,7 +86,7 @@ def cmd_incline(args) -> int:
     if args.workers < 1:
         raise ValueError("--workers must be at least 1")
     kw = dict(feed_time=args.feed_time, max_time=args.max_time, steady_span=args.steady_span,
-              window=args.window, iterations=args.iterations)
+              window=args.window, iterations=args.iterations, drain=args.drain)
     tasks = incline_tasks(args.thetas, args.seeds, args.out, beds=args.beds,
                           thicknesses=args.thicknesses, lengths=args.lengths, **kw)
     if args.dask or args.scheduler:

@@ -7,8 +7,16 @@ Laws (Pouliquen 1999; Forterre & Pouliquen 2003), with d = 1 (lengths in d)::
 
 Data (:func:`collect`): each finished run of :mod:`grains.incline.runner`.
 
-* ``stopped_by == "rest"``: the deposit's thickness is a measurement of
-  h_stop(theta): these are the fit's points.
+* ``stopped_by == "rest"`` with a **uniform** deposit: its thickness is a
+  measurement of h_stop(theta): these are the fit's points. Pouliquen's h_stop
+  is the thickness of a uniform layer; a deposit whose upstream third of the
+  window stands more than ``UNIFORM_DROP`` above its downstream third (the
+  window's thirds are stored with every run, ``h_final_thirds``) is a **heap**:
+  a wedge held from the upstream wall, its surface near the angle of repose
+  (``surface_angle``, to the horizontal), whose mean thickness in the window
+  depends on the chute and not on h_stop alone. Heaps are listed, not fitted;
+  the fit with other thresholds (and with every rest run, as before heaps were
+  told apart) is in ``drop_max_sensitivity``.
 * ``"no_flow"``: the layer never flowed, so h_stop(theta) >= its thickness (a
   lower bound; the angle is below the layer's start angle).
 * ``"max_time"``: still creeping when the run ended, so h_stop(theta) < its
@@ -44,6 +52,12 @@ from .store import finished_inclines
 CONFIDENCE = 0.95
 #: A run whose drain may last less than this measures no h_stop (a flow-rule run) [sqrt(d/g)].
 MIN_DRAIN_TIME = 100.0
+#: Largest thickness drop [d] from the window's upstream third to its downstream third of a
+#: uniform deposit (about half a grain: the bin tops' own scatter in the uniform deposits at
+#: 20-24 degrees is 0.05-0.3 d); a deposit more tilted is a heap (module docstring).
+UNIFORM_DROP = 0.5
+#: The thresholds :func:`fit_all` also fits with, to show what the choice does [d].
+DROP_SENSITIVITY = (0.5, 1.0, 2.0, math.inf)
 #: Where ``python -m grains hstop`` looks by default.
 DEFAULT_GLOB = os.path.join("data", "grains", "incline*")
 
@@ -64,9 +78,34 @@ def collect(dirs) -> list:
                 "h_final": float(meta["h_final"]), "steady": bool(meta.get("steady")),
                 "steady_h": meta.get("steady_h"), "steady_u": meta.get("steady_u"),
                 "froude": meta.get("froude"), "feed_end": meta.get("feed_end"),
-                "drain_time": float(meta["params"]["max_time"])})
-    rows.sort(key=lambda r: (r["bed"], r["length"], r["thickness"], r["theta"], r["seed"]))
+                "drain_time": float(meta["params"]["max_time"]),
+                "feed_time": float(meta["params"]["feed_time"]),
+                "drain": meta["params"].get("drain", "wall"),
+                "drop": deposit_drop(meta.get("h_final_thirds")),
+                "window_length": float(meta["params"]["window"]) * float(meta["length"])})
+    rows.sort(key=lambda r: (r["bed"], r["length"], r["thickness"], r["theta"], r["feed_time"],
+                             r["seed"]))
     return rows
+
+
+def deposit_drop(thirds):
+    """Thickness of the window's upstream third minus its downstream third [d] (None without)."""
+    if not thirds or len(thirds) != 3:
+        return None
+    return float(thirds[0]) - float(thirds[2])
+
+
+def is_heap(row, drop_max=UNIFORM_DROP) -> bool:
+    """Whether a run that came to rest left a heap rather than a uniform layer."""
+    drop = row.get("drop")
+    return row["stopped_by"] == "rest" and drop is not None and abs(drop) > drop_max
+
+
+def surface_angle(row) -> float:
+    """The deposit surface's angle to the horizontal [deg]: the bed's theta plus the tilt
+    of the surface across the window (thirds' centres 2/3 of the window apart)."""
+    tilt = math.degrees(math.atan2(row["drop"], 2.0 * row["window_length"] / 3.0))
+    return row["theta"] + tilt
 
 
 def h_stop_law(theta_deg, theta1, theta2, L):
@@ -136,20 +175,31 @@ def _interval(values):
     return [float(np.percentile(v, a)), float(np.percentile(v, 100 - a))]
 
 
-def fit_bed(rows, n_boot: int = 2000, seed: int = 0) -> dict:
+def fit_bed(rows, n_boot: int = 2000, seed: int = 0, drop_max: float = UNIFORM_DROP) -> dict:
     """Fit the h_stop law and the flow rule to one bed's runs (see the module docstring).
 
     Runs with a drain shorter than :data:`MIN_DRAIN_TIME` (flow-rule runs) give steady flows
-    only, no h_stop."""
+    only, no h_stop; rest runs that left a heap (:func:`is_heap` at ``drop_max``) are listed
+    under ``heaps``, not fitted."""
     steady_rows = rows
     rows = [r for r in rows if r["drain_time"] >= MIN_DRAIN_TIME]
-    rest = [r for r in rows if r["stopped_by"] == "rest"]
+    heaps = [r for r in rows if is_heap(r, drop_max)]
+    rest = [r for r in rows if r["stopped_by"] == "rest" and not is_heap(r, drop_max)]
     steady = [r for r in steady_rows if r["steady"] and r["froude"] is not None]
-    out = {"runs": len(rows),
-           "outcomes": {k: sum(r["stopped_by"] == k for r in rows)
-                        for k in ("rest", "no_flow", "max_time", "drained")},
+    outcomes = {k: sum(r["stopped_by"] == k for r in rows)
+                for k in ("rest", "no_flow", "max_time", "drained")}
+    outcomes["rest"] -= len(heaps)
+    outcomes["heap"] = len(heaps)
+    out = {"runs": len(rows), "uniform_drop_max": drop_max,
+           "outcomes": outcomes,
            "points": [{"theta": r["theta"], "seed": r["seed"], "thickness": r["thickness"],
-                       "length": r["length"], "h_stop": r["h_final"]} for r in rest],
+                       "length": r["length"], "feed_time": r.get("feed_time"),
+                       "drain": r.get("drain", "wall"),
+                       "h_stop": r["h_final"], "drop": r.get("drop")} for r in rest],
+           "heaps": [{"theta": r["theta"], "seed": r["seed"], "thickness": r["thickness"],
+                      "feed_time": r["feed_time"], "drain": r.get("drain", "wall"),
+                      "h_window": r["h_final"], "drop": r["drop"],
+                      "surface_angle": surface_angle(r)} for r in heaps],
            "lower_bounds": [{"theta": r["theta"], "seed": r["seed"], "h_stop_at_least": r["h_final"]}
                             for r in rows if r["stopped_by"] == "no_flow"],
            "upper_bounds": [{"theta": r["theta"], "seed": r["seed"], "h_stop_below": r["h_final"]}
@@ -162,7 +212,7 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0) -> dict:
     law = _fit_law([r["theta"] for r in rest], [r["h_final"] for r in rest]) if rest else None
     if law is None:
         out["law"] = None
-        out["why_no_law"] = (f"{len(rest)} runs stopped at rest after flowing, at "
+        out["why_no_law"] = (f"{len(rest)} runs left a uniform deposit after flowing, at "
                              f"{len({r['theta'] for r in rest})} angles: the law needs 3 angles")
         return out
     t1, t2, L = law
@@ -203,9 +253,22 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0) -> dict:
     return out
 
 
+def drop_sensitivity(rows, thresholds=DROP_SENSITIVITY) -> list:
+    """The law fitted (no bootstrap) with each heap threshold [d]; ``inf`` fits every rest run."""
+    rows = [r for r in rows if r["drain_time"] >= MIN_DRAIN_TIME and r["stopped_by"] == "rest"]
+    out = []
+    for t in thresholds:
+        pts = [r for r in rows if not is_heap(r, t)]
+        law = _fit_law([r["theta"] for r in pts], [r["h_final"] for r in pts]) if pts else None
+        out.append({"drop_max": t if math.isfinite(t) else None, "points": len(pts),
+                    "angles": sorted({r["theta"] for r in pts}),
+                    "law": None if law is None else dict(zip(("theta1", "theta2", "L"), law))})
+    return out
+
+
 def length_check(rows) -> list:
-    """Pairs of runs differing only in chute length, and what each measured."""
-    key = lambda r: (r["bed"], r["thickness"], r["theta"], r["seed"])
+    """Pairs of runs differing only in chute length (same feed time), and what each measured."""
+    key = lambda r: (r["bed"], r["thickness"], r["theta"], r["feed_time"], r["drain"], r["seed"])
     groups = {}
     for r in rows:
         groups.setdefault(key(r), []).append(r)
@@ -213,8 +276,10 @@ def length_check(rows) -> list:
     for k, rs in sorted(groups.items()):
         if len({r["length"] for r in rs}) < 2:
             continue
-        out.append({"bed": k[0], "thickness": k[1], "theta": k[2], "seed": k[3],
+        out.append({"bed": k[0], "thickness": k[1], "theta": k[2], "feed_time": k[3],
+                    "drain": k[4], "seed": k[5],
                     "by_length": [{"length": r["length"], "stopped_by": r["stopped_by"],
+                                   "heap": is_heap(r), "drop": r["drop"],
                                    "h_final": r["h_final"], "steady_h": r["steady_h"],
                                    "steady_u": r["steady_u"], "froude": r["froude"]}
                                   for r in sorted(rs, key=lambda r: r["length"])]})
@@ -222,15 +287,17 @@ def length_check(rows) -> list:
 
 
 def seed_scatter(rows) -> list:
-    """Per (bed, length, thickness, theta): the spread over seeds of h_final and Fr."""
+    """Per (bed, length, thickness, theta, feed time): the spread over seeds of h_final and Fr."""
     groups = {}
     for r in rows:
-        groups.setdefault((r["bed"], r["length"], r["thickness"], r["theta"]), []).append(r)
+        groups.setdefault((r["bed"], r["length"], r["thickness"], r["theta"], r["feed_time"],
+                           r["drain"]), []).append(r)
     out = []
     for k, rs in sorted(groups.items()):
         h = [r["h_final"] for r in rs]
         fr = [r["froude"] for r in rs if r["froude"] is not None]
         out.append({"bed": k[0], "length": k[1], "thickness": k[2], "theta": k[3],
+                    "feed_time": k[4], "drain": k[5], "heaps": sum(is_heap(r) for r in rs),
                     "seeds": len(rs), "outcomes": [r["stopped_by"] for r in rs],
                     "h_final_mean": float(np.mean(h)),
                     "h_final_sd": float(np.std(h, ddof=1)) if len(h) > 1 else None,
@@ -251,11 +318,13 @@ def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length: float = None) 
     if main_length is None:
         lengths = [r["length"] for r in rows]
         main_length = max(set(lengths), key=lengths.count)
-    beds = {}
+    beds, sensitivity = {}, {}
     for bed in sorted({r["bed"] for r in rows}):
         sel = [r for r in rows if r["bed"] == bed and r["length"] == main_length]
         beds[bed] = fit_bed(sel, n_boot, seed) if sel else None
-    return {"beds": beds, "main_length": main_length, "length_check": length_check(rows),
+        sensitivity[bed] = drop_sensitivity(sel) if sel else None
+    return {"beds": beds, "main_length": main_length, "drop_max_sensitivity": sensitivity,
+            "length_check": length_check(rows),
             "seed_scatter": seed_scatter(rows), "dirs": [os.fspath(d) for d in dirs],
             "units": {"length": "d", "angles": "degrees",
                       "froude": "u / sqrt(g h cos theta)"}}
@@ -286,9 +355,25 @@ def format_fit(fit: dict) -> str:
                          f"({len(f['steady_flows'])} steady flows)")
         if f.get("violated_bounds"):
             lines.append(f"  bounds the law violates: {f['violated_bounds']}")
+    for bed, f in fit["beds"].items():
+        if f and f.get("heaps"):
+            hs = f["heaps"]
+            lines.append(f"{bed}: {len(hs)} heaps (drop > {f['uniform_drop_max']:g} d across the "
+                         f"window, not fitted) at {sorted({h['theta'] for h in hs})} deg; surface "
+                         f"{min(h['surface_angle'] for h in hs):.1f}-"
+                         f"{max(h['surface_angle'] for h in hs):.1f} deg to the horizontal")
+    for bed, sens in fit.get("drop_max_sensitivity", {}).items():
+        for s in sens or []:
+            law = s["law"]
+            drop = "every rest run" if s["drop_max"] is None else f"drop <= {s['drop_max']:g} d"
+            lines.append(f"{bed}, fitted to {drop}: {s['points']} points at "
+                         f"{len(s['angles'])} angles: " + ("no law" if law is None else
+                         f"theta1 {law['theta1']:.2f}, theta2 {law['theta2']:.2f} deg, "
+                         f"L {law['L']:.3g} d"))
     for c in fit["length_check"]:
         parts = "; ".join(f"L={b['length']:g}: {b['stopped_by']} h={b['h_final']:.3g} "
                           f"Fr={b['froude'] if b['froude'] is None else round(b['froude'], 3)}"
                           for b in c["by_length"])
-        lines.append(f"length check {c['bed']} theta={c['theta']:g} seed={c['seed']}: {parts}")
+        lines.append(f"length check {c['bed']} theta={c['theta']:g} feed={c['feed_time']:g} "
+                     f"seed={c['seed']}: {parts}")
     return "\n".join(lines) + "\n"

@@ -15,6 +15,11 @@ from ..params import (DT_STABLE_PER_SQRT_DMIN, MAX_GRAINS, PACKING_GUESS, VELOCI
 
 #: The two beds: the collapse's own flat floor, and a row of fixed touching disks.
 BEDS = ("floor", "rough")
+#: What the upstream end does in the drain phase: ``"wall"`` keeps the chute's upstream wall
+#: (the protocol of the first runs: the deposit near it is a heap the wall holds), ``"open"``
+#: removes it when the feed stops, so the layer's tail drains away as in Pouliquen's (1999)
+#: chute when its supply is closed, and what stays behind the tail is h_stop.
+DRAINS = ("wall", "open")
 #: The reference material of the collapses (``grains.continuum.REFERENCE_*``):
 #: 30 contact-solver iterations and the layered rain.
 REFERENCE_ITERATIONS = 30
@@ -48,6 +53,9 @@ class InclineParams:
         the middle of the chute is h_stop (Pouliquen 1999's protocol).
     max_time : float
         Longest drain phase [sqrt(d/g)].
+    drain : str
+        ``"wall"`` (the upstream wall stays in the drain) or ``"open"`` (removed when the
+        feed stops; grains past the upstream end fall off and are removed): :data:`DRAINS`.
     window : float
         Length of the measuring window, centred in the chute, as a fraction of
         ``length`` (in (0, 0.6]).
@@ -76,6 +84,7 @@ class InclineParams:
     seed: int = 0
     feed_time: float = 200.0
     max_time: float = 800.0
+    drain: str = "wall"
     window: float = 0.3
     steady_span: float = 40.0
     dt: float = 0.02
@@ -112,6 +121,8 @@ class InclineParams:
             bad("length", "must be at least 40 d")
         if self.bed not in BEDS:
             bad("bed", f"must be one of {BEDS}")
+        if self.drain not in DRAINS:
+            bad("drain", f"must be one of {DRAINS}")
         if self.seed < 0:
             bad("seed", "must be >= 0")
         if self.feed_time < 0:

@@ -173,11 +173,13 @@ def _frame(state: InclineState, arrays) -> None:
     state.frame_t.append(state.t)
 
 
-def _check(arrays, radius) -> None:
+def _check(arrays, radius, length) -> None:
     x, y, vx, vy, _ = arrays
     if not np.all(np.isfinite(np.concatenate([x, y, vx, vy]))):
         raise InstabilityError("non-finite positions or velocities")
-    below = (y < 0.5 * radius) & (x < 0.0)   # fallen through the bed upstream of its end
+    # fallen through the bed, between the chute's upstream end and its middle (past an open
+    # upstream end a grain falls off the bed: it is leaving, not an instability)
+    below = (y < 0.5 * radius) & (x < 0.0) & (x > -0.5 * length)
     if below.any():
         raise InstabilityError(f"{int(below.sum())} grains below the bed")
     fast = np.hypot(vx, vy) > MAX_SPEED
@@ -251,7 +253,7 @@ def _flow(state: InclineState, progress: bool, checkpoint) -> None:
         scene.step(p.dt, n)
         state.t += dt_monitor
         arrays = scene.state_arrays()
-        _check(arrays, scene.radius)
+        _check(arrays, scene.radius, p.length)
         arrays = _recirculate_or_remove(state, arrays)
         sample = _monitor(state, arrays)
         if len(state.series) % p.monitors_per_frame == 0:
@@ -271,6 +273,8 @@ def _start_drain(state: InclineState, why: str) -> None:
     state.phase = "drain"
     state.feed_end = why
     state.drain_start = state.t
+    if state.params.drain == "open":
+        state.scene.open_upstream()
 
 
 def _stop_test(state: InclineState, sample, end: float) -> None:

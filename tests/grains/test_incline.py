@@ -27,6 +27,8 @@ def test_params_validate():
         InclineParams(theta=20, bed="ice")
     with pytest.raises(ValueError, match="steady_span"):
         InclineParams(theta=20, feed_time=10, steady_span=20)
+    with pytest.raises(ValueError, match="drain"):
+        InclineParams(theta=20, drain="half")
     with pytest.raises(TypeError):
         InclineParams(theta=20, colour="red")
     p = InclineParams(theta=30)
@@ -88,6 +90,26 @@ def test_small_run_files(small_run):
     assert np.isfinite(a["x"][0]).all()
     assert series[feed, 0].max() <= p.feed_time + 1e-6
     assert meta["stopped_by"] in ("rest", "drained", "max_time", "no_flow")
+
+
+def test_an_open_drain_removes_the_upstream_wall_and_what_falls_off(tmp_path):
+    from grains.incline.chute import leaving
+    p = InclineParams(theta=28, drain="open", **SMALL)
+    # the old sidecars and checkpoints have no drain: theirs is the wall
+    old = {k: v for k, v in p.to_dict().items() if k != "drain"}
+    assert InclineParams.from_dict(old).drain == "wall"
+    x = np.array([-0.5 * p.length - 1.5, -0.5 * p.length + 1.0, 0.5 * p.length + 1.5])
+    assert leaving(x, np.ones(3), p).tolist() == [True, False, True]
+    scene, _, _ = start_chute(p)
+    scene.open_downstream()
+    scene.open_upstream()
+    vertical = [sh for sh in scene.space.shapes if hasattr(sh, "a") and sh.a.x == sh.b.x]
+    assert scene.walls == [] and vertical == []
+    meta = run_incline(p, out=tmp_path / "open.npz")
+    a = load_arrays(tmp_path / "open.npz")
+    assert meta["removed"] == int(np.isnan(a["x"][-1]).sum()) > 0
+    assert meta["stopped_by"] in ("rest", "drained", "max_time", "no_flow")
+    assert meta["params"]["drain"] == "open"
 
 
 def test_resume_continues_a_checkpoint(tmp_path):
@@ -156,6 +178,25 @@ def test_fit_bed_on_stand_in_runs():
     # a lower bound the law breaks is reported
     rows[-1]["theta"] = 24.0
     assert hstop.fit_bed(rows, n_boot=20)["violated_bounds"]
+
+
+def test_a_tilted_deposit_is_a_heap_listed_and_not_fitted():
+    rows = [{"bed": "rough", "theta": t, "seed": 0, "thickness": 16.0, "length": 150.0,
+             "stopped_by": "rest", "h_final": float(hstop.h_stop_law(t, 17.0, 27.0, 2.0)),
+             "steady": False, "drain_time": 500.0, "steady_h": None, "steady_u": None,
+             "froude": None, "drop": 0.1, "feed_time": 300.0, "window_length": 45.0}
+            for t in (19.0, 21.0, 23.0, 25.0)]
+    heap = dict(rows[0], theta=16.0, h_final=30.0, drop=3.0)
+    fit = hstop.fit_bed(rows + [heap], n_boot=10)
+    assert fit["outcomes"]["heap"] == 1 and fit["outcomes"]["rest"] == 4
+    assert [h["theta"] for h in fit["heaps"]] == [16.0]
+    # 3 d over the thirds' 30 d: the surface 5.7 degrees steeper than the bed
+    assert fit["heaps"][0]["surface_angle"] == pytest.approx(16.0 + math.degrees(math.atan(0.1)))
+    assert fit["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)     # the heap did not move it
+    # fitted with it (no threshold), the law moves: the threshold matters
+    with_heap = hstop.drop_sensitivity(rows + [heap], thresholds=(0.5, math.inf))
+    assert with_heap[0]["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)
+    assert with_heap[1]["law"]["theta1"] != pytest.approx(17.0, rel=1e-3)
 
 
 def test_cli_incline_and_hstop(tmp_path, capsys):

@@ -75,32 +75,46 @@ class Runner:
         Where the progress bars go (None: no bar).
     """
 
-    def __init__(self, numerics, cache_dir=None, workers=1, stages=None):
+    def __init__(self, numerics, cache_dir=None, workers=1, stages=None, warm_up=None):
         self.numerics = numerics
         self.cache_dir = cache_dir
         self.workers = int(workers)
         self.stages = stages
         self._pool = None
+        # called once, before the first solve or pool start (not at all when every point is
+        # cached: a warm report loads no kernel)
+        self._warm_up = warm_up
         if cache_dir:
             os.makedirs(cache_dir, exist_ok=True)
 
     def results(self, points, desc="shallow water"):
         """[(row, r, h)] of every point, in order (computed or read from the cache)."""
-        from shallow.sweep import point_key, run_point
+        from shallow.sweep import cached_point, point_key, point_path, run_point
         # one run per distinct point (two sweeps may ask for the same scene and cells: it
         # is computed once, in this batch, and read from the cache by later stages)
         keys = [point_key(p, self.numerics) for p in points]
         first = {}
         for p, k in zip(points, keys):
             first.setdefault(k, p)
-        tasks = [(p, self.numerics, self.cache_dir) for p in first.values()]
-        bar = self.stages.bar(len(tasks), desc) if self.stages is not None else None
+        bar = self.stages.bar(len(first), desc) if self.stages is not None else None
+        done = {}
+        # cached points are read here: the pool (its start and its workers' imports) is
+        # for the points that must be solved
+        for k, p in first.items():
+            hit = cached_point(point_path(self.cache_dir, p, self.numerics))
+            if hit is not None:
+                done[k] = hit
+                if bar is not None:
+                    bar.update()
+        todo = [k for k in first if k not in done]
+        if todo:
+            self.warm()
+        tasks = [(first[k], self.numerics, self.cache_dir) for k in todo]
         if self.workers > 1 and len(tasks) > 1:
             it = self._ensure_pool().map(run_point, tasks)
         else:
             it = map(run_point, tasks)
-        done = {}
-        for k, r in zip(first, it):
+        for k, r in zip(todo, it):
             done[k] = r
             if bar is not None:
                 bar.update()
@@ -108,7 +122,14 @@ class Runner:
             bar.close()
         return [done[k] for k in keys]
 
+    def warm(self):
+        """Load (or compile) the kernels in this process once, before any fork."""
+        if self._warm_up is not None:
+            warm_up, self._warm_up = self._warm_up, None
+            warm_up()
+
     def _ensure_pool(self):
+        self.warm()
         if self._pool is None:
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
@@ -123,6 +144,8 @@ class Runner:
 
         The functions and arguments must pickle (top-level functions, plain data).
         """
+        if calls:
+            self.warm()
         bar = self.stages.bar(len(calls), desc) if self.stages is not None else None
         if self.workers > 1 and len(calls) > 1:
             pool = self._ensure_pool()

@@ -92,7 +92,6 @@ from ..studies.inertial_report import has_inertial, remove_inertial_results
 from ..studies.widths import width_study
 from ..sweeps import Runner, SweepModel, run_sweeps, sweep_specs
 from .deep import STUDIES, chosen_studies, study_files
-from .figures import FIGURES, INERTIAL_FIGURES, PROFILE_FIGURES
 from .progress import Stages
 from .stagecache import StageCache, file_digest, source_digest, tree_digest
 
@@ -173,14 +172,17 @@ def compute(out_dir, quick=False, setting="accurate", workers=1, grains_dir=None
     cache_dir = cache_dir or os.path.join(out_dir, "cache")
     grains_dir = default_data_dir() if grains_dir is None else grains_dir
     stages = stages or Stages(quiet=not progress)
-    stages.warm_up([setting.numerics, PAPER.numerics])
-    runner = Runner(setting.numerics, cache_dir, int(workers), stages)
+    # the kernels are loaded before the first solve (a warm report, which solves nothing,
+    # loads none)
+    runner = Runner(setting.numerics, cache_dir, int(workers), stages,
+                    warm_up=lambda: stages.warm_up([setting.numerics, PAPER.numerics]))
     try:
         info = _compute(out_dir, quick, setting, grains_dir, n_boot, stages, runner, studies)
     finally:
         runner.close()
     info["timings"] = dict(stages.timings)
     info["studies"] = list(studies)
+    info["cache_dir"] = cache_dir
     return info
 
 
@@ -516,6 +518,8 @@ def draw(out_dir, progress=True, stages=None, workers=1, inertial=None, reuse=Fa
     if not os.path.exists(os.path.join(out_dir, "sweep_main.csv")):
         raise ValueError(f"out: {out_dir} holds no report results (run python -m compare report)")
     from .animate import STRIP_NAME, write_strip
+    # here, not at the top: matplotlib is imported only by a report that draws
+    from .figures import FIGURES, INERTIAL_FIGURES, PROFILE_FIGURES
     stages = stages or Stages(quiet=not progress)
     inertial = has_inertial(out_dir) if inertial is None else inertial
     # the deposit profile where its files are (a directory from before it may lack them)
@@ -566,7 +570,8 @@ def build_report(out_dir, quick=False, setting="accurate", workers=1, grains_dir
                    stages=stages, inertial=inertial, studies=studies, full=full)
     inertial = "mu-i" in info["studies"]
     figures = draw(out_dir, stages=stages, workers=workers, inertial=inertial, reuse=True)
-    report = write_report(out_dir, wall_s=stages.elapsed(), timings=dict(stages.timings),
+    report = write_report(out_dir, cache_dir=info["cache_dir"], wall_s=stages.elapsed(),
+                          timings=dict(stages.timings),
                           quick=quick, setting=info["setting"], inertial=inertial,
                           studies=info["studies"])
     stages.say(f"wrote {report} ({stages.elapsed():.1f} s in all)")

@@ -221,15 +221,30 @@ def _left_out(name) -> str:
             f"{name}` (or `--full`).")
 
 
+def _experiments_section(out_dir, cache, draw_once, file_digest) -> list:
+    """The experiments section (issue 38: its own saved table), a cached stage keyed on the
+    table's bytes and the section's code: ``experiments.png``/``.json`` and its lines."""
+    from compare.experiments.sweeps import DEFAULT_PATH
+
+    def section():
+        from compare.experiments.report import add_to_report
+        return {"lines": add_to_report(out_dir, draw_once=draw_once)}
+    return cache.run("experiments_section", out_dir, {"table": file_digest(DEFAULT_PATH),
+                                                      "meta": file_digest(DEFAULT_PATH + ".meta.json")},
+                     ("compare.experiments.report",), section)["lines"]
+
+
 def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=None,
-                 studies=None) -> str:
+                 studies=None, cache_dir=None) -> str:
     """Write ``out_dir/report.md`` from the saved results; returns its path.
 
     ``inertial``: with the mu(I) section (the report ran ``--inertial``); without it one
     line says the section was left out, why, and how to include it. None: with it if
     ``out_dir`` holds the mu(I) results. ``studies``: the deep studies the report ran
     (:data:`compare.report.build.STUDIES`; each other one gets a line with the command
-    that adds it); None: those whose files ``out_dir`` holds.
+    that adds it); None: those whose files ``out_dir`` holds. ``cache_dir``: the stage
+    cache's directory (the report's), where the experiments section is cached (its claims
+    refit the saved table: seconds, every time, for the same lines).
     """
     from infra.files import atomic_write_bytes
 
@@ -425,9 +440,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
                      + "." if len(fit) else ""), ""]
     else:
         lines += ["Not done: " + cal.get("note", "no grain runs") + ".", ""]
-    from compare.experiments.report import add_to_report    # issue 38: its own saved table
-    from .stagecache import draw_once        # their figures drawn again only when changed
-    lines += add_to_report(out_dir, draw_once=draw_once)
+    from .stagecache import StageCache, draw_once, file_digest
+    lines += _experiments_section(out_dir, StageCache(cache_dir), draw_once, file_digest)
     from compare.studies.predict.report import add_to_report as add_prediction    # issue 37: saved
     lines += add_prediction(out_dir, draw_once=draw_once)
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "

@@ -27,7 +27,7 @@ from ..errors import InstabilityError
 from ..snapshots import sidecar_path
 from .params import InclineParams
 from .runner import result_line, run_incline
-from .store import read_sidecar
+from .store import finished_inclines, read_sidecar
 
 CSV_NAME = "incline.csv"
 FAILURES_NAME = "failures.json"
@@ -105,11 +105,24 @@ class _Ledger:
     def rows(self):
         return [self.done[k] for k in sorted(self.done, key=self.order.get)]
 
+    def listed(self):
+        """This command's rows, then every other finished run in the directory (an earlier
+        command's): ``incline.csv`` lists the directory, not only the last command."""
+        ours = {os.path.basename(k) for k in self.done}
+        ours |= {os.path.basename(t.out) for t in self.tasks}
+        others = []
+        directory = os.path.dirname(os.path.abspath(self.csv_path))
+        for side, meta in sorted(finished_inclines(directory)):
+            run = os.path.splitext(side)[0] + ".npz"
+            if os.path.basename(run) not in ours and os.path.exists(run):
+                others.append(_row(meta, run))
+        return self.rows + others
+
     def flush(self):
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(COLUMNS)
-        for row in self.rows:
+        for row in self.listed():
             w.writerow([_fmt(row.get(c)) for c in COLUMNS])
         write_text(self.csv_path, buf.getvalue())
         if self.failures:

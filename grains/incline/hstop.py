@@ -11,11 +11,13 @@ Data (:func:`collect`): each finished run of :mod:`grains.incline.runner`.
   measurement of h_stop(theta): these are the fit's points. Pouliquen's h_stop
   is the thickness of a uniform layer; a deposit whose upstream third of the
   window stands more than ``UNIFORM_DROP`` above its downstream third (the
-  window's thirds are stored with every run, ``h_final_thirds``) is a **heap**:
-  a wedge held from the upstream wall, its surface near the angle of repose
-  (``surface_angle``, to the horizontal), whose mean thickness in the window
-  depends on the chute and not on h_stop alone. Heaps are listed, not fitted;
-  the fit with other thresholds (and with every rest run, as before heaps were
+  window's thirds are stored with every run, ``h_final_thirds``) is **tilted**:
+  the layer stopped before it had drained to a uniform thickness, and its
+  mean thickness in the window is where the stopping draining profile froze,
+  not h_stop (``surface_angle``: its surface to the horizontal). Removing the
+  upstream wall for the drain (``--drain open``) leaves such deposits as tilted,
+  so the wall does not make them. Tilted deposits are listed, not fitted; the
+  fit with other thresholds (and with every rest run, as before they were
   told apart) is in ``drop_max_sensitivity``.
 * ``"no_flow"``: the layer never flowed, so h_stop(theta) >= its thickness (a
   lower bound; the angle is below the layer's start angle).
@@ -54,7 +56,7 @@ CONFIDENCE = 0.95
 MIN_DRAIN_TIME = 100.0
 #: Largest thickness drop [d] from the window's upstream third to its downstream third of a
 #: uniform deposit (about half a grain: the bin tops' own scatter in the uniform deposits at
-#: 20-24 degrees is 0.05-0.3 d); a deposit more tilted is a heap (module docstring).
+#: 20-24 degrees is 0.05-0.3 d); a deposit more tilted is not fitted (module docstring).
 UNIFORM_DROP = 0.5
 #: The thresholds :func:`fit_all` also fits with, to show what the choice does [d].
 DROP_SENSITIVITY = (0.5, 1.0, 2.0, math.inf)
@@ -95,8 +97,8 @@ def deposit_drop(thirds):
     return float(thirds[0]) - float(thirds[2])
 
 
-def is_heap(row, drop_max=UNIFORM_DROP) -> bool:
-    """Whether a run that came to rest left a heap rather than a uniform layer."""
+def is_tilted(row, drop_max=UNIFORM_DROP) -> bool:
+    """Whether a run that came to rest left a tilted deposit rather than a uniform layer."""
     drop = row.get("drop")
     return row["stopped_by"] == "rest" and drop is not None and abs(drop) > drop_max
 
@@ -179,27 +181,27 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0, drop_max: float = UNIFORM_D
     """Fit the h_stop law and the flow rule to one bed's runs (see the module docstring).
 
     Runs with a drain shorter than :data:`MIN_DRAIN_TIME` (flow-rule runs) give steady flows
-    only, no h_stop; rest runs that left a heap (:func:`is_heap` at ``drop_max``) are listed
-    under ``heaps``, not fitted."""
+    only, no h_stop; rest runs that left a tilted deposit (:func:`is_tilted` at ``drop_max``)
+    are listed under ``tilted``, not fitted."""
     steady_rows = rows
     rows = [r for r in rows if r["drain_time"] >= MIN_DRAIN_TIME]
-    heaps = [r for r in rows if is_heap(r, drop_max)]
-    rest = [r for r in rows if r["stopped_by"] == "rest" and not is_heap(r, drop_max)]
+    tilted = [r for r in rows if is_tilted(r, drop_max)]
+    rest = [r for r in rows if r["stopped_by"] == "rest" and not is_tilted(r, drop_max)]
     steady = [r for r in steady_rows if r["steady"] and r["froude"] is not None]
     outcomes = {k: sum(r["stopped_by"] == k for r in rows)
                 for k in ("rest", "no_flow", "max_time", "drained")}
-    outcomes["rest"] -= len(heaps)
-    outcomes["heap"] = len(heaps)
+    outcomes["rest"] -= len(tilted)
+    outcomes["tilted"] = len(tilted)
     out = {"runs": len(rows), "uniform_drop_max": drop_max,
            "outcomes": outcomes,
            "points": [{"theta": r["theta"], "seed": r["seed"], "thickness": r["thickness"],
                        "length": r["length"], "feed_time": r.get("feed_time"),
                        "drain": r.get("drain", "wall"),
                        "h_stop": r["h_final"], "drop": r.get("drop")} for r in rest],
-           "heaps": [{"theta": r["theta"], "seed": r["seed"], "thickness": r["thickness"],
+           "tilted": [{"theta": r["theta"], "seed": r["seed"], "thickness": r["thickness"],
                       "feed_time": r["feed_time"], "drain": r.get("drain", "wall"),
                       "h_window": r["h_final"], "drop": r["drop"],
-                      "surface_angle": surface_angle(r)} for r in heaps],
+                      "surface_angle": surface_angle(r)} for r in tilted],
            "lower_bounds": [{"theta": r["theta"], "seed": r["seed"], "h_stop_at_least": r["h_final"]}
                             for r in rows if r["stopped_by"] == "no_flow"],
            "upper_bounds": [{"theta": r["theta"], "seed": r["seed"], "h_stop_below": r["h_final"]}
@@ -254,11 +256,11 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0, drop_max: float = UNIFORM_D
 
 
 def drop_sensitivity(rows, thresholds=DROP_SENSITIVITY) -> list:
-    """The law fitted (no bootstrap) with each heap threshold [d]; ``inf`` fits every rest run."""
+    """The law fitted (no bootstrap) with each tilt threshold [d]; ``inf`` fits every rest run."""
     rows = [r for r in rows if r["drain_time"] >= MIN_DRAIN_TIME and r["stopped_by"] == "rest"]
     out = []
     for t in thresholds:
-        pts = [r for r in rows if not is_heap(r, t)]
+        pts = [r for r in rows if not is_tilted(r, t)]
         law = _fit_law([r["theta"] for r in pts], [r["h_final"] for r in pts]) if pts else None
         out.append({"drop_max": t if math.isfinite(t) else None, "points": len(pts),
                     "angles": sorted({r["theta"] for r in pts}),
@@ -279,7 +281,7 @@ def length_check(rows) -> list:
         out.append({"bed": k[0], "thickness": k[1], "theta": k[2], "feed_time": k[3],
                     "drain": k[4], "seed": k[5],
                     "by_length": [{"length": r["length"], "stopped_by": r["stopped_by"],
-                                   "heap": is_heap(r), "drop": r["drop"],
+                                   "tilted": is_tilted(r), "drop": r["drop"],
                                    "h_final": r["h_final"], "steady_h": r["steady_h"],
                                    "steady_u": r["steady_u"], "froude": r["froude"]}
                                   for r in sorted(rs, key=lambda r: r["length"])]})
@@ -297,7 +299,7 @@ def seed_scatter(rows) -> list:
         h = [r["h_final"] for r in rs]
         fr = [r["froude"] for r in rs if r["froude"] is not None]
         out.append({"bed": k[0], "length": k[1], "thickness": k[2], "theta": k[3],
-                    "feed_time": k[4], "drain": k[5], "heaps": sum(is_heap(r) for r in rs),
+                    "feed_time": k[4], "drain": k[5], "tilted": sum(is_tilted(r) for r in rs),
                     "seeds": len(rs), "outcomes": [r["stopped_by"] for r in rs],
                     "h_final_mean": float(np.mean(h)),
                     "h_final_sd": float(np.std(h, ddof=1)) if len(h) > 1 else None,
@@ -356,9 +358,10 @@ def format_fit(fit: dict) -> str:
         if f.get("violated_bounds"):
             lines.append(f"  bounds the law violates: {f['violated_bounds']}")
     for bed, f in fit["beds"].items():
-        if f and f.get("heaps"):
-            hs = f["heaps"]
-            lines.append(f"{bed}: {len(hs)} heaps (drop > {f['uniform_drop_max']:g} d across the "
+        if f and f.get("tilted"):
+            hs = f["tilted"]
+            lines.append(f"{bed}: {len(hs)} tilted deposits (drop > {f['uniform_drop_max']:g} d "
+                         f"across the "
                          f"window, not fitted) at {sorted({h['theta'] for h in hs})} deg; surface "
                          f"{min(h['surface_angle'] for h in hs):.1f}-"
                          f"{max(h['surface_angle'] for h in hs):.1f} deg to the horizontal")

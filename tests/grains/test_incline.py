@@ -180,23 +180,23 @@ def test_fit_bed_on_stand_in_runs():
     assert hstop.fit_bed(rows, n_boot=20)["violated_bounds"]
 
 
-def test_a_tilted_deposit_is_a_heap_listed_and_not_fitted():
+def test_a_tilted_deposit_is_listed_and_not_fitted():
     rows = [{"bed": "rough", "theta": t, "seed": 0, "thickness": 16.0, "length": 150.0,
              "stopped_by": "rest", "h_final": float(hstop.h_stop_law(t, 17.0, 27.0, 2.0)),
              "steady": False, "drain_time": 500.0, "steady_h": None, "steady_u": None,
              "froude": None, "drop": 0.1, "feed_time": 300.0, "window_length": 45.0}
             for t in (19.0, 21.0, 23.0, 25.0)]
-    heap = dict(rows[0], theta=16.0, h_final=30.0, drop=3.0)
-    fit = hstop.fit_bed(rows + [heap], n_boot=10)
-    assert fit["outcomes"]["heap"] == 1 and fit["outcomes"]["rest"] == 4
-    assert [h["theta"] for h in fit["heaps"]] == [16.0]
+    tilted = dict(rows[0], theta=16.0, h_final=30.0, drop=3.0)
+    fit = hstop.fit_bed(rows + [tilted], n_boot=10)
+    assert fit["outcomes"]["tilted"] == 1 and fit["outcomes"]["rest"] == 4
+    assert [h["theta"] for h in fit["tilted"]] == [16.0]
     # 3 d over the thirds' 30 d: the surface 5.7 degrees steeper than the bed
-    assert fit["heaps"][0]["surface_angle"] == pytest.approx(16.0 + math.degrees(math.atan(0.1)))
-    assert fit["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)     # the heap did not move it
+    assert fit["tilted"][0]["surface_angle"] == pytest.approx(16.0 + math.degrees(math.atan(0.1)))
+    assert fit["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)     # the tilted deposit did not move it
     # fitted with it (no threshold), the law moves: the threshold matters
-    with_heap = hstop.drop_sensitivity(rows + [heap], thresholds=(0.5, math.inf))
-    assert with_heap[0]["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)
-    assert with_heap[1]["law"]["theta1"] != pytest.approx(17.0, rel=1e-3)
+    with_tilted = hstop.drop_sensitivity(rows + [tilted], thresholds=(0.5, math.inf))
+    assert with_tilted[0]["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)
+    assert with_tilted[1]["law"]["theta1"] != pytest.approx(17.0, rel=1e-3)
 
 
 def test_cli_incline_and_hstop(tmp_path, capsys):
@@ -211,6 +211,17 @@ def test_cli_incline_and_hstop(tmp_path, capsys):
     fit = json.loads(capsys.readouterr().out)
     # a 20 sqrt(d/g) drain is a flow-rule run: it measures no h_stop, and there is no law
     assert fit["beds"]["rough"]["runs"] == 0 and fit["beds"]["rough"]["law"] is None
+
+
+def test_incline_csv_lists_every_finished_run_of_its_directory(tmp_path, capsys):
+    import pandas as pd
+    small = ["--thicknesses", "4", "--lengths", "40", "--feed-time", "20", "--max-time", "20",
+             "--steady-span", "20", "--no-progress", "--out", str(tmp_path)]
+    assert main(["incline", "--thetas", "28"] + small) == 0
+    assert main(["incline", "--thetas", "30", "--resume"] + small) == 0
+    listed = pd.read_csv(tmp_path / "incline.csv")
+    assert sorted(listed["theta"]) == [28.0, 30.0]      # the earlier command's run too
+    capsys.readouterr()
 
 
 @pytest.mark.parametrize("argv", [["incline", "--thetas", "x", "--out", "d"],

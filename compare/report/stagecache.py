@@ -65,19 +65,52 @@ def _module_file(name, root, packages):
 
 
 _IMPORTS: dict = {}
+#: Parsed imports kept between processes, keyed by module and the file's sha256 (a file's
+#: imports are a function of its bytes): parsing every source is most of a warm report's
+#: digest time. In the user's cache directory, beside the numba caches, never in the tree.
+_IMPORTS_FILE = None
+_STORED: dict = {}
+_STORED_LOADED = False
+_UNSAVED: list = []
+
+
+def _imports_file() -> str:
+    from shallow.jitcache import cache_root
+    return os.path.join(os.path.dirname(cache_root()), "compare-imports-v1.json")
 
 
 def _imports(path, module):
     """Names of every module ``path`` (module ``module``) imports, anywhere in its body.
 
-    Kept per (path, module, size, mtime): every digest of a process walks the same
-    few hundred files, and parsing each once is most of a warm report's digest time.
+    Kept per (path, module, size, mtime) in the process and per (module, content sha256)
+    on disk (:func:`_imports_file`): every digest walks the same few hundred files.
     """
+    global _STORED_LOADED
     st = os.stat(path)
     memo = (path, module, st.st_size, st.st_mtime_ns)
     if memo not in _IMPORTS:
-        _IMPORTS[memo] = _parse_imports(path, module)
+        if not _STORED_LOADED:
+            _STORED_LOADED = True
+            with contextlib.suppress(OSError, ValueError):
+                with open(_IMPORTS_FILE or _imports_file()) as fh:
+                    _STORED.update(json.load(fh))
+        key = f"{module}:{sha256_file(path)}"
+        if key not in _STORED:
+            _STORED[key] = _parse_imports(path, module)
+            _UNSAVED.append(key)
+        _IMPORTS[memo] = list(_STORED[key])
     return list(_IMPORTS[memo])
+
+
+def _save_stored() -> None:
+    """Write the parsed imports if any is new (atomically; a cache: failing is no error)."""
+    if not _UNSAVED:
+        return
+    _UNSAVED.clear()
+    path = _IMPORTS_FILE or _imports_file()
+    with contextlib.suppress(OSError):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        atomic_write_bytes(path, json.dumps(_STORED, sort_keys=True).encode())
 
 
 def _parse_imports(path, module):
@@ -114,6 +147,7 @@ def source_files(modules, root=ROOT, packages=PACKAGES) -> list:
                 continue
             seen.add(path)
             todo.extend(_imports(path, name))
+    _save_stored()
     return sorted(seen)
 
 

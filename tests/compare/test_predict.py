@@ -61,6 +61,20 @@ def test_model_values_carry_their_half_grid_error():
     assert m.values(2.0, core.friction_of(LAW, 400.0), with_error=False)["runout"] > v["runout"]
 
 
+def test_observed_order_recovers_a_known_rate():
+    # first order: changes halve, the error is the last change
+    v = core.observed_error(1.0 + 0.01, 1.0 + 0.02, 1.0 + 0.04, "q")
+    assert v["q_order"] == pytest.approx(1.0) and v["q_error_observed"] == pytest.approx(0.01)
+    # order 0.25: the changes barely shrink, the error is far larger than the last change
+    r = 2 ** -0.25
+    v = core.observed_error(1 + r ** 2, 1 + r, 2.0, "q")
+    assert v["q_order"] == pytest.approx(0.25)
+    # 2, 1 + r, 1 + r^2 tend to 1 geometrically: the finest is r^2 away, 3.4 times its change
+    assert v["q_error_observed"] == pytest.approx(r ** 2)
+    # growing changes: not converging
+    assert core.observed_error(1.3, 1.1, 1.0, "q")["q_error_observed"] == math.inf
+
+
 def test_cli_without_a_saved_result_is_bad_input(tmp_path, capsys):
     assert main(["predict", "--result", str(tmp_path / "none.json")]) == 2
     assert "does not exist" in capsys.readouterr().err

@@ -150,8 +150,14 @@ class Model:
             self.runs += 1
         return self._memo[key]
 
-    def values(self, aspect, friction, with_error=True) -> dict:
-        """``{q: value, q_error: half-grid estimate}`` on the setting's cells."""
+    def values(self, aspect, friction, with_error=True, observed_order=False) -> dict:
+        """``{q: value, q_error: half-grid estimate}`` on the setting's cells.
+
+        ``observed_order``: also the same run on a quarter of the cells, and per quantity
+        the observed order ``q_order = log2(d_coarse / d_fine)`` of the two changes and the
+        Richardson error with it, ``q_error_observed = |d_fine| r / (1 - r)`` with
+        ``r = d_fine / d_coarse`` (inf when the changes do not shrink: not converging).
+        """
         cells = int(self.setting.cells)
         fine = self._solve(aspect, friction, cells)
         out = dict(fine)
@@ -159,10 +165,26 @@ class Model:
             coarse = self._solve(aspect, friction, cells // 2)
             for q in fine:
                 out[q + "_error"] = float(richardson_error(fine[q], coarse[q]))
+            if observed_order:
+                coarser = self._solve(aspect, friction, cells // 4)
+                for q in fine:
+                    out.update(observed_error(fine[q], coarse[q], coarser[q], q))
         return out
 
     def runout(self, aspect, friction, cells=None) -> float:
         return self._solve(aspect, friction, cells or int(self.setting.sweep_cells))["runout"]
+
+
+def observed_error(fine, coarse, coarser, q="q") -> dict:
+    """Observed order and Richardson error of ``fine`` from three grids, each twice as fine
+    (see :meth:`Model.values`)."""
+    d_fine, d_coarse = fine - coarse, coarse - coarser
+    if not (math.isfinite(d_fine) and math.isfinite(d_coarse)) or d_coarse == 0:
+        return {q + "_order": math.nan, q + "_error_observed": math.nan}
+    r = d_fine / d_coarse
+    order = math.log2(1.0 / abs(r)) if r != 0 else math.inf
+    err = abs(d_fine) * r / (1.0 - r) if 0 < r < 1 else (0.0 if r == 0 else math.inf)
+    return {q + "_order": order, q + "_error_observed": err}
 
 
 def box_table(runs: pd.DataFrame) -> pd.DataFrame:
@@ -263,7 +285,7 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
     model = Model(setting)
     rows = []
     for _, b in boxes.iterrows():
-        v = model.values(b["aspect_used"], friction_of(law, b["width"]))
+        v = model.values(b["aspect_used"], friction_of(law, b["width"]), observed_order=True)
         row = {k: b[k] for k in ("aspect", "width", "seeds", "aspect_used")}
         for q, mq in QUANTITIES.items():
             row["grains_" + q] = b[q]
@@ -271,6 +293,9 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
             row["law_" + q] = v[mq]
             row["law_" + q + "_error"] = v[mq + "_error"]
         row["law_runout_rel_error"] = v["runout_error"] / v["runout"]
+        for q in ("runout", "runout_thick"):
+            row[f"law_{q}_order"] = v[q + "_order"]
+            row[f"law_{q}_rel_error_observed"] = v[q + "_error_observed"] / v[q]
         rows.append(row)
     table = pd.DataFrame(rows)
     models = {"measured_law": score(table["law_runout"], boxes)}
@@ -302,6 +327,14 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
             for a in boxes["aspect_used"]]
     models["coulomb_best"] = dict(score(best, boxes), mu=mu_best)
     table["coulomb_best_runout"] = best
+    # the same three models scored on the front thicker than 0.1 r0, which converges (the
+    # runout at the dry threshold, a film thinner than a grain, does not: see accuracy)
+    thick = {"measured_law": table["law_runout_thick_r0"],
+             "coulomb_paper": [model.values(a, CoulombFriction(PAPER_MU), with_error=False)
+                               ["runout_thick"] for a in boxes["aspect_used"]],
+             "coulomb_best": [model.values(a, CoulombFriction(mu_best), with_error=False)
+                              ["runout_thick"] for a in boxes["aspect_used"]]}
+    thick_scores = {k: score(v, boxes, q="runout_thick_r0") for k, v in thick.items()}
     # hindcast: fitted to the narrow boxes, predicting the wide ones
     narrow = boxes["width"].isin(hindcast_widths)
     if narrow.sum() >= 2 and (~narrow).sum() >= 1:
@@ -343,11 +376,18 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
     models["finite_size"] = dict(score(fss["runout"], boxes),
                                  inverse_nu=fss["inverse_nu"], per_aspect=fss["per_aspect"])
     worst = float(table["law_runout_rel_error"].max())
+    observed = float(table["law_runout_rel_error_observed"].max())
+    thick_observed = float(table["law_runout_thick_rel_error_observed"].max())
     return {"law": law, "boxes": table, "limits": limits, "models": models,
+            "thick_front_models": thick_scores,
             "accuracy": {"largest_runout_rel_error": worst, "target": ACCURACY,
-                         "held": bool(worst <= ACCURACY),
+                         "largest_runout_rel_error_observed_order": observed,
+                         "smallest_runout_order": float(table["law_runout_order"].min()),
+                         "largest_thick_front_rel_error_observed_order": thick_observed,
+                         "held": bool(max(worst, observed) <= ACCURACY),
                          "how": "Richardson estimate from the same run on half the cells "
-                                f"({int(model.setting.cells)} vs {int(model.setting.cells) // 2})"},
+                                f"({int(model.setting.cells)} vs {int(model.setting.cells) // 2}), "
+                                "and with the order observed on a quarter of them too"},
             "setting": model.setting.name, "solver_runs": model.runs,
             "confidence": CONFIDENCE}
 

@@ -33,10 +33,19 @@ def table_text(result: dict) -> str:
     for name, m in result["models"].items():
         lines.append(f"  {name:15s} {_f(m['rms_log'], 3)}          {m['within_2se']}/{m['boxes']}"
                      + (f"  ({m['note']})" if m.get("note") else ""))
+    if result.get("thick_front_models"):
+        lines.append("scored on the front thicker than 0.1 r0 (converged):")
+        for name, m in result["thick_front_models"].items():
+            lines.append(f"  {name:15s} {_f(m['rms_log'], 3)}          {m['within_2se']}/{m['boxes']}")
     acc = result["accuracy"]
     lines.append(f"discretisation: largest runout error {100 * acc['largest_runout_rel_error']:.2f} %"
                  f" (target {100 * acc['target']:.1f} %: {'held' if acc['held'] else 'NOT held'};"
                  f" {acc['how']})")
+    if "largest_runout_rel_error_observed_order" in acc:
+        lines.append(f"  with the observed order (smallest {acc['smallest_runout_order']:.2f}): "
+                     f"runout {100 * acc['largest_runout_rel_error_observed_order']:.2f} %, "
+                     f"front thicker than 0.1 r0 "
+                     f"{100 * acc['largest_thick_front_rel_error_observed_order']:.2f} %")
     return "\n".join(lines) + "\n"
 
 

@@ -6,7 +6,8 @@ study refines three boxes four times (1600 to 12800 cells, the ``fine``
 setting's numerics) and prints, per quantity, the successive changes, their
 ratio (0.5 for first order) and the observed order ``p = log2(d1/d2)``; with
 an observed order below 1 the half-grid estimate understates the error, and
-the Richardson error with the observed order, ``d_last * r/(1 - r)``, is given.
+the Richardson error with the observed order, ``d_last * r/(1 - r)``, is given
+(:func:`compare.studies.predict.core.observed_error`, the prediction's own estimate).
 
 Run: ``python studies/pf_runout_convergence.py [--law data/grains/incline_hstop.json]``
 (a few minutes of one core); the output is stored in
@@ -15,7 +16,7 @@ Run: ``python studies/pf_runout_convergence.py [--law data/grains/incline_hstop.
 import argparse
 import math
 
-from compare.studies.predict.core import LAW_FILE, Model, friction_of, load_law
+from compare.studies.predict.core import LAW_FILE, Model, friction_of, load_law, observed_error
 
 CASES = ((7.7, 30.0), (4.0, 180.0), (2.0, 30.0))
 CELLS = (1600, 3200, 6400, 12800)
@@ -41,9 +42,9 @@ def main(argv=None):
             v = [x[q] for x in vals]
             d = [v[i + 1] - v[i] for i in range(len(v) - 1)]
             r = d[-1] / d[-2] if d[-2] else math.nan
-            order = math.log2(1 / abs(r)) if r and math.isfinite(r) else math.nan
+            est = observed_error(v[-1], v[-2], v[-3], q)     # the prediction's own estimate
+            order, obs = est[q + "_order"], est[q + "_error_observed"]
             half = abs(d[-1])                       # first order: |f - c| / (2 - 1)
-            obs = abs(d[-1]) * abs(r) / (1 - abs(r)) if 0 < abs(r) < 1 else math.inf
             print(f"{q:>13} " + " ".join(f"{x:9.4f}" for x in v)
                   + f" {r:10.3f} {order:6.2f} {100 * half / abs(v[-1]):12.2f}% "
                   f"{100 * obs / abs(v[-1]):17.2f}%")

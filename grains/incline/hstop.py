@@ -36,7 +36,10 @@ with h/h_stop from the same resample's h_stop law, so its interval carries
 the h_stop law's uncertainty.
 
 Runs whose drain may last less than ``MIN_DRAIN_TIME`` (the flow-rule runs, which only
-feed) give their steady flow to the flow rule and nothing to h_stop.
+feed) give their steady flow to the flow rule and nothing to h_stop. A feed that put back
+more than ``CROWDED_MAX`` of its recirculated grains with no free place (overlapping:
+pymunk pushes them apart, feeding the flow energy; the 32 d layers did, 17-50 %) gives
+no steady flow to the flow rule; such runs are listed in ``crowded_feeds``.
 
 The chute-length check pairs runs that differ only in their length and
 compares what they measured (h_stop or its bound, steady h, u, Fr).
@@ -58,6 +61,10 @@ MIN_DRAIN_TIME = 100.0
 #: uniform deposit (about half a grain: the bin tops' own scatter in the uniform deposits at
 #: 20-24 degrees is 0.05-0.3 d); a deposit more tilted is not fitted (module docstring).
 UNIFORM_DROP = 0.5
+#: Largest fraction of the recirculated grains put back with no free place found
+#: (``crowded``, overlapping what is there: pymunk then pushes them apart, which feeds the
+#: flow energy); a feed above it gives no steady flow to the flow rule (``crowded_feeds``).
+CROWDED_MAX = 1e-3
 #: The thresholds :func:`fit_all` also fits with, to show what the choice does [d].
 DROP_SENSITIVITY = (0.5, 1.0, 2.0, math.inf)
 #: Where ``python -m grains hstop`` looks by default.
@@ -84,6 +91,8 @@ def collect(dirs) -> list:
                 "feed_time": float(meta["params"]["feed_time"]),
                 "drain": meta["params"].get("drain", "wall"),
                 "drop": deposit_drop(meta.get("h_final_thirds")),
+                "crowded": int(meta.get("crowded", 0)),
+                "recirculated": int(meta.get("recirculated", 0)),
                 "window_length": float(meta["params"]["window"]) * float(meta["length"])})
     rows.sort(key=lambda r: (r["bed"], r["length"], r["thickness"], r["theta"], r["feed_time"],
                              r["seed"]))
@@ -95,6 +104,11 @@ def deposit_drop(thirds):
     if not thirds or len(thirds) != 3:
         return None
     return float(thirds[0]) - float(thirds[2])
+
+
+def is_crowded(row) -> bool:
+    """Whether the run's feed put back more than :data:`CROWDED_MAX` of its grains overlapping."""
+    return row.get("crowded", 0) > CROWDED_MAX * max(row.get("recirculated", 0), 1)
 
 
 def is_tilted(row, drop_max=UNIFORM_DROP) -> bool:
@@ -187,7 +201,9 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0, drop_max: float = UNIFORM_D
     rows = [r for r in rows if r["drain_time"] >= MIN_DRAIN_TIME]
     tilted = [r for r in rows if is_tilted(r, drop_max)]
     rest = [r for r in rows if r["stopped_by"] == "rest" and not is_tilted(r, drop_max)]
-    steady = [r for r in steady_rows if r["steady"] and r["froude"] is not None]
+    crowded = [r for r in steady_rows if is_crowded(r)]
+    steady = [r for r in steady_rows if r["steady"] and r["froude"] is not None
+              and not is_crowded(r)]
     outcomes = {k: sum(r["stopped_by"] == k for r in rows)
                 for k in ("rest", "no_flow", "max_time", "drained")}
     outcomes["rest"] -= len(tilted)
@@ -198,6 +214,9 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0, drop_max: float = UNIFORM_D
                        "length": r["length"], "feed_time": r.get("feed_time"),
                        "drain": r.get("drain", "wall"),
                        "h_stop": r["h_final"], "drop": r.get("drop")} for r in rest],
+           "crowded_feeds": [{"theta": r["theta"], "seed": r["seed"],
+                              "thickness": r["thickness"], "crowded": r["crowded"],
+                              "recirculated": r["recirculated"]} for r in crowded],
            "tilted": [{"theta": r["theta"], "seed": r["seed"], "thickness": r["thickness"],
                       "feed_time": r["feed_time"], "drain": r.get("drain", "wall"),
                       "h_window": r["h_final"], "drop": r["drop"],
@@ -358,6 +377,11 @@ def format_fit(fit: dict) -> str:
         if f.get("violated_bounds"):
             lines.append(f"  bounds the law violates: {f['violated_bounds']}")
     for bed, f in fit["beds"].items():
+        if f and f.get("crowded_feeds"):
+            lines.append(f"{bed}: {len(f['crowded_feeds'])} feeds put back more than "
+                         f"{CROWDED_MAX:g} of their grains overlapping (no steady flow used): "
+                         + ", ".join(f"{c['theta']:g} deg H{c['thickness']:g} s{c['seed']}"
+                                     for c in f["crowded_feeds"]))
         if f and f.get("tilted"):
             hs = f["tilted"]
             lines.append(f"{bed}: {len(hs)} tilted deposits (drop > {f['uniform_drop_max']:g} d "

@@ -71,8 +71,9 @@ def test_observed_order_recovers_a_known_rate():
     assert v["q_order"] == pytest.approx(0.25)
     # 2, 1 + r, 1 + r^2 tend to 1 geometrically: the finest is r^2 away, 3.4 times its change
     assert v["q_error_observed"] == pytest.approx(r ** 2)
-    # growing changes: not converging
+    # growing changes: not converging; oscillating: the larger change
     assert core.observed_error(1.3, 1.1, 1.0, "q")["q_error_observed"] == math.inf
+    assert core.observed_error(1.01, 0.98, 1.02, "q")["q_error_observed"] == pytest.approx(0.04)
 
 
 def test_cli_without_a_saved_result_is_bad_input(tmp_path, capsys):

@@ -193,14 +193,24 @@ def hs(bed="rough"):
     return js("data/grains/incline_hstop.json")["beds"][bed]
 
 
-def hs_check(theta, length, bed="rough"):
-    """The chute-length check's entry of the incline fit at ``theta`` and ``length``."""
+def hs_check(theta, length, feed=150.0, seed=0, bed="rough"):
+    """The chute-length check's entry of the incline fit at ``theta``, ``length``, the feed
+    time and the seed."""
     for c in js("data/grains/incline_hstop.json")["length_check"]:
-        if c["bed"] == bed and c["theta"] == theta:
+        if (c["bed"] == bed and c["theta"] == theta and c["seed"] == seed
+                and c.get("feed_time", 150.0) == feed):
             for b in c["by_length"]:
                 if b["length"] == length:
                     return b
-    raise LookupError(f"no length check at {theta}, {length}")
+    raise LookupError(f"no length check at {theta}, {length}, feed {feed}, seed {seed}")
+
+
+def hs_sens(drop_max, bed="rough"):
+    """The incline law fitted with the tilt threshold ``drop_max`` [d] (None: every deposit)."""
+    for s in js("data/grains/incline_hstop.json")["drop_max_sensitivity"][bed]:
+        if s["drop_max"] == drop_max:
+            return s
+    raise LookupError(f"no fit at drop_max {drop_max}")
 
 
 def pred_limit(aspect):
@@ -216,13 +226,39 @@ def pred():
     return js("data/predict/prediction.json")
 
 
+def pm(name, key="rms_log"):
+    """A model's score in the stored prediction (``pred()['models']``)."""
+    return pred()["models"][name][key]
+
+
+def pw(name):
+    """How many boxes a model predicts within 2 seed standard errors."""
+    return pred()["models"][name]["within_2se"]
+
+
+def pt(name, key="rms_log"):
+    """A model's score on the front thicker than 0.1 r0 (``pred()['thick_front_models']``)."""
+    return pred()["thick_front_models"][name][key]
+
+
+def pa(aspect, key):
+    """The prediction's verdict at one aspect (``pred()['verdict']['per_aspect']``)."""
+    return pred()["verdict"]["per_aspect"][str(float(aspect))][key]
+
+
+def pacc(key):
+    """The prediction's discretisation accuracy entry."""
+    return pred()["accuracy"][key]
+
+
 def namespace():
     from infra import paper
     return {"cont": cont, "summ": summ, "ntable": ntable, "csv": csv, "row": row, "js": js,
             "txt": txt, "pct": pct, "paper": paper, "math": math, "abs": abs, "min": min, "max": max,
             "lim": lim, "ws": ws, "cl": cl, "mu": mu, "prof": prof, "mass": mass, "cmp": cmp,
             "law": law, "sw": sw, "inf": math.inf, "claim": claim, "hs": hs, "pred": pred,
-            "hs_check": hs_check, "pred_limit": pred_limit}
+            "hs_check": hs_check, "hs_sens": hs_sens, "pred_limit": pred_limit, "pm": pm,
+            "pw": pw, "pt": pt, "pa": pa, "pacc": pacc}
 
 
 def _strip_code(text):

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from grains.incline import InclineParams
-from grains.incline.hstop import fit_all
+from grains.incline.hstop import CROWDED_MAX, fit_all
 from grains.incline.runner import DRAINED_SOLID, NO_FLOW_DISPLACEMENT, SERIES
 from grains.incline.store import finished_inclines, load_arrays
 
@@ -31,7 +31,8 @@ def test_there_are_stored_runs_on_both_beds():
 @pytest.mark.parametrize("side, meta", RUNS, ids=[os.path.basename(s) for s, _ in RUNS])
 def test_a_stored_run_is_its_arrays(side, meta):
     p = InclineParams.from_dict(meta["params"])
-    assert p.to_dict() == meta["params"]
+    # sidecars made before --drain existed have no drain: theirs was the wall
+    assert p.to_dict() == {"drain": "wall", **meta["params"]}
     a = load_arrays(side)                         # checks the npz's sha256 against the sidecar
     s = a["series"].astype(float)
     last = s[-1]
@@ -41,8 +42,14 @@ def test_a_stored_run_is_its_arrays(side, meta):
     assert a["x"].shape[1] == meta["grains"] == len(a["radius"])
     assert np.isfinite(a["x"][0]).all()
     assert int(np.isnan(a["x"][-1]).sum()) == meta["removed"]
-    # grains put back where no free place was found (at most one in a thousand recirculated)
-    assert meta["crowded"] <= 1e-3 * max(meta["recirculated"], 1)
+    # grains put back where no free place was found: a feed with more than one in a thousand
+    # recirculated gives the flow rule nothing (grains.incline.hstop.CROWDED_MAX)
+    if meta["crowded"] > CROWDED_MAX * max(meta["recirculated"], 1):
+        fit = json.load(open(FIT))["beds"][meta["bed"]]
+        assert {(c["theta"], c["seed"], c["thickness"]) for c in fit["crowded_feeds"]} >= {
+            (meta["theta"], meta["seed"], meta["thickness"])}
+        assert (meta["theta"], meta["seed"], meta["thickness"]) not in {
+            (s["theta"], s["seed"], s["thickness"]) for s in fit["steady_flows"]}
     feed = s[:, COL["phase"]] == 0
     assert s[feed, COL["t"]].max() <= p.feed_time + 1e-6
     if meta["stopped_by"] == "rest":

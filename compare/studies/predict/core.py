@@ -156,7 +156,8 @@ class Model:
         ``observed_order``: also the same run on a quarter of the cells, and per quantity
         the observed order ``q_order = log2(d_coarse / d_fine)`` of the two changes and the
         Richardson error with it, ``q_error_observed = |d_fine| r / (1 - r)`` with
-        ``r = d_fine / d_coarse`` (inf when the changes do not shrink: not converging).
+        ``r = d_fine / d_coarse`` (oscillating, -1 < r < 0: the larger change; inf when the
+        changes do not shrink: not converging).
         """
         cells = int(self.setting.cells)
         fine = self._solve(aspect, friction, cells)
@@ -183,7 +184,12 @@ def observed_error(fine, coarse, coarser, q="q") -> dict:
         return {q + "_order": math.nan, q + "_error_observed": math.nan}
     r = d_fine / d_coarse
     order = math.log2(1.0 / abs(r)) if r != 0 else math.inf
-    err = abs(d_fine) * r / (1.0 - r) if 0 < r < 1 else (0.0 if r == 0 else math.inf)
+    if 0 <= r < 1:              # monotone convergence: Richardson with the observed order
+        err = abs(d_fine) * r / (1.0 - r)
+    elif -1 < r < 0:            # oscillating: bounded by the larger change (as Roache's GCI)
+        err = max(abs(d_fine), abs(d_coarse))
+    else:                       # the changes do not shrink: no estimate
+        err = math.inf
     return {q + "_order": order, q + "_error_observed": err}
 
 

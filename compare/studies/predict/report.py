@@ -42,10 +42,10 @@ def table_text(result: dict) -> str:
                  f" (target {100 * acc['target']:.1f} %: {'held' if acc['held'] else 'NOT held'};"
                  f" {acc['how']})")
     if "largest_runout_rel_error_observed_order" in acc:
+        pct = lambda v: "no estimate (changes not shrinking)" if v is None else f"{100 * v:.2f} %"
         lines.append(f"  with the observed order (smallest {acc['smallest_runout_order']:.2f}): "
-                     f"runout {100 * acc['largest_runout_rel_error_observed_order']:.2f} %, "
-                     f"front thicker than 0.1 r0 "
-                     f"{100 * acc['largest_thick_front_rel_error_observed_order']:.2f} %")
+                     f"runout {pct(acc['largest_runout_rel_error_observed_order'])}, front "
+                     f"thicker than 0.1 r0 {pct(acc['largest_thick_front_rel_error_observed_order'])}")
     return "\n".join(lines) + "\n"
 
 

@@ -24,7 +24,10 @@ def draw(fit: dict, path: str) -> None:
             continue
         c = f"C{k}"
         ax.plot([p["theta"] for p in f["points"]], [p["h_stop"] for p in f["points"]], "o",
-                color=c, label=f"{bed}: deposit at rest")
+                color=c, label=f"{bed}: uniform deposit (h_stop)")
+        if f.get("tilted"):
+            ax.plot([t["theta"] for t in f["tilted"]], [t["h_window"] for t in f["tilted"]], "s",
+                    color=c, mfc="none", alpha=0.6, label=f"{bed}: tilted deposit (not fitted)")
         if f["lower_bounds"]:
             ax.plot([b["theta"] for b in f["lower_bounds"]],
                     [b["h_stop_at_least"] for b in f["lower_bounds"]], "^", color=c, mfc="w",

@@ -97,13 +97,8 @@ def section(table, meta, figure_name=FIGURE_NAME, claims=None) -> list:
             "`python -m compare experiments --json` prints).", ""]
 
 
-def add_to_report(out_dir, path=DEFAULT_PATH, draw_once=None) -> list:
-    """Draw the figure and write the JSON into ``out_dir``; the section's markdown lines.
-
-    ``draw_once(target, files, modules, plot)`` (the report's
-    :func:`compare.report.stagecache.draw_once`) may skip a figure already drawn from the
-    same saved table by the same code; without it the figure is always drawn.
-    """
+def add_to_report(out_dir, path=DEFAULT_PATH) -> list:
+    """Draw the figure and write the JSON into ``out_dir``; the section's markdown lines."""
     from .figure import plot
     try:
         table, meta = load(path)
@@ -111,11 +106,7 @@ def add_to_report(out_dir, path=DEFAULT_PATH, draw_once=None) -> list:
         return ["## Against the laboratory experiments (issue 38)", "",
                 f"Not shown: {exc} (`python -m compare experiments --compute` makes it).", ""]
     claims = build_claims(table)
-    target = os.path.join(out_dir, FIGURE_NAME)
-    if draw_once is None:
-        plot(table, meta, target)
-    else:
-        draw_once(target, [path], (plot.__module__,), lambda: plot(table, meta, target))
+    plot(table, meta, os.path.join(out_dir, FIGURE_NAME))
     from shallow.storage import atomic_write_bytes
     atomic_write_bytes(os.path.join(out_dir, JSON_NAME),
                        (json.dumps(to_json(table, meta, path, claims), indent=1, default=float)

@@ -221,14 +221,20 @@ def _left_out(name) -> str:
             f"{name}` (or `--full`).")
 
 
-def _experiments_section(out_dir, cache, draw_once, file_digest) -> list:
+def _experiments_section(out_dir, cache_dir) -> list:
     """The experiments section (issue 38: its own saved table), a cached stage keyed on the
-    table's bytes and the section's code: ``experiments.png``/``.json`` and its lines."""
+    table's bytes and the section's code: ``experiments.png``/``.json`` and its lines.
+
+    The stage cache alone decides what is redone: a stage that ran wrote both files, so
+    its entry restores them into any output directory."""
     from compare.experiments.sweeps import DEFAULT_PATH
+
+    from .stagecache import StageCache, file_digest
 
     def section():
         from compare.experiments.report import add_to_report
-        return {"lines": add_to_report(out_dir, draw_once=draw_once)}
+        return {"lines": add_to_report(out_dir)}
+    cache = StageCache(cache_dir)
     return cache.run("experiments_section", out_dir, {"table": file_digest(DEFAULT_PATH),
                                                       "meta": file_digest(DEFAULT_PATH + ".meta.json")},
                      ("compare.experiments.report",), section)["lines"]
@@ -440,8 +446,8 @@ def write_report(out_dir, wall_s, timings, quick=False, setting=None, inertial=N
                      + "." if len(fit) else ""), ""]
     else:
         lines += ["Not done: " + cal.get("note", "no grain runs") + ".", ""]
-    from .stagecache import StageCache, draw_once, file_digest
-    lines += _experiments_section(out_dir, StageCache(cache_dir), draw_once, file_digest)
+    lines += _experiments_section(out_dir, cache_dir)
+    from .stagecache import draw_once       # the prediction's figures: drawn when changed
     from compare.studies.predict.report import add_to_report as add_prediction    # issue 37: saved
     lines += add_prediction(out_dir, draw_once=draw_once)
     lines += ["## Files", "", "Every figure is drawn from the files beside it: `sweep_*.csv` "

@@ -68,7 +68,6 @@ _IMPORTS: dict = {}
 #: Parsed imports kept between processes, keyed by module and the file's sha256 (a file's
 #: imports are a function of its bytes): parsing every source is most of a warm report's
 #: digest time. In the user's cache directory, beside the numba caches, never in the tree.
-_IMPORTS_FILE = None
 _STORED: dict = {}
 _STORED_LOADED = False
 _UNSAVED: list = []
@@ -92,7 +91,7 @@ def _imports(path, module):
         if not _STORED_LOADED:
             _STORED_LOADED = True
             with contextlib.suppress(OSError, ValueError):
-                with open(_IMPORTS_FILE or _imports_file()) as fh:
+                with open(_imports_file()) as fh:
                     _STORED.update(json.load(fh))
         key = f"{module}:{sha256_file(path)}"
         if key not in _STORED:
@@ -107,7 +106,7 @@ def _save_stored() -> None:
     if not _UNSAVED:
         return
     _UNSAVED.clear()
-    path = _IMPORTS_FILE or _imports_file()
+    path = _imports_file()
     with contextlib.suppress(OSError):
         os.makedirs(os.path.dirname(path), exist_ok=True)
         atomic_write_bytes(path, json.dumps(_STORED, sort_keys=True).encode())

@@ -112,9 +112,9 @@ class _Ledger:
         ours |= {os.path.basename(t.out) for t in self.tasks}
         others = []
         directory = os.path.dirname(os.path.abspath(self.csv_path))
-        for side, meta in sorted(finished_inclines(directory)):
+        for side, meta in sorted(finished_inclines(directory)):    # each has its .npz
             run = os.path.splitext(side)[0] + ".npz"
-            if os.path.basename(run) not in ours and os.path.exists(run):
+            if os.path.basename(run) not in ours:
                 others.append(_row(meta, run))
         return self.rows + others
 

@@ -72,7 +72,9 @@ INCLINE_FIGURE_NAME = "incline_law.png"
 def add_to_report(out_dir, path=None, law_path=None, draw_once=None) -> list:
     """Draw the figures from the saved results into ``out_dir``; the section's markdown lines.
 
-    ``draw_once`` as in :func:`compare.experiments.report.add_to_report`.
+    ``draw_once(target, files, modules, plot)`` (the report's
+    :func:`compare.report.stagecache.draw_once`) skips a figure already drawn from the
+    same saved files by the same code; without it every figure is drawn.
     """
     import json
 

@@ -6,7 +6,11 @@ measures it the way a fresh clone pays it: a new process, an empty
 dam break with Coulomb friction and rain: every effect of a report's column
 is compiled, since the effects are runtime switches of the one loop).
 
-It prints, per tree and run, the wall time to the first result, and for this
+It prints, per tree and run, the wall time to the first result (first
+order), to both schemes, the CPU of both, and the wall time of the two
+schemes compiled side by side (``shallow.jitcache.compile_side_by_side``, a
+process per scheme, as a fresh report does; NaN for a tree without it),
+and for this
 tree numba's own per-function compile times (the ``numba:compile`` events,
 exclusive of the callees they compile), so what to cut next is visible.
 With ``--against TREE`` another checkout is timed round-robin beside this one
@@ -30,6 +34,7 @@ HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SNIPPET = r"""
 import collections, json, sys, time
 t0 = time.perf_counter()
+c0 = time.process_time()
 from numba.core import event
 stack, own = [], collections.Counter()
 class Listener(event.Listener):
@@ -52,22 +57,43 @@ run(sc)
 t_first = time.perf_counter() - t0
 run(sc, Numerics(order=2))
 t_both = time.perf_counter() - t0
-json.dump({"import": t_import, "first_order": t_first, "both": t_both, "own": own},
+cpu = time.process_time() - c0
+json.dump({"import": t_import, "first_order": t_first, "both": t_both, "cpu": cpu, "own": own},
           open(sys.argv[1], "w"))
 """
 
 
-def one(tree):
-    """Compile from nothing with ``tree``'s package, in a fresh process and cache."""
+SIDE_BY_SIDE = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from shallow import Numerics, jitcache, run
+from shallow.problems import dambreak_scene
+if not hasattr(jitcache, "compile_side_by_side"):
+    json.dump({"side": float("nan")}, open(sys.argv[1], "w")); sys.exit()
+sc = dambreak_scene(cells=50, t_end=0.01)
+n = jitcache.compile_side_by_side([lambda: run(sc), lambda: run(sc, Numerics(order=2))])
+json.dump({"side": time.perf_counter() - t0, "processes": n}, open(sys.argv[1], "w"))
+"""
+
+
+def _fresh(tree, snippet):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out.json")
         env = dict(os.environ, PYTHONPATH=tree, NUMBA_CACHE_DIR=os.path.join(tmp, "cache"))
-        done = subprocess.run([sys.executable, "-c", SNIPPET, out], cwd=tree, env=env,
+        done = subprocess.run([sys.executable, "-c", snippet, out], cwd=tree, env=env,
                               capture_output=True, text=True, timeout=1800)
         if done.returncode != 0:
             raise SystemExit(f"{tree}: {done.stderr.strip().splitlines()[-1]}")
         with open(out) as fh:
             return json.load(fh)
+
+
+def one(tree):
+    """Compile from nothing with ``tree``'s package, in a fresh process and cache: both
+    schemes in one process, then (another fresh cache) side by side, one per process."""
+    got = _fresh(tree, SNIPPET)
+    got.update(_fresh(tree, SIDE_BY_SIDE))
+    return got
 
 
 def commit(tree):
@@ -97,13 +123,14 @@ def main(argv=None):
         for k, tree in trees.items():
             runs[k].append(one(tree))
     print(f"\n{'tree':>10}  {'import s':>8}  {'to first result s':>17}  {'both schemes s':>14}  "
-          f"{'ratio to this tree':>18}")
-    base = float(np.median([r["both"] for r in runs["this tree"]]))
+          f"{'CPU s':>6}  {'side by side s':>14}  {'ratio to this tree (wall, CPU)':>30}")
+    base = {q: float(np.median([r[q] for r in runs["this tree"]])) for q in ("both", "cpu")}
     for k in trees:
         med = {q: float(np.median([r[q] for r in runs[k]])) for q in ("import", "first_order",
-                                                                       "both")}
+                                                                       "both", "cpu", "side")}
+        ratios = f"{med['both'] / base['both']:.3f}, {med['cpu'] / base['cpu']:.3f}"
         print(f"{k:>10}  {med['import']:8.1f}  {med['first_order']:17.1f}  {med['both']:14.1f}  "
-              f"{med['both'] / base:18.3f}")
+              f"{med['cpu']:6.1f}  {med['side']:14.1f}  {ratios:>30}")
     own = {}
     for r in runs["this tree"]:
         for name, v in r["own"].items():

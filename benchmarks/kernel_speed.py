@@ -134,10 +134,13 @@ def pyclaw_setup(sc, steps):
 
 
 def compile_seconds():
-    """First-call time of a run with an empty numba cache (a fresh process)."""
-    code = ("import time; t=time.perf_counter(); from shallow import run, Numerics; "
-            "from shallow.problems import dambreak_scene; "
-            "run(dambreak_scene(cells=50, t_end=0.01)); print(time.perf_counter()-t)")
+    """Time to the first results of both schemes with an empty numba cache (a fresh
+    process): the schemes' loops compiled side by side, as a fresh report does
+    (``shallow.jitcache.compile_side_by_side``; in sequence on one core)."""
+    code = ("import time; t=time.perf_counter(); from shallow import run, Numerics, jitcache; "
+            "from shallow.problems import dambreak_scene; sc = dambreak_scene(cells=50, t_end=0.01); "
+            "jitcache.compile_side_by_side([lambda: run(sc), lambda: run(sc, Numerics(order=2))]); "
+            "print(time.perf_counter()-t)")
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -290,7 +293,8 @@ def main(argv=None):
     updates = CELLS * steps
     print(f"{CELLS} cells, dt = {DT}, {steps} steps, medians of {reps} runs; "
           f"load average {machine_load():.2f} on {os.cpu_count()} cores")
-    print(f"numba compile time (fresh cache, separate process): {compile_seconds():.1f} s")
+    print(f"numba compile time (fresh cache, separate process, both schemes side by side): "
+          f"{compile_seconds():.1f} s")
 
     try:
         here = os.getcwd()

@@ -109,6 +109,9 @@ def compiled_signatures() -> dict:
             if (isinstance(value, numba.core.registry.CPUDispatcher)
                     and value.py_func.__module__ == name):
                 out[f"{name}.{attr}"] = len(value.signatures)
+    loop = sys.modules.get("shallow.loop")
+    for order, dispatcher in (getattr(loop, "LOOPS", None) or {}).items():   # one per scheme
+        out[f"shallow.loop.LOOPS[{order}]"] = len(dispatcher.signatures)
     return out
 
 

@@ -3,7 +3,7 @@
 numba keys a cached function by its own source file only, and a cached
 caller embeds the code of the functions it calls: after an edit to
 ``riemann/roe.py`` alone, numba's own in-tree cache would keep running the
-old fluxes inside ``loop.advance``. :func:`install_cache_locator` closes
+old fluxes inside a scheme's loop. :func:`install_cache_locator` closes
 that: the package's numba caches live in a directory named after the
 compiled sources' digest (``COMPILED``), computed when the package is
 imported, i.e. from the code the process runs; a process can only read and
@@ -46,7 +46,7 @@ import tempfile
 PACKAGE = os.path.dirname(os.path.abspath(__file__))
 #: The guard's stamp file (None: ``stamp_path()``, beside the package's caches).
 STAMP = None
-COMPILED = ("kernel.py", "muscl.py", "ledger.py", "loop.py", "passes.py", "records.py",
+COMPILED = ("compiled.py", "kernel.py", "muscl.py", "ledger.py", "loop.py", "passes.py", "records.py",
             "sources.py", "riemann/*.py")
 #: Sources that cannot change a result (excluded from :func:`results_digest`).
 NOT_RESULTS = ("cli.py", "__main__.py", "distributed.py")
@@ -245,3 +245,38 @@ def prepare() -> None:
     if not _PREPARED:
         _PREPARED = True
         ensure_fresh_cache()
+
+
+def compile_side_by_side(calls) -> int:
+    """Run ``calls`` (callables that compile kernels: one small run per scheme) at once.
+
+    The first runs in this process; each other one first runs in a forked
+    process, which compiles its kernels and saves them in the shared cache,
+    and then here, loading them from it. The loop is compiled once per scheme
+    (:data:`shallow.loop.LOOPS`), so two schemes compile on two cores in
+    about the time of one; the callees both need are compiled in both (the
+    same code under the same cache key). A child that fails costs time only:
+    its call, run here afterwards, compiles whatever is missing.
+
+    Sequential where ``fork`` is unavailable or the machine has one CPU.
+    Returns the number of processes that compiled.
+    """
+    import multiprocessing
+    calls = list(calls)
+    prepare()
+    side = calls[1:]
+    if not side or (os.cpu_count() or 1) < 2 \
+            or "fork" not in multiprocessing.get_all_start_methods():
+        for call in calls:
+            call()
+        return 1
+    ctx = multiprocessing.get_context("fork")
+    children = [ctx.Process(target=call, daemon=True) for call in side]
+    for child in children:
+        child.start()
+    calls[0]()
+    for child in children:
+        child.join()
+    for call in side:
+        call()
+    return 1 + len(children)

@@ -52,17 +52,17 @@ import numpy as np
 from numba import njit
 
 from . import ledger as L
+from .compiled import JIT, PASS, compiled, entry
 from .passes import cell_states, face_rule, fill, outflow, workspace
 from .records import RETAKES, Controls, effect_params, geometry
 from .riemann.faces import fluxes, largest
-from .riemann.states import JIT, PASS
 from .sources import (clip, friction_and_states, momentum_increment, rain, rained_depth, settle,
                       source_volume)
 
 CFL_MAX = 1.0   # a step whose face Courant number would exceed this is shortened
 
 
-@njit(**JIT)
+@njit(**JIT)  # an entry: tests and benchmarks call it
 def stable_width_over_speed(h, hu, cfl_width, gK, h_dry):
     """min_i w_i / (|u_i| + c_i): dt = cfl times this (inf if all is still and dry)."""
     best = np.inf
@@ -79,7 +79,7 @@ def stable_width_over_speed(h, hu, cfl_width, gK, h_dry):
     return best
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def hyperbolic(h, hu, geom, phys, eff, faces, dt):
     """h, hu += the flux divergence (metric form) and any external source, in
     place; returns (changed, negative): some h changed, some h < 0."""
@@ -111,7 +111,7 @@ def hyperbolic(h, hu, geom, phys, eff, faces, dt):
     return changed, negative
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def mass(h, geom, dt, Fh):
     """h += the mass flux divergence, in place (after :func:`shallow.sources.settle`
     has updated hu); returns (changed, negative) as :func:`hyperbolic`."""
@@ -128,7 +128,7 @@ def mass(h, geom, dt, Fh):
     return changed, negative
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def update(h, hu, geom, phys, eff, work, ledger, dt, rain_depth, front_threshold):
     """Apply the fluxes in ``work.faces`` and the sources over dt; refresh u and sqrt(h).
 
@@ -165,7 +165,7 @@ def update(h, hu, geom, phys, eff, work, ledger, dt, rain_depth, front_threshold
     return moving or changed, i_front, largest(work.speed), finite
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def first_order_step(h, hu, geom, phys, ctl, eff, work, ledger, counters, t, dt):
     """One first-order step from t, of length dt or shorter (the scheme's contract
     with :func:`shallow.loop.advance`).
@@ -224,12 +224,14 @@ def step(h, hu, grid, dt, phys, solver_id, mu=None, rain=(0.0, None), ledger=Non
     geom = geometry(grid)
     rain_arg = None if weight is None else (weight, np.inf)
     eff = effect_params(grid, phys, mu=mu, rain=rain_arg)
-    ctl = Controls(1, int(solver_id), 0, 1.0, 0.0, False, False, np.inf, False, False, 1, 1.0)
-    work = workspace(h.size)
-    cell_states(h, hu, phys, work.u, work.sq)
-    ratio, fb = fluxes((h, hu, work.u, work.sq), geom.inv_face_width, face_rule(phys, ctl, eff),
-                       work.faces)
+    ctl = Controls(1, int(solver_id), 0, 1.0, 0.0, False, False, np.inf, False, False, 1, 1.0,
+                   True)
+    # the compiled-only passes, called from Python through their entries
+    work = entry(workspace)(h.size)
+    entry(cell_states)(h, hu, phys, work.u, work.sq)
+    ratio, fb = entry(fluxes)((h, hu, work.u, work.sq), geom.inv_face_width,
+                              entry(face_rule)(phys, ctl, eff), work.faces)
     ledger[L.FALLBACKS] += fb
-    update(h, hu, geom, phys, eff, work, ledger, dt, float(depth), ctl.front_threshold)
+    entry(update)(h, hu, geom, phys, eff, work, ledger, dt, float(depth), ctl.front_threshold)
     return ratio * dt
 

@@ -42,28 +42,36 @@ no mass crosses it and it pushes neither cell (:mod:`shallow.riemann.faces`).
   to it are held in both computations.
 
 What the scheme returns is the same to the bit: the front, activity and
-finiteness come from cells inside the window (the last cell above the
-threshold in the static part is kept beside it), the largest speed ratio of
-the static cells (constant while they rest) is taken with the window's, a
+finiteness come from cells inside the window, and the resting cells at both
+ends are accounted for beside it (:func:`resting_part`, recomputed when an
+end moves): their last cell above the front threshold, and their largest
+speed ratio (constant while they rest), taken with the window's. (The
+suffix is not always the thin prelayer: a flat pile against the far wall
+rests too, deeper than every cell the window steps once its edge drains.) A
 retaken step is set by a moving face (a held face's ratio never exceeds its
 cells'), and the four-lane sums of :func:`shallow.passes.total` add the same
 numbers in the same lanes (lo and m are multiples of 4; the cells left out
 contribute exact zeros). The window is the whole grid without friction,
-with an external source, a slope's drive, or an open end. The bitwise
-regression digests (tests/shallow/test_bitwise_regression.py) hold with it.
+with an external source, a slope's drive, an open end, or
+``Numerics(active_window=False)``. The bitwise regression digests
+(tests/shallow/test_bitwise_regression.py) hold with it, and random piles
+give the same bits with and without it (tests/shallow/test_active_window.py).
 """
+import types
+
 import numpy as np
 from numba import njit
 
+from .compiled import JIT, PASS, compiled
 from .kernel import first_order_step
 from .muscl import muscl_step
 from .passes import cell_states, front_position, largest_speed_ratio, muscl_workspace, workspace
 from .records import (AT_REST, CONTINUE, DT_REDUCTIONS, FIRST_ORDER, FRONT, FRONT_AT_BOUNDARY,
-                      FRONT_CELL, FRONT_MOVED_AT, MAX_STEPS, N_SAMPLES, NEXT_SAMPLE, NON_FINITE,
-                      REACHED_T_STOP, REST_TIME, SAMPLES_FULL, STEPS, STEPPED, EffectParams,
+                      FRONT_CELL, FRONT_MOVED_AT, MAX_STEPS, MUSCL_HANCOCK, N_SAMPLES,
+                      NEXT_SAMPLE, NON_FINITE, REACHED_T_STOP, REST_TIME, SAMPLES_FULL, STEPS,
+                      STEPPED, EffectParams,
                       Geometry, MusclWork, Work)
 from .riemann.faces import FaceArrays
-from .riemann.states import JIT, PASS
 
 #: The active window's ends move in steps of this many cells (a multiple of 4: see above).
 WINDOW_BLOCK = 32
@@ -71,7 +79,7 @@ WINDOW_BLOCK = 32
 MARGIN = (1, 2)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def resting_from(h, hu, rest, end):
     """The first cell k <= ``end`` such that cells k..end-1 are all at depth ``rest``
     with hu = 0 (k = end if cell end-1 is not)."""
@@ -81,7 +89,7 @@ def resting_from(h, hu, rest, end):
     return k
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def window_end(k, n, eff):
     """Cells the scheme steps: the resting suffix's first cell k included, rounded up
     to ``WINDOW_BLOCK``, never cutting the raining cells, at most n."""
@@ -90,7 +98,7 @@ def window_end(k, n, eff):
     return min(m, n)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def held_from(h, hu, hold_slope, j):
     """The first face P >= j that is not held, given faces below j are (face 0, on the
     axis or a wall, is held when cell 0 rests; face i between cells i-1 and i when
@@ -105,7 +113,7 @@ def held_from(h, hu, hold_slope, j):
     return j
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def window_start(held, margin):
     """First cell stepped when faces 0..held-1 are held: held - 1 - margin, rounded
     down to ``WINDOW_BLOCK`` (0 if negative)."""
@@ -113,22 +121,22 @@ def window_start(held, margin):
     return (lo // WINDOW_BLOCK) * WINDOW_BLOCK if lo > 0 else 0
 
 
-@njit(**PASS)
-def static_part(h, geom, phys, front_threshold, lo):
-    """(largest speed ratio, last cell above the front threshold or -1) of the static
-    cells 0..lo-1, as the friction pass computes them for cells at rest."""
+@compiled(**PASS)
+def resting_part(h, geom, phys, front_threshold, a, b):
+    """(largest speed ratio, last cell above the front threshold or -1) of the resting
+    cells a..b-1 outside the window, as the friction pass computes them for cells at rest."""
     ratio = 0.0
     i_front = -1
     sqrt_gK = phys.sqrt_gK
     inv_width = geom.inv_width
-    for i in range(lo):
+    for i in range(a, b):
         s = (abs(0.0) + sqrt_gK * np.sqrt(h[i])) * inv_width[i]
         ratio = s if s > ratio else ratio
         i_front = i if h[i] > front_threshold else i_front
     return ratio, i_front
 
 
-@njit(**JIT)
+@compiled(**JIT)
 def window(lo, m, h, hu, geom, eff, work, mw):
     """Views of the state and of the records over cells lo..m-1 (faces lo..m)."""
     g = Geometry(geom.area[lo:m + 1], geom.volume[lo:m], geom.inv_volume[lo:m],
@@ -153,7 +161,7 @@ def window(lo, m, h, hu, geom, eff, work, mw):
     return h[lo:m], hu[lo:m], g, e, w, mwv
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def proposed_step(ratio, ctl, t, t_stop, counters):
     """dt = cfl / ratio, or the fixed step if smaller (else counted as a
     reduction), cut so that the step ends at t_stop at the latest."""
@@ -168,7 +176,7 @@ def proposed_step(ratio, ctl, t, t_stop, counters):
     return dt
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def after_step(h, geom, ctl, track, span, outcome):
     """Bookkeeping after an accepted step over ``span`` = (t_start, t).
 
@@ -210,9 +218,11 @@ def after_step(h, geom, ctl, track, span, outcome):
     return CONTINUE
 
 
-@njit(**JIT)
-def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
-    """Run steps of the scheme ``ctl.order`` until t_stop, rest, a problem, or max_steps.
+def scheme_loop(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
+    """Run steps of the scheme ``SCHEME`` until t_stop, rest, a problem, or max_steps.
+
+    The body of the loop; compiled once per scheme (:data:`LOOPS`, called by
+    :func:`advance`), each copy with its own ``SCHEME``.
 
     Parameters
     ----------
@@ -235,11 +245,13 @@ def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
     taken = 0
     status = REACHED_T_STOP
     # the active window (module docstring): cells m..N-1 rest and are not stepped
-    windowed = (eff.friction and eff.hold_slope >= 0.0 and not eff.external
-                and eff.drive == 0.0 and not ctl.right_open)
+    windowed = (ctl.active_window and eff.friction and eff.hold_slope >= 0.0
+                and not eff.external and eff.drive == 0.0 and not ctl.right_open)
     rest = h[n - 1]
     m = window_end(resting_from(h, hu, rest, n), n, eff) if windowed else n
-    margin = MARGIN[0] if ctl.order == FIRST_ORDER else MARGIN[1]
+    # the resting suffix m..n-1 (the prelayer, or any flat rest against the far wall)
+    suffix_ratio, suffix_front = resting_part(h, geom, phys, ctl.front_threshold, m, n)
+    margin = MARGIN[0] if SCHEME == FIRST_ORDER else MARGIN[1]
     lo = np.int64(0)               # not the literal 0: window would compile twice
     held = 0                       # faces 0..held-1 held at the last look
     static_ratio = 0.0
@@ -256,7 +268,7 @@ def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
             status = SAMPLES_FULL
             break
         dt = proposed_step(ratio, ctl, t, t_stop, counters)
-        if ctl.order == FIRST_ORDER:
+        if SCHEME == FIRST_ORDER:     # a constant of each compiled copy: one branch is compiled
             dt, active, finite, i_front, ratio = first_order_step(
                 hv, huv, gv, phys, ctl, ev, wv, ledger, counters, t, dt)
         else:
@@ -265,6 +277,10 @@ def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
         if lo > 0:
             i_front = i_front + lo if i_front >= 0 else static_front
             ratio = static_ratio if static_ratio > ratio else ratio
+        if m < n:
+            # the suffix lies beyond every stepped cell: its front, if any, is the last
+            i_front = suffix_front if suffix_front >= 0 else i_front
+            ratio = suffix_ratio if suffix_ratio > ratio else ratio
         t_start = t
         t = t + dt
         taken += 1
@@ -283,9 +299,44 @@ def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
                               window_start(m_next - WINDOW_BLOCK + 1 + margin, margin))
             if m_next != m or lo_next != lo:
                 if lo_next != lo:
-                    static_ratio, static_front = static_part(h, geom, phys, ctl.front_threshold,
-                                                             lo_next)
+                    static_ratio, static_front = resting_part(h, geom, phys, ctl.front_threshold,
+                                                              np.int64(0), lo_next)
+                if m_next != m:
+                    suffix_ratio, suffix_front = resting_part(h, geom, phys, ctl.front_threshold,
+                                                              m_next, n)
                 m = m_next
                 lo = lo_next
                 hv, huv, gv, ev, wv, mwv = window(lo, m, h, hu, geom, eff, work, mw)
     return status, t
+
+
+#: The scheme of a compiled copy of :func:`scheme_loop` (each copy has its own).
+SCHEME = 0
+
+
+def compile_scheme_loop(order):
+    """:func:`scheme_loop` compiled for one scheme (``njit``, an entry: Python calls it).
+
+    A copy of the function with its own globals, in which ``SCHEME = order``:
+    numba takes a global as a compile-time constant and prunes the other
+    scheme's branch, so a run of one scheme compiles only its own step, and
+    the two schemes can compile side by side in two processes
+    (:func:`shallow.jitcache.compile_kernels`). Each copy has its own name,
+    hence its own cache file.
+    """
+    name = {FIRST_ORDER: "first_order_loop", MUSCL_HANCOCK: "muscl_loop"}[order]
+    code = scheme_loop.__code__
+    copy = types.FunctionType(code, dict(globals(), SCHEME=order), name)
+    copy.__qualname__ = name
+    copy.__doc__ = scheme_loop.__doc__
+    return njit(**JIT)(copy)
+
+
+#: {Controls.order: the compiled loop of that scheme}.
+LOOPS = {order: compile_scheme_loop(order) for order in (FIRST_ORDER, MUSCL_HANCOCK)}
+
+
+def advance(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
+    """Run steps of the scheme ``ctl.order`` until t_stop, rest, a problem, or max_steps
+    (:func:`scheme_loop`, compiled for that scheme)."""
+    return LOOPS[ctl.order](h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop)

@@ -33,20 +33,20 @@ copy of the state); any clipping that remains is ledgered, as in first order.
 :func:`shallow.kernel.first_order_step`; the time loop is :mod:`shallow.loop`.
 """
 import numpy as np
-from numba import njit
 
 from . import ledger as L
+from .compiled import JIT, PASS, compiled
 from .passes import cell_states, copy_into, face_rule, fill, outflow
 from .records import RETAKES
 from .riemann.faces import face_fluxes, largest
-from .riemann.states import JIT, PASS, cell_state
+from .riemann.states import cell_state
 from .sources import clip, friction_and_states, rain, rained_depth, settle, source_volume
 
 CFL_MAX = 0.5
 LIMITERS = {"minmod": 0, "mc": 1}
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def limited_slope(d_minus, d_plus, limiter):
     """Limited cell slope (times dx) from the one-sided differences."""
     s = 1.0 if d_plus > 0.0 else -1.0
@@ -59,7 +59,7 @@ def limited_slope(d_minus, d_plus, limiter):
     return s * slope if d_minus * d_plus > 0.0 else 0.0
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def predicted_faces(h, hu, u, geom, phys, ctl, mw, dt):
     """Face states at t + dt/2 of every cell: minus (left) side ``mw.minus`` =
     (hm, hum, um, sqm) and plus (right) side ``mw.plus``; ``mw.h_half``: the
@@ -121,7 +121,7 @@ def predicted_faces(h, hu, u, geom, phys, ctl, mw, dt):
         sqp[i] = sq_p
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def conservative_update(h, hu, geom, phys, faces, h_half, dt):
     """h, hu += the flux divergence of ``faces``, hoop pressure at the half
     step (depth ``h_half``); returns (changed, negative)."""
@@ -150,7 +150,7 @@ def conservative_update(h, hu, geom, phys, faces, h_half, dt):
     return changed, negative
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def half_sources(h, hu, geom, phys, eff, work, span, stays, front_threshold, ledger):
     """Rain over ``span`` = (t0, t1), dry rule, Coulomb projection over t1 - t0
     (given as ``span[2]``); refresh the cell states (``stays``: the static cells,
@@ -167,7 +167,7 @@ def half_sources(h, hu, geom, phys, eff, work, span, stays, front_threshold, led
     return moving or changed, finite, i_front, largest(work.speed)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def muscl_step(h, hu, geom, phys, ctl, eff, work, mw, ledger, counters, t, dt):
     """One MUSCL-Hancock step from t, of length dt or shorter; contract and returns
     as :func:`shallow.kernel.first_order_step`, plus its own scratch ``mw``

@@ -35,6 +35,9 @@ class Numerics:
         2: MUSCL-Hancock with limited slopes (:mod:`shallow.muscl`).
     limiter : str
         Slope limiter at order 2: 'minmod' or 'mc' (monotonised central).
+    active_window : bool
+        Step only the cells that can change (:mod:`shallow.loop`; the results
+        are the same to the bit). False steps every cell: for verification.
     """
 
     solver: str = "roe"
@@ -46,6 +49,7 @@ class Numerics:
     max_steps: int = 50_000_000
     order: int = 1
     limiter: str = "minmod"
+    active_window: bool = True
 
     def __post_init__(self):
         if not isinstance(self.solver, str) or self.solver not in SOLVERS:
@@ -75,6 +79,8 @@ class Numerics:
                                                              integer=True, positive=True))
         if not isinstance(self.stop_at_rest, bool):
             raise ParameterError("stop_at_rest", "must be True or False")
+        if not isinstance(self.active_window, bool):
+            raise ParameterError("active_window", "must be True or False")
 
     def dry_depth(self, eps: float) -> float:
         if self.dry_tolerance is not None:

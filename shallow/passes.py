@@ -13,15 +13,15 @@ Each is a branch-free loop over cells (so the compiler vectorises it):
   and the scratch of a run.
 """
 import numpy as np
-from numba import njit
 
 from . import ledger as L
+from .compiled import JIT, PASS, compiled
 from .records import MUSCL_HANCOCK, MusclWork, Work
 from .riemann.faces import FaceArrays, FaceRule
-from .riemann.states import JIT, PASS, cell_state
+from .riemann.states import cell_state
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def cell_states(h, hu, phys, u, sq):
     """Fill u and sqrt(h) of every cell (see shallow.riemann.states.cell_state)."""
     h_dry = phys.h_dry
@@ -32,21 +32,21 @@ def cell_states(h, hu, phys, u, sq):
         sq[i] = sqi
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def copy_into(target, source):
     """target[:] = source, as a loop (slice assignment needs reference counting)."""
     for i in range(target.size):
         target[i] = source[i]
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def fill(target, value):
     """target[:] = value, as a loop."""
     for i in range(target.size):
         target[i] = value
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def total(values):
     """Sum with four interleaved accumulators (so the loop vectorises)."""
     n = values.size
@@ -65,7 +65,7 @@ def total(values):
     return (s0 + s1) + (s2 + s3)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def largest_speed_ratio(u, sq, inv_width, sqrt_gK):
     """max_i (|u_i| + c_i) / w_i (0 if everything is still and dry)."""
     ratio = 0.0
@@ -76,7 +76,7 @@ def largest_speed_ratio(u, sq, inv_width, sqrt_gK):
     return ratio
 
 
-@njit(**JIT)
+@compiled(**JIT)
 def face_inverse_widths(cfl_width):
     """1 / (narrower adjacent cell width) at each of the N+1 faces."""
     n = cfl_width.size
@@ -88,7 +88,7 @@ def face_inverse_widths(cfl_width):
     return out
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def front_position(h, centres, dx, i_front, threshold):
     """Outermost point where h exceeds ``threshold``, linearly interpolated.
 
@@ -105,7 +105,7 @@ def front_position(h, centres, dx, i_front, threshold):
     return centres[i_front] + dx * (hi - threshold) / (hi - hn)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def outflow(h, hu, geom, phys, ctl, dt, Fh, ledger):
     """Ledger the mass and energy crossing open boundaries (out counted positive).
 
@@ -130,14 +130,14 @@ def outflow(h, hu, geom, phys, ctl, dt, Fh, ledger):
             ledger[L.ENERGY_OUT] += dt * area[n] * Fh[n] * (0.5 * ub * ub + gK * hb)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def face_rule(phys, ctl, eff):
     """The :class:`~shallow.riemann.faces.FaceRule` of a run's records."""
     return FaceRule(ctl.solver_id, phys.gK, phys.sqrt_gK, phys.h_dry, eff.hold_slope,
                     ctl.left_open, ctl.right_open)
 
 
-@njit(**JIT)
+@compiled(**JIT)
 def workspace(n):
     """A :class:`~shallow.records.Work` for N = ``n`` cells."""
     faces = FaceArrays(np.empty(n + 1), np.empty(n + 1), np.empty(n + 1, dtype=np.bool_),
@@ -146,7 +146,7 @@ def workspace(n):
                 faces)
 
 
-@njit(**JIT)
+@compiled(**JIT)
 def muscl_workspace(n, ledger_size, order):
     """A :class:`~shallow.records.MusclWork` for N = ``n`` cells (empty arrays
     unless ``order`` is MUSCL_HANCOCK)."""

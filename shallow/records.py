@@ -39,7 +39,7 @@ REST_TIME = 2        # start of the step in which everything came to rest (nan b
 NEXT_SAMPLE = 3      # time of the next front sample
 N_FRONT = 4
 
-# -- status codes returned by shallow.loop.advance ----------------------------
+# -- status codes returned by shallow.loop.advance (the scheme loops) ------------
 REACHED_T_STOP = 0
 AT_REST = 1
 FRONT_AT_BOUNDARY = 2
@@ -72,7 +72,7 @@ the dry tolerance h_dry: cells with h <= h_dry carry no velocity."""
 
 Controls = namedtuple("Controls", "order solver_id limiter cfl dt_fixed left_open right_open "
                                   "front_threshold check_front stop_at_rest max_steps "
-                                  "sample_every")
+                                  "sample_every active_window")
 Controls.__doc__ = """The numerics of a run.
 
 order int (FIRST_ORDER or MUSCL_HANCOCK); solver_id int (shallow.riemann.SOLVERS);
@@ -80,7 +80,8 @@ limiter int (shallow.muscl.LIMITERS); cfl float target Courant number;
 dt_fixed float fixed step (<= 0: none); left_open, right_open bool;
 front_threshold float; check_front bool stop with FRONT_AT_BOUNDARY if material
 nears the outer end; stop_at_rest bool; max_steps int steps this call may take;
-sample_every float interval of the front samples."""
+sample_every float interval of the front samples; active_window bool step only the
+cells that can change (shallow.loop; False: every cell, for verification)."""
 
 Pouliquen = namedtuple("Pouliquen", "mu1 d_mu mu3 ell beta gamma beta_star kappa exponential")
 Pouliquen.__doc__ = """The Pouliquen-Forterre law as compiled code sees it (floats):

@@ -15,6 +15,7 @@ from .effects import InertialFriction, PouliquenFriction, static_mu
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
 from .loop import advance
 from .numerics import Numerics
+from .compiled import entry
 from .passes import front_position
 from .result import Result
 from .riemann import SOLVERS
@@ -97,13 +98,14 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
         dt_fixed=float(numerics.dt or 0.0), left_open=scene.left == "open",
         right_open=scene.right == "open", front_threshold=float(threshold),
         check_front=bool(scene.far_field_is_dry()), stop_at_rest=bool(numerics.stop_at_rest),
-        max_steps=int(numerics.max_steps), sample_every=float(numerics.sample_every))
+        max_steps=int(numerics.max_steps), sample_every=float(numerics.sample_every),
+        active_window=bool(numerics.active_window))
 
     E_initial = energy(grid, h, hu, gK, h_dry)
     M_initial = mass(grid, h)
     i0 = np.flatnonzero(h > threshold)
-    front0 = float(front_position(h, geom.centres, grid.dx, int(i0[-1]) if i0.size else -1,
-                                  threshold))
+    front0 = float(entry(front_position)(h, geom.centres, grid.dx,
+                                         int(i0[-1]) if i0.size else -1, threshold))
 
     ledger = np.zeros(L.SIZE)
     # grown on demand (SAMPLES_FULL), so a huge t_end costs no memory up front

@@ -38,15 +38,14 @@ is off).
   (first order inside its update loop, MUSCL after the update).
 """
 import numpy as np
-from numba import njit
 
 from . import ledger as L
+from .compiled import JIT, PASS, compiled
 from .passes import total
 from .records import COULOMB, INERTIAL, POULIQUEN
-from .riemann.states import JIT, PASS
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def momentum_increment(hi, lam, gK, areas, fluxes, held):
     """lam [A (F^hu - P)] across a cell of depth hi, lam = dt/V (P = K g hi^2/2;
     held faces push nothing). ``areas``, ``fluxes``, ``held``: (left, right) face
@@ -60,13 +59,13 @@ def momentum_increment(hi, lam, gK, areas, fluxes, held):
     return lam * (push_r - push_l)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def stays_at_rest(hu, increment, h, rained, mu_g, dt_cap):
     """A cell at rest that friction holds at rest over dt_cap."""
     return (hu == 0.0) & (abs(increment) <= mu_g * (h + rained) * dt_cap)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_momentum):
     """With friction: no mass crosses a face whose two cells are at rest and stay so.
 
@@ -133,7 +132,7 @@ def settle(h, hu, geom, phys, eff, faces, stays, steps, rain_depth, apply_moment
         Fh[j] = 0.0 if (stays[j - 1] & stays[j]) else Fh[j]
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def clip(h, volume):
     """Raise negative depths to 0; returns the volume added (ledgered)."""
     added = 0.0
@@ -144,7 +143,7 @@ def clip(h, volume):
     return added
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def rained_depth(eff, g, t0, t1):
     """Depth per unit area rained over [t0, t1]: g (b^2 - t0^2)/2 with b = min(t1, t_f)."""
     if eff.rain_on and t0 < eff.rain_t_end:
@@ -153,7 +152,7 @@ def rained_depth(eff, g, t0, t1):
     return 0.0
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def rain(h, hu, geom, phys, eff, depth, ledger):
     """Add the rained ``depth`` with zero momentum on cells rain_lo..rain_hi-1;
     book E_q, D_q and the rained volume. Returns True if any depth changed."""
@@ -181,7 +180,7 @@ def rain(h, hu, geom, phys, eff, depth, ledger):
     return rain_volume > 0.0
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def projected(hun, cap):
     """hu after the exact Coulomb projection over dt: moved toward 0 by ``cap``
     (= mu g_n h dt), or 0 if |hu| <= cap."""
@@ -189,7 +188,7 @@ def projected(hun, cap):
     return 0.0 if abs(hun) <= cap else slowed
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def friction_loss(hun, slowed, inv_h, static):
     """The kinetic energy per unit volume friction removed taking hu from ``hun`` to
     ``slowed`` (0 for a ``static`` cell friction keeps at rest: static friction does no work)."""
@@ -197,7 +196,7 @@ def friction_loss(hun, slowed, inv_h, static):
     return 0.0 if (static & (slowed == 0.0)) else lost
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def store_cell(i, hn, hun, lost, phys, geom, work, hu):
     """The dry rule, the friction work and the state of cell i for the next step: hu, u,
     sqrt(h), (|u| + c)/w and ``work.energy[i]`` (volume times ``lost``). Returns hu."""
@@ -213,7 +212,7 @@ def store_cell(i, hn, hun, lost, phys, geom, work, hu):
     return hun
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold, ledger):
     """Dry cells lose their momentum, the friction over dt (if ``eff.friction``),
     then the cell states ``work.u``, ``work.sq`` for the next step.
@@ -257,7 +256,7 @@ def friction_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold
     return moving, finite, i_front
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def implicit_momentum(q_star, bracket, h, a, k, eff):
     """The root q of F(q) = q + a mu(q) - q* in ``bracket`` = (lo, hi), F(lo) <= 0 <= F(hi).
 
@@ -285,7 +284,7 @@ def implicit_momentum(q_star, bracket, h, a, k, eff):
     return q
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def law_at(q, h, a, k, eff):
     """(mu, a d mu/dq) of the scene's moving law at momentum q (depth h, a = g_n h dt):
     mu(I) at I = k q, or mu(h, Fr) at Fr = k q."""
@@ -299,7 +298,7 @@ def law_at(q, h, a, k, eff):
     return pouliquen_mu(h, k * q, eff.pf, a * k)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def inertial_momentum(q_star, h, dt, g_n, eff):
     """|q| after mu(I) friction over dt, from |q*| = ``q_star`` above the static cap.
 
@@ -315,7 +314,7 @@ def inertial_momentum(q_star, h, dt, g_n, eff):
     return implicit_momentum(q_star, (lo, hi), h, a, k, eff)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def pouliquen_start(h, pf):
     """mu_start(h) = mu3 + (mu2 - mu1)/(1 + h/ell) (or exp(-h/ell)): the friction of a layer
     of depth h at rest."""
@@ -324,7 +323,7 @@ def pouliquen_start(h, pf):
     return pf.mu3 + pf.d_mu / (1.0 + h / pf.ell)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def pouliquen_dynamic(h, fr, pf):
     """mu_dyn(h, Fr) = mu1 + (mu2 - mu1)(Fr + gamma)/(Fr + gamma + beta h/ell) and its
     derivative in Fr, (mu2 - mu1)(beta h/ell)/(Fr + gamma + beta h/ell)^2; exponential:
@@ -338,7 +337,7 @@ def pouliquen_dynamic(h, fr, pf):
     return pf.mu1 + pf.d_mu * s / (s + b), pf.d_mu * b / ((s + b) * (s + b))
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def pouliquen_mu(h, fr, pf, scale):
     """(mu(h, Fr), ``scale`` d mu/d Fr) of :class:`shallow.effects.PouliquenFriction`: the
     dynamic branch for Fr >= beta_star, else the power law from mu_start(h) at Fr = 0
@@ -354,7 +353,7 @@ def pouliquen_mu(h, fr, pf, scale):
     return start + w * (edge - start), scale * slope
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def pouliquen_cap(h, dt, g_n, pf, sliding):
     """The static cap of mu(h, Fr) over dt: mu_start(h) g_n h dt for a cell at rest at the
     start of the step; for a ``sliding`` one the smaller of mu_start(h) and
@@ -366,7 +365,7 @@ def pouliquen_cap(h, dt, g_n, pf, sliding):
     return (start * g_n) * h * dt
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def pouliquen_momentum(q_star, h, dt, g_n, eff, sliding):
     """|q| after mu(h, Fr) friction over dt, from |q*| = ``q_star`` above the static cap
     (:func:`pouliquen_cap`).
@@ -393,7 +392,7 @@ def pouliquen_momentum(q_star, h, dt, g_n, eff, sliding):
     return implicit_momentum(q_star, (lo, hi), h, a, k, eff)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def sliding_momentum(q_star, hi, h, a, k, eff):
     """The largest root of F (see :func:`pouliquen_momentum`) below hi = q* - mu_dyn(h,
     beta_star) g_n h dt, or 0 if F has none (the layer stops).
@@ -425,7 +424,7 @@ def sliding_momentum(q_star, hi, h, a, k, eff):
     return q
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def driven_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold, ledger):
     """As :func:`friction_and_states`, with the slope's drive (g sin(slope) h dt added
     before the friction, its work booked as W_g) and any friction law: Coulomb as
@@ -480,7 +479,7 @@ def driven_and_states(h, hu, geom, phys, eff, work, dt, stays, front_threshold, 
     return moving, finite, i_front
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def source_volume(geom, eff, dt, scratch, ledger):
     """Book the volume the external source adds over dt (rates ``eff.src_h``)."""
     volume = geom.volume

@@ -11,6 +11,7 @@ sweeps. ``quiet=True`` silences all of it. Nothing here touches results.
 from __future__ import annotations
 
 import contextlib
+import functools
 import glob
 import os
 import sys
@@ -71,16 +72,27 @@ class Stages:
         """Compile (or load from the cache) the kernels in this process, before any fork.
 
         Worker processes forked afterwards inherit them instead of each
-        compiling or loading its own copy.
+        compiling or loading its own copy. In a fresh cache the schemes'
+        loops compile side by side (:func:`shallow.jitcache.compile_side_by_side`),
+        then load here.
         """
+        from shallow import jitcache
         from shallow.problems.column import solve_column
         compiling = not kernels_cached()
         if compiling:
             self.compiling_notice()
         with self.stage("kernels", "compiling" if compiling else "loading") as st:
             t = time.perf_counter()
-            for numerics in numerics_list:
-                solve_column(dict(aspect=2.0, cells=50), numerics)
+            calls = [functools.partial(solve_column, dict(aspect=2.0, cells=50), numerics)
+                     for numerics in numerics_list]
+            if compiling:
+                # one loop per scheme: the schemes compile side by side, one per core
+                first_of_scheme = {}
+                for numerics, call in zip(numerics_list, calls):
+                    first_of_scheme.setdefault(numerics.order, call)
+                jitcache.compile_side_by_side(first_of_scheme.values())
+            for call in calls:
+                call()
             # the cache can hold some kernels and not others (an older run of one scheme)
             st["done"] = ("ready" if compiling or time.perf_counter() - t < 5.0
                           else "compiled (the cache did not hold them all)")

@@ -21,11 +21,10 @@ states (first order passes the cell states for both), a :class:`FaceRule`
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
 
+from ..compiled import JIT, PASS, compiled
 from .hlle import hlle_flux_cells
 from .roe import is_dry_face, roe_dry, roe_flux_cells, roe_regular, roe_wet
-from .states import JIT, PASS
 
 ABS_BITS = 0x7FFFFFFFFFFFFFFF
 WET, DRY, ANY = 0, 1, 2   # kinds of face blocks (see _roe_faces)
@@ -40,7 +39,7 @@ FaceArrays.__doc__ = """Outputs and scratch at the N+1 faces: mass and momentum 
 held faces, s_max / w, and the faces the regular formulas could not decide."""
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def face_flux(solver_id, L, R, gK, h_dry):
     """The registered solver ``solver_id`` (see shallow.riemann.SOLVERS) at one face,
     between the cell states L, R = (h, hu, u, sqrt h, c): (Fh, Fhu, smax, fallback)."""
@@ -52,7 +51,7 @@ def face_flux(solver_id, L, R, gK, h_dry):
     return Fh, Fhu, smax, 0
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def _store(j, flux, averages_l, averages_r, hold_slope, inv_face_width, Fh, Fhu, held, ratio):
     """Face j's flux (Fh, Fhu, smax), held if both cell averages (h, hu) are at rest
     and differ by at most ``hold_slope`` in depth. Plain arrays (not the
@@ -67,7 +66,7 @@ def _store(j, flux, averages_l, averages_r, hold_slope, inv_face_width, Fh, Fhu,
     ratio[j] = smax * inv_face_width[j]
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def dry_extent(hp, hm, h_dry):
     """(first, last, count) of the interior faces j = 1..n-1 with a dry side.
 
@@ -85,7 +84,7 @@ def dry_extent(hp, hm, h_dry):
     return first, last, count
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def _roe_faces(block, cells, plus, minus, inv_face_width, rule, out):
     """Roe at faces lo..hi-1 of ``block = (lo, hi, kind)``, branch-free. ``kind``:
     WET (both sides wet: :func:`roe_wet`, no HLLE computed), DRY (a side dry at
@@ -133,7 +132,7 @@ def _roe_faces(block, cells, plus, minus, inv_face_width, rule, out):
             irregular[j] = not regular
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def _interior(cells, plus, minus, inv_face_width, rule, out):
     """All interior faces through the branch-free formulas.
 
@@ -169,7 +168,7 @@ def _interior(cells, plus, minus, inv_face_width, rule, out):
         _roe_faces((lo, hi, kind), cells, plus, minus, inv_face_width, rule, out)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def _face(j, L, R, averages_l, averages_r, inv_face_width, rule, out):
     """Face j by the full solver between the cell states L and R; the holding rule
     sees the cell averages ``averages_l``, ``averages_r`` = (h, hu). Returns the
@@ -180,7 +179,7 @@ def _face(j, L, R, averages_l, averages_r, inv_face_width, rule, out):
     return fb
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def largest(values):
     """max(|values|), NaN if any is NaN: compared on the bits (|x| orders as its
     bits with the sign cleared, NaN above inf), so the loop vectorises; no
@@ -195,7 +194,7 @@ def largest(values):
     return abs(values[at]) if at >= 0 else 0.0
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def fluxes(states, inv_face_width, rule, out):
     """Numerical fluxes at all N+1 faces, from the cell states (first order).
 
@@ -223,7 +222,7 @@ def fluxes(states, inv_face_width, rule, out):
     return face_fluxes((states[0], states[1]), states, states, inv_face_width, rule, out)
 
 
-@njit(**PASS)
+@compiled(**PASS)
 def face_fluxes(cells, plus, minus, inv_face_width, rule, out):
     """Fluxes between reconstructed face states (as :func:`fluxes` otherwise).
 

@@ -13,10 +13,11 @@ from math import sqrt
 
 from numba import njit
 
-from .states import JIT, cell_state, momentum_carried
+from ..compiled import JIT, compiled
+from .states import cell_state, momentum_carried
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def hlle_from_averages(L, R, ubar, cbar, gK, h_dry):
     """HLLE flux given the Roe averages ubar, cbar (shared with the Roe solver).
 
@@ -43,7 +44,7 @@ def hlle_from_averages(L, R, ubar, cbar, gK, h_dry):
     return (0.0 if empty else Fh), (0.0 if empty else Fhu), (0.0 if empty else smax)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def hlle_flux_cells(L, R, gK, h_dry):
     """HLLE flux from two cell states with their derived quantities.
 
@@ -71,7 +72,7 @@ def hlle_flux_cells(L, R, gK, h_dry):
     return hlle_from_averages(L, R, ubar, cbar, gK, h_dry)
 
 
-@njit(**JIT)
+@njit(**JIT)  # an entry: the pure-function interface Python calls
 def hlle_flux(hL, huL, hR, huR, gK, h_dry):
     """Numerical flux at a face from the left and right cell states.
 

@@ -33,13 +33,14 @@ from math import sqrt
 
 from numba import njit
 
+from ..compiled import JIT, compiled
 from .hlle import hlle_flux_cells, hlle_from_averages
-from .states import JIT, cell_state
+from .states import cell_state
 
 MARGIN = 1.0 - 1e-9   # the division-free transonic pre-test is looser than the exact one
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def roe_waves(L, R, gK):
     """Roe averages and wave strengths of the cell states L, R: (ubar, cbar, a1, a2)."""
     hL, huL, uL, sqL, _ = L
@@ -56,7 +57,7 @@ def roe_waves(L, R, gK):
     return ubar, cbar, a1, a2
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def roe_wet(L, R, gK, efix):
     r"""Roe flux between two wet cells in the regular case, without branches.
 
@@ -97,7 +98,7 @@ def roe_wet(L, R, gK, efix):
     return Fh, Fhu, smax, regular
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def roe_dry(L, R, gK, h_dry):
     """The flux the Roe solver takes where a side is dry: HLLE with Roe's averages.
 
@@ -107,13 +108,13 @@ def roe_dry(L, R, gK, h_dry):
     return hlle_from_averages(L, R, ubar, cbar, gK, h_dry)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def is_dry_face(hL, hR, h_dry):
     """A face with a side at or below the dry tolerance (Roe takes HLLE there)."""
     return (hL <= h_dry) | (hR <= h_dry)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def roe_regular(L, R, gK, h_dry, efix):
     """Roe flux at any face in the regular case, without branches.
 
@@ -135,7 +136,7 @@ def roe_regular(L, R, gK, h_dry, efix):
             dry | regular)
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def roe_flux_cells(L, R, gK, h_dry, efix):
     """Roe flux from two cell states with their derived quantities.
 
@@ -157,7 +158,7 @@ def roe_flux_cells(L, R, gK, h_dry, efix):
     return roe_special(L, R, gK, h_dry, efix)
 
 
-@njit(**JIT)
+@compiled(**JIT)
 def roe_special(L, R, gK, h_dry, efix):
     """Roe flux between two wet cells where :func:`roe_regular` does not
     apply: non-positive middle depths (HLLE), transonic rarefactions (the fix)."""
@@ -208,7 +209,7 @@ def roe_special(L, R, gK, h_dry, efix):
     return huL + amdq_h, fhuL + amdq_hu, smax, 0
 
 
-@njit(**JIT)
+@njit(**JIT)  # an entry: the pure-function interface Python calls
 def roe_flux(hL, huL, hR, huR, gK, h_dry, efix):
     """Roe flux at a face from the left and right cell states.
 

@@ -7,28 +7,22 @@ them to both faces of the cell, instead of recomputing them at each face.
 """
 from math import sqrt
 
-from numba import njit
-
-JIT = dict(cache=True, error_model="numpy")
-# The passes of a step allocate nothing and only read or write arrays their caller
-# owns (the loop's records): compiled without reference counting, they skip an
-# atomic incref/decref pair per array taken from a record, about 1 us a step.
-PASS = dict(JIT, _nrt=False)
+from ..compiled import JIT, compiled
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def momentum_carried(h, hu, h_dry):
     """Momentum a cell carries: zero in near-dry cells (h <= h_dry)."""
     return hu if h > h_dry else 0.0
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def velocity(h, hu, h_dry):
     """Depth-averaged velocity, zero in near-dry cells."""
     return hu / h if h > h_dry else 0.0
 
 
-@njit(forceinline=True, **JIT)
+@compiled(forceinline=True, **JIT)
 def cell_state(h, hu, h_dry, sqrt_gK):
     """Derived quantities of one cell.
 

@@ -11,9 +11,17 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from shallow.compiled import entry
 from shallow.riemann import SOLVERS
-from shallow.riemann.faces import FaceArrays, FaceRule, dry_extent, face_flux, fluxes
-from shallow.riemann.states import cell_state
+from shallow.riemann import faces as faces_module
+from shallow.riemann import states as states_module
+from shallow.riemann.faces import FaceArrays, FaceRule
+
+# compiled-only helpers, called from Python through their entries (shallow.compiled)
+cell_state = entry(states_module.cell_state)
+dry_extent = entry(faces_module.dry_extent)
+face_flux = entry(faces_module.face_flux)
+fluxes = entry(faces_module.fluxes)
 
 SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])

@@ -9,10 +9,11 @@ from scipy.integrate import solve_ivp
 from shallow import (CellValues, CoulombFriction, EarthPressure, Grid, Numerics, Scene,
                      Uniform, run)
 from shallow import records as R
+from shallow import sources
+from shallow.compiled import entry
 from shallow.effects import InertialFriction, Slope
 from shallow.errors import ParameterError
 from shallow.problems import column_scene
-from shallow.sources import inertial_momentum
 
 G = 2.0
 
@@ -102,7 +103,7 @@ def test_implicit_update_is_monotone_and_solves_its_equation(law, h, u, dt):
     q_star = abs(h * u)
     if q_star <= law.mu_s * G * h * dt:
         return                              # held at rest by the static cap
-    q = inertial_momentum(q_star, h, dt, G, eff)
+    q = entry(sources.inertial_momentum)(q_star, h, dt, G, eff)
     assert np.isfinite(q)
     assert max(q_star - law.mu_2 * G * h * dt, 0.0) <= q <= q_star - law.mu_s * G * h * dt
     residual = q + law.mu(law.inertial_number(h, q / h, G)) * G * h * dt - q_star

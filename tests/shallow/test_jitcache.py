@@ -202,3 +202,30 @@ def test_without_the_locator_numba_serves_the_stale_caller(tmp_path):
     assert _run_fake(pkg, False)[1] == 3.0
     (pkg / "riemann" / "roe.py").write_text(FAKE_ROE.format(5.0))
     assert _run_fake(pkg, False)[1] == 3.0        # stale: the edit of flux is not seen
+
+
+def test_side_by_side_runs_every_call_here_and_the_others_in_children(tmp_path):
+    """compile_side_by_side: the first call here once, every other one in a forked child
+    and then here (a child's failure costs nothing but its rerun)."""
+    import os
+
+    from shallow import jitcache
+    here = []
+
+    def mark(name, fail=False):
+        def call():
+            with open(tmp_path / f"{name}-{os.getpid()}", "w"):
+                pass
+            here.append(name)
+            if fail and os.getpid() != parent:
+                raise RuntimeError("a child that fails")
+        return call
+
+    parent = os.getpid()
+    n = jitcache.compile_side_by_side([mark("a"), mark("b"), mark("c", fail=True)])
+    files = sorted(p.name for p in tmp_path.iterdir())
+    assert here == ["a", "b", "c"]                     # all here, the first only once
+    if n > 1:
+        assert n == 3
+        children = [f for f in files if not f.endswith(f"-{parent}")]
+        assert sorted(f.split("-")[0] for f in children) == ["b", "c"]

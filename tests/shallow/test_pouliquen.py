@@ -12,10 +12,11 @@ from scipy.integrate import solve_ivp
 from shallow import (CellValues, CoulombFriction, EarthPressure, Grid, Numerics, PouliquenFriction,
                      Scene, Slope, Step, Uniform, run)
 from shallow import records as R
+from shallow import sources
+from shallow.compiled import entry
 from shallow.errors import ParameterError
 from shallow.problems import (column_scene, dambreak_scene, draining_scene, steady_speed,
                               uniform_flow_scene)
-from shallow.sources import pouliquen_momentum, pouliquen_mu, pouliquen_start
 
 G = 2.0
 # a law of the kind the grains may give: h_stop a few d between 20 and 32 degrees
@@ -216,9 +217,10 @@ def test_h_stop_inverts_mu_stop(law, angle):
 @settings(max_examples=200, deadline=None)
 @given(law=st.one_of(laws, hysteretic), h=st.floats(1e-6, 10.0), fr=st.floats(0.0, 20.0))
 def test_compiled_law_is_the_documented_one(law, h, fr):
-    mu, _ = pouliquen_mu(h, fr, law.compiled(), 1.0)
+    mu, _ = entry(sources.pouliquen_mu)(h, fr, law.compiled(), 1.0)
     assert mu == pytest.approx(float(law.mu(h, fr)), rel=1e-13, abs=1e-15)
-    assert pouliquen_start(h, law.compiled()) == pytest.approx(float(law.mu_start(h)), rel=1e-14)
+    start = entry(sources.pouliquen_start)(h, law.compiled())
+    assert start == pytest.approx(float(law.mu_start(h)), rel=1e-14)
 
 
 # Speeds of at least 1e-150 (or 0): below, h u and the friction terms reach the subnormal
@@ -236,7 +238,7 @@ def test_implicit_update_is_monotone_and_solves_its_equation(law, h, u, dt):
     a = G * h * dt
     if q_star <= float(law.mu_start(h)) * a:
         return                              # held at rest by the static cap
-    q = pouliquen_momentum(q_star, h, dt, G, eff, False)
+    q = entry(sources.pouliquen_momentum)(q_star, h, dt, G, eff, False)
     assert np.isfinite(q) and 0.0 <= q < q_star
 
     def F(p):

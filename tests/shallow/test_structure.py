@@ -104,7 +104,8 @@ def compiled_calls():
             if not isinstance(node, ast.FunctionDef):
                 continue
             for dec in node.decorator_list:
-                if isinstance(dec, ast.Call) and getattr(dec.func, "id", None) == "njit":
+                if isinstance(dec, ast.Call) and getattr(dec.func, "id", None) in ("njit",
+                                                                                  "compiled"):
                     inline = any((k.arg == "inline" and getattr(k.value, "value", None) == "always")
                                  or (k.arg == "forceinline" and getattr(k.value, "value", None))
                                  for k in dec.keywords)
@@ -175,11 +176,13 @@ def test_the_report_numerics_compile_each_kernel_function_once(tmp_path):
         "        for k, v in vars(m).items():\n"
         "            if isinstance(v, numba.core.registry.CPUDispatcher) and v.py_func.__module__ == name:\n"
         "                out[name + '.' + k] = len(v.signatures)\n"
+        "for order, loop in shallow.loop.LOOPS.items():\n"
+        "    out['shallow.loop.LOOPS[%d]' % order] = len(loop.signatures)\n"
         "print(json.dumps(out))\n")
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                           check=True)
     counts = json.loads(done.stdout.strip().splitlines()[-1])
-    assert counts["shallow.loop.advance"] == 1
+    assert counts["shallow.loop.LOOPS[1]"] == counts["shallow.loop.LOOPS[2]"] == 1
     assert sum(counts.values()) >= 30                  # the loop's callees were compiled here
     assert {k: v for k, v in counts.items() if v > 1} == {}

@@ -76,9 +76,10 @@ def add_parsers(sub) -> None:
                    help="directories of incline runs (default: data/grains/incline*)")
     h.add_argument("--bootstrap", type=int, default=2000, help="resamples (default 2000)")
     h.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")
-    h.add_argument("--length", type=float, default=None,
-                   help="chute length [d] whose runs are fitted (default: the length most "
-                        "runs have); the other lengths enter the chute-length check")
+    h.add_argument("--length", type=_floats, default=None,
+                   help="chute length(s) [d] whose runs are fitted, e.g. 150 or 300,600 "
+                        "(pooled; default: the length most runs have); the other lengths "
+                        "enter the chute-length check")
     h.add_argument("--out", help="also write the fit as JSON to this file")
     h.add_argument("--json", action="store_true", help="print the fit as JSON")
 
@@ -121,7 +122,7 @@ def cmd_hstop(args) -> int:
             raise ValueError(f"not a directory: {d}")
     if args.bootstrap < 10:
         raise ValueError("--bootstrap must be at least 10")
-    if args.length is not None and not args.length > 0:
+    if args.length is not None and not all(v > 0 for v in args.length):
         raise ValueError("--length must be positive")
     fit = fit_all(dirs, n_boot=args.bootstrap, seed=args.seed, main_length=args.length)
     if args.out:

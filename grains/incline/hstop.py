@@ -397,7 +397,8 @@ def drop_sensitivity(rows, thresholds=DROP_SENSITIVITY) -> list:
 
 
 def length_check(rows) -> list:
-    """Pairs of runs differing only in chute length (same feed time), and what each measured."""
+    """Runs differing only in chute length (same feed time), and what each measured (a
+    length may appear twice: the same run with a longer drain, ``drain_time``)."""
     key = lambda r: (r["bed"], r["thickness"], r["theta"], r["feed_time"], r["drain"], r["seed"])
     groups = {}
     for r in rows:
@@ -408,26 +409,30 @@ def length_check(rows) -> list:
             continue
         out.append({"bed": k[0], "thickness": k[1], "theta": k[2], "feed_time": k[3],
                     "drain": k[4], "seed": k[5],
-                    "by_length": [{"length": r["length"], "stopped_by": r["stopped_by"],
+                    "by_length": [{"length": r["length"], "drain_time": r["drain_time"],
+                                   "stopped_by": r["stopped_by"],
                                    "tilted": is_tilted(r), "drop": r["drop"],
                                    "h_final": r["h_final"], "steady_h": r["steady_h"],
                                    "steady_u": r["steady_u"], "froude": r["froude"]}
-                                  for r in sorted(rs, key=lambda r: r["length"])]})
+                                  for r in sorted(rs, key=lambda r: (r["length"],
+                                                                     r["drain_time"]))]})
     return out
 
 
 def seed_scatter(rows) -> list:
-    """Per (bed, length, thickness, theta, feed time): the spread over seeds of h_final and Fr."""
+    """Per (bed, length, thickness, theta, feed time, drain, drain time): the spread over
+    seeds of h_final and Fr."""
     groups = {}
     for r in rows:
         groups.setdefault((r["bed"], r["length"], r["thickness"], r["theta"], r["feed_time"],
-                           r["drain"]), []).append(r)
+                           r["drain"], r["drain_time"]), []).append(r)
     out = []
     for k, rs in sorted(groups.items()):
         h = [r["h_final"] for r in rs]
         fr = [r["froude"] for r in rs if r["froude"] is not None]
         out.append({"bed": k[0], "length": k[1], "thickness": k[2], "theta": k[3],
-                    "feed_time": k[4], "drain": k[5], "tilted": sum(is_tilted(r) for r in rs),
+                    "feed_time": k[4], "drain": k[5], "drain_time": k[6],
+                    "tilted": sum(is_tilted(r) for r in rs),
                     "seeds": len(rs), "outcomes": [r["stopped_by"] for r in rs],
                     "h_final_mean": float(np.mean(h)),
                     "h_final_sd": float(np.std(h, ddof=1)) if len(h) > 1 else None,
@@ -436,28 +441,37 @@ def seed_scatter(rows) -> list:
     return out
 
 
-def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length: float = None) -> dict:
-    """Per bed, the fit over the runs of the most common chute length; the length check.
+def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length=None) -> dict:
+    """Per bed, the fit over the runs of the chute lengths ``main_length``; the length check.
 
-    Returns a JSON-ready dict ``{"beds": {bed: fit_bed(...)}, "length_check": [...],
-    "seed_scatter": [...], "dirs": [...]}``.
+    ``main_length``: a length [d] or several (their runs pooled: chutes long enough that
+    what they measure no longer depends on the length); default the length most runs have.
+
+    Returns a JSON-ready dict ``{"beds": {bed: fit_bed(...)}, "main_length": the shortest
+    length fitted, "fitted_lengths": [...], "length_check": [...], "seed_scatter": [...],
+    "dirs": [...]}``.
     """
     rows = collect(dirs)
     if not rows:
         raise ValueError(f"no finished incline runs under {', '.join(map(str, dirs))}")
     lengths = [r["length"] for r in rows]
     if main_length is None:
-        main_length = max(set(lengths), key=lengths.count)
-    elif float(main_length) not in set(lengths):
-        raise ValueError(f"no incline runs on a {main_length:g} d chute (lengths stored: "
-                         f"{', '.join(f'{v:g}' for v in sorted(set(lengths)))})")
-    main_length = float(main_length)
+        fitted = [max(set(lengths), key=lengths.count)]
+    else:
+        fitted = sorted({float(v) for v in (main_length if isinstance(main_length, (list, tuple))
+                                             else [main_length])})
+    for value in fitted:
+        if value not in set(lengths):
+            raise ValueError(f"no incline runs on a {value:g} d chute (lengths stored: "
+                             f"{', '.join(f'{v:g}' for v in sorted(set(lengths)))})")
+    main_length = fitted[0]
     beds, sensitivity = {}, {}
     for bed in sorted({r["bed"] for r in rows}):
-        sel = [r for r in rows if r["bed"] == bed and r["length"] == main_length]
+        sel = [r for r in rows if r["bed"] == bed and r["length"] in fitted]
         beds[bed] = fit_bed(sel, n_boot, seed) if sel else None
         sensitivity[bed] = drop_sensitivity(sel) if sel else None
-    return {"beds": beds, "main_length": main_length, "drop_max_sensitivity": sensitivity,
+    return {"beds": beds, "main_length": main_length, "fitted_lengths": fitted,
+            "drop_max_sensitivity": sensitivity,
             "length_check": length_check(rows),
             "wall_push_check": {bed: wall_push_check([r for r in rows if r["bed"] == bed])
                                 for bed in beds},
@@ -472,7 +486,10 @@ def _ci(iv):
 
 def format_fit(fit: dict) -> str:
     """Plain-text table of :func:`fit_all`'s result."""
-    lines = [f"chute length {fit['main_length']:g} d; {int(100 * CONFIDENCE)} % bootstrap intervals"]
+    fitted = fit.get("fitted_lengths") or [fit["main_length"]]
+    lines = [f"chute length{'s' if len(fitted) > 1 else ''} "
+             f"{', '.join(f'{v:g}' for v in fitted)} d; {int(100 * CONFIDENCE)} % bootstrap "
+             f"intervals"]
     for bed, f in fit["beds"].items():
         if f is None:
             continue

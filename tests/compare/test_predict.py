@@ -129,3 +129,15 @@ def test_a_sensitivity_law_is_named_by_its_chute(tmp_path):
     path = tmp_path / "fit.json"
     path.write_text(json.dumps({"main_length": 300.0, "beds": {}}))
     assert core.law_name(path) == "L300"
+    path.write_text(json.dumps({"main_length": 300.0, "fitted_lengths": [300.0, 600.0],
+                                "beds": {}}))
+    assert core.law_name(path) == "L300+600"
+
+
+def test_the_table_prints_a_sensitivity_laws_limit():
+    with open(SAVED) as fh:
+        result = json.load(fh)
+    for row in result["limits"]:
+        row["law_limit_L300+600"] = 12.345
+    text = table_text(result)
+    assert text.count("; L300+600 12.35") == len(result["limits"])

@@ -203,15 +203,18 @@ def hwall(angle, key, length=None, bed="rough"):
     return w if length is None else w[f"{length:g}"]
 
 
-def hs_check(theta, length, feed=150.0, seed=0, bed="rough"):
+def hs_check(theta, length, feed=150.0, seed=0, bed="rough", drain=None):
     """The chute-length check's entry of the incline fit at ``theta``, ``length``, the feed
-    time and the seed."""
+    time and the seed (``drain``: the drain's duration, where a length has two)."""
     for c in js("data/grains/incline_hstop.json")["length_check"]:
         if (c["bed"] == bed and c["theta"] == theta and c["seed"] == seed
                 and c.get("feed_time", 150.0) == feed):
-            for b in c["by_length"]:
-                if b["length"] == length:
-                    return b
+            hit = [b for b in c["by_length"] if b["length"] == length
+                   and (drain is None or b.get("drain_time") == drain)]
+            if len(hit) > 1:
+                raise LookupError(f"{len(hit)} runs at {theta}, {length}: give the drain")
+            if hit:
+                return hit[0]
     raise LookupError(f"no length check at {theta}, {length}, feed {feed}, seed {seed}")
 
 

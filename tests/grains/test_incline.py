@@ -221,6 +221,42 @@ def test_a_tilted_deposit_is_listed_and_not_fitted():
     assert with_tilted[1]["law"]["theta1"] != pytest.approx(17.0, rel=1e-3)
 
 
+def _rest_row(theta, length, drain_time=500.0, seed=0, **kw):
+    return dict({"bed": "rough", "theta": theta, "seed": seed, "thickness": 16.0,
+                 "length": length, "stopped_by": "rest",
+                 "h_final": float(hstop.h_stop_law(theta, 17.0, 27.0, 2.0)), "steady": False,
+                 "drain_time": drain_time, "steady_h": None, "steady_u": None, "froude": None,
+                 "drop": 0.1, "feed_time": 150.0, "drain": "open", "window_length": 45.0,
+                 "crowded": 0, "recirculated": 0}, **kw)
+
+
+def test_the_length_check_keeps_a_longer_drain_of_the_same_chute_apart():
+    rows = [_rest_row(20.0, 150.0), _rest_row(20.0, 600.0, stopped_by="max_time", h_final=7.7),
+            _rest_row(20.0, 600.0, drain_time=1500.0, h_final=6.5)]
+    (check,) = hstop.length_check(rows)
+    assert [(b["length"], b["drain_time"], b["stopped_by"]) for b in check["by_length"]] == [
+        (150.0, 500.0, "rest"), (600.0, 500.0, "max_time"), (600.0, 1500.0, "rest")]
+    scatter = hstop.seed_scatter(rows)
+    assert sorted((s["length"], s["drain_time"]) for s in scatter) == [
+        (150.0, 500.0), (600.0, 500.0), (600.0, 1500.0)]
+
+
+def test_fit_all_pools_the_chute_lengths_it_is_given(monkeypatch):
+    rows = ([_rest_row(t, 300.0, seed=s) for t in (19.0, 21.0, 23.0) for s in (0, 1)]
+            + [_rest_row(t, 600.0, drain_time=1500.0) for t in (20.0, 22.0, 25.0)]
+            + [_rest_row(t, 150.0, h_final=1.0) for t in (19.0, 21.0, 23.0, 25.0)])
+    monkeypatch.setattr(hstop, "collect", lambda dirs: rows)
+    fit = hstop.fit_all(["stand-in"], n_boot=10, main_length=[600.0, 300.0])
+    assert fit["fitted_lengths"] == [300.0, 600.0] and fit["main_length"] == 300.0
+    assert fit["beds"]["rough"]["runs"] == 9
+    assert fit["beds"]["rough"]["law"]["theta1"] == pytest.approx(17.0, rel=1e-6)
+    assert hstop.format_fit(fit).startswith("chute lengths 300, 600 d;")
+    one = hstop.fit_all(["stand-in"], n_boot=10, main_length=150.0)
+    assert one["fitted_lengths"] == [150.0] and one["beds"]["rough"]["runs"] == 4
+    with pytest.raises(ValueError, match="no incline runs on a 450 d chute"):
+        hstop.fit_all(["stand-in"], n_boot=10, main_length=[300.0, 450.0])
+
+
 def test_cli_incline_and_hstop(tmp_path, capsys):
     assert main(["incline", "--thetas", "28", "--out", str(tmp_path), "--no-progress",
                  "--thicknesses", "4", "--lengths", "40", "--feed-time", "20",

@@ -77,7 +77,8 @@ def test_the_stored_fit_is_what_hstop_makes_of_the_stored_runs(path):
     boot = stored["beds"]["rough"]["bootstrap"]
     dirs = [os.path.join(DATA, os.path.basename(d)) for d in stored["dirs"]]
     again = json.loads(json.dumps(fit_all(dirs, n_boot=boot["resamples"], seed=boot["seed"],
-                                          main_length=stored["main_length"])))
+                                          main_length=stored.get("fitted_lengths",
+                                                                 stored["main_length"]))))
     for bed, f in stored["beds"].items():
         g = again["beds"][bed]
         assert (f["law"] is None) == (g["law"] is None)

@@ -282,9 +282,11 @@ def finite_size_fit(boxes: pd.DataFrame) -> dict:
 
 
 def law_name(path) -> str:
-    """The sensitivity model's name of a stored law: its chute length (``L300``)."""
+    """The sensitivity model's name of a stored law: its chute length(s) (``L300``,
+    ``L300+600``)."""
     with open(path) as fh:
-        return f"L{json.load(fh)['main_length']:g}"
+        fit = json.load(fh)
+    return "L" + "+".join(f"{v:g}" for v in fit.get("fitted_lengths") or [fit["main_length"]])
 
 
 def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial_path=None,
@@ -389,6 +391,12 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
             score(sens, boxes), law={k: other[k] for k in ("theta1", "theta2", "L", "beta",
                                                            "gamma")},
             source=other["source"], note="sensitivity: the law of another chute")
+        mu_other = math.tan(math.radians(other["theta1"]))
+        for row in limits:        # its W -> inf limit too: Coulomb at its tan theta1
+            row[f"law_limit_{name}"] = (
+                math.inf if mu_other < MU_LIMIT_MIN else
+                model.values(row["aspect_used"], friction_of(other, math.inf),
+                             with_error=False)["runout"])
     fss = finite_size_fit(boxes)
     table["finite_size_runout"] = fss["runout"]
     models["finite_size"] = dict(score(fss["runout"], boxes),

@@ -28,7 +28,9 @@ def table_text(result: dict) -> str:
         lo, hi = l["grains_interval"]
         lines.append(f"  {l['aspect']:g}  {_f(l['grains_limit'])} [{_f(lo)}, {_f(hi)}]"
                      f"{'' if l['grains_limit_fixed'] else ' (not fixed)'}  "
-                     f"{'infinite' if l.get('law_limit_infinite') else _f(l['law_limit'])}")
+                     f"{'infinite' if l.get('law_limit_infinite') else _f(l['law_limit'])}"
+                     + "".join(f"; {k[len('law_limit_'):]} {_f(v)}" for k, v in l.items()
+                               if k.startswith("law_limit_L")))
     lines.append("model            rms log misfit  boxes within 2 se")
     for name, m in result["models"].items():
         lines.append(f"  {name:15s} {_f(m['rms_log'], 3)}          {m['within_2se']}/{m['boxes']}"

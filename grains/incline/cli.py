@@ -80,6 +80,10 @@ def add_parsers(sub) -> None:
                    help="chute length(s) [d] whose runs are fitted, e.g. 150 or 300,600 "
                         "(pooled; default: the length most runs have); the other lengths "
                         "enter the chute-length check")
+    h.add_argument("--uniform-drop", type=float, default=None,
+                   help="largest thickness drop [d] across the window of a deposit fitted as "
+                        "uniform (default 0.5; the fits at 0.5, 1, 2 d and every deposit are "
+                        "printed beside it)")
     h.add_argument("--out", help="also write the fit as JSON to this file")
     h.add_argument("--json", action="store_true", help="print the fit as JSON")
 
@@ -124,7 +128,12 @@ def cmd_hstop(args) -> int:
         raise ValueError("--bootstrap must be at least 10")
     if args.length is not None and not all(v > 0 for v in args.length):
         raise ValueError("--length must be positive")
-    fit = fit_all(dirs, n_boot=args.bootstrap, seed=args.seed, main_length=args.length)
+    kw = {}
+    if args.uniform_drop is not None:
+        if not args.uniform_drop > 0:
+            raise ValueError("--uniform-drop must be positive")
+        kw["drop_max"] = args.uniform_drop
+    fit = fit_all(dirs, n_boot=args.bootstrap, seed=args.seed, main_length=args.length, **kw)
     if args.out:
         from ..atomic import write_json
 

@@ -441,11 +441,14 @@ def seed_scatter(rows) -> list:
     return out
 
 
-def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length=None) -> dict:
+def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length=None,
+            drop_max: float = UNIFORM_DROP) -> dict:
     """Per bed, the fit over the runs of the chute lengths ``main_length``; the length check.
 
     ``main_length``: a length [d] or several (their runs pooled: chutes long enough that
     what they measure no longer depends on the length); default the length most runs have.
+    ``drop_max``: the uniform deposit's largest drop [d] (:data:`UNIFORM_DROP`; its
+    sensitivity is always beside the fit).
 
     Returns a JSON-ready dict ``{"beds": {bed: fit_bed(...)}, "main_length": the shortest
     length fitted, "fitted_lengths": [...], "length_check": [...], "seed_scatter": [...],
@@ -468,7 +471,7 @@ def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length=None) -> dict:
     beds, sensitivity = {}, {}
     for bed in sorted({r["bed"] for r in rows}):
         sel = [r for r in rows if r["bed"] == bed and r["length"] in fitted]
-        beds[bed] = fit_bed(sel, n_boot, seed) if sel else None
+        beds[bed] = fit_bed(sel, n_boot, seed, drop_max=drop_max) if sel else None
         sensitivity[bed] = drop_sensitivity(sel) if sel else None
     return {"beds": beds, "main_length": main_length, "fitted_lengths": fitted,
             "drop_max_sensitivity": sensitivity,

@@ -255,6 +255,10 @@ def test_fit_all_pools_the_chute_lengths_it_is_given(monkeypatch):
     assert one["fitted_lengths"] == [150.0] and one["beds"]["rough"]["runs"] == 4
     with pytest.raises(ValueError, match="no incline runs on a 450 d chute"):
         hstop.fit_all(["stand-in"], n_boot=10, main_length=[300.0, 450.0])
+    # the uniformity threshold is the caller's: a 0.1 d drop is tilted at 0.05 d
+    strict = hstop.fit_all(["stand-in"], n_boot=10, main_length=300.0, drop_max=0.05)
+    assert strict["beds"]["rough"]["uniform_drop_max"] == 0.05
+    assert strict["beds"]["rough"]["outcomes"]["tilted"] == 6
 
 
 def test_cli_incline_and_hstop(tmp_path, capsys):
@@ -284,7 +288,8 @@ def test_incline_csv_lists_every_finished_run_of_its_directory(tmp_path, capsys)
 
 @pytest.mark.parametrize("argv", [["incline", "--thetas", "x", "--out", "d"],
                                   ["incline", "--thetas", "20", "--out", "d", "--beds", "ice"],
-                                  ["hstop", "/nonexistent/dir"]])
+                                  ["hstop", "/nonexistent/dir"],
+                                  ["hstop", "--uniform-drop", "0"]])
 def test_cli_bad_input(argv, capsys):
     with pytest.raises(SystemExit) as exc:
         code = main(argv)

@@ -78,7 +78,8 @@ def test_the_stored_fit_is_what_hstop_makes_of_the_stored_runs(path):
     dirs = [os.path.join(DATA, os.path.basename(d)) for d in stored["dirs"]]
     again = json.loads(json.dumps(fit_all(dirs, n_boot=boot["resamples"], seed=boot["seed"],
                                           main_length=stored.get("fitted_lengths",
-                                                                 stored["main_length"]))))
+                                                                 stored["main_length"]),
+                                          drop_max=stored["beds"]["rough"]["uniform_drop_max"])))
     for bed, f in stored["beds"].items():
         g = again["beds"][bed]
         assert (f["law"] is None) == (g["law"] is None)

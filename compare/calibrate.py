@@ -35,8 +35,6 @@ Interval
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import CubicSpline
-from scipy.optimize import minimize_scalar
 
 from infra.paper import MU as PAPER_MU
 from shallow.problems.column import solve_column
@@ -131,12 +129,14 @@ def objective(mu, aspect, runout, model) -> float:
 
 
 def _minimise(fun, bounds=MU_BOUNDS, xatol=1e-4) -> float:
+    from scipy.optimize import minimize_scalar      # here: a warm report never fits
     res = minimize_scalar(fun, bounds=bounds, method="bounded", options={"xatol": xatol})
     return float(res.x)
 
 
 def _surrogate(nominal, used, model, mus):
     """ln R_sw on the mu grid at every run's used aspect: array (runs, len(mus))."""
+    from scipy.interpolate import CubicSpline     # here: a warm report never fits
     # one node per nominal aspect, at its runs' mean measured aspect: every run is then
     # within its seeds' scatter of a node (about 1 %), where the spline is exact to 1e-4
     nodes = np.unique([np.mean(used[nominal == a]) for a in np.unique(nominal)])

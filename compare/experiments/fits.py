@@ -29,8 +29,6 @@ Friction exponent
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
-from scipy.optimize import brentq, minimize_scalar
 
 from infra.fits import fit_power_law
 
@@ -45,6 +43,12 @@ def _t_ppf(q, dof):
     from scipy import stats
 
     return stats.t.ppf(q, dof)
+
+
+def _pchip(x, y):
+    """scipy's PchipInterpolator, imported here (a warm report draws from stored fits)."""
+    from scipy.interpolate import PchipInterpolator
+    return PchipInterpolator(x, y)
 
 
 def rows(table, geometry, mu=None, a_lo=-np.inf, a_hi=np.inf):
@@ -129,7 +133,7 @@ class RunoutSurface:
             if len(sub) < 3:
                 raise ValueError(f"{geometry} a = {a:g}: fewer than 3 swept mu")
             x = np.log(sub["mu"].to_numpy())
-            self._splines.append(PchipInterpolator(x, np.log(sub[column].to_numpy())))
+            self._splines.append(_pchip(x, np.log(sub[column].to_numpy())))
             lo, hi = max(lo, x.min()), min(hi, x.max())
         self.mu_range = (float(np.exp(lo)), float(np.exp(hi)))
 
@@ -147,6 +151,7 @@ def _fit_mu_on(surface, target, n):
     values = np.array([S(m) for m in grid])
     k = int(np.argmin(values))
     bounds = (grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)])
+    from scipy.optimize import minimize_scalar    # here, as scipy.stats: a warm report fits nothing
     res = minimize_scalar(S, bounds=bounds, method="bounded", options={"xatol": 1e-6})
     mu, s_min = float(res.x), float(res.fun)
     tq = _t_ppf(0.5 + CONFIDENCE / 2, n - 1)
@@ -155,6 +160,7 @@ def _fit_mu_on(surface, target, n):
     def edge(a, b):
         if S(b) <= threshold:
             return None          # the interval reaches past the swept mu
+        from scipy.optimize import brentq
         return float(brentq(lambda m: S(m) - threshold, a, b, xtol=1e-7))
     return mu, s_min, edge(mu, lo) if mu > lo else None, edge(mu, hi) if mu < hi else None
 

@@ -61,8 +61,6 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from scipy.interpolate import CubicSpline, RectBivariateSpline
-from scipy.optimize import minimize, minimize_scalar
 
 from infra.fits import CONFIDENCE
 
@@ -242,6 +240,7 @@ def _fit_inertial(splines, data, ms, dl, bounds=None):
         return data.j(np.array([s(x[0], x[1])[0, 0] for s in splines]))
     grid = np.array([[data.j(np.array([s(m, d)[0, 0] for s in splines])) for d in dl] for m in ms])
     i, k = np.unravel_index(np.argmin(grid), grid.shape)
+    from scipy.optimize import minimize    # scipy here: the report imports this module to draw
     res = minimize(f, x0=[ms[i], dl[k]], method="L-BFGS-B", bounds=bounds,
                    options={"ftol": 1e-12, "gtol": 1e-9})
     return float(res.x[0]), float(res.x[1]), float(res.fun)
@@ -252,6 +251,7 @@ def _fit_coulomb(spline, data):
     (one call for every group: the bootstrap makes some 10^4 of these fits)."""
     def f(mu):
         return data.j(spline(np.log(mu)))
+    from scipy.optimize import minimize_scalar
     res = minimize_scalar(f, bounds=MU_BOUNDS, method="bounded", options={"xatol": 1e-5})
     return float(res.x), float(res.fun)
 
@@ -338,6 +338,8 @@ def calibrate_inertial(runs, model=None, I0=I0_DEFAULT, i0_profile=I0_PROFILE, n
     groups = groups_of(runs)
     data = _Data(groups)
     n_runs = int(sum(len(g["index"]) for g in groups))
+
+    from scipy.interpolate import CubicSpline, RectBivariateSpline
 
     def splines_at(i0, gm, gd, on=model):
         t = inertial_tables(groups, on, i0, gm, gd, check=False)

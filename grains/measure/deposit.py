@@ -25,7 +25,6 @@ Stop time
 """
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 #: Default gap rule of the contiguous mass [d].
 DEFAULT_GAP = 0.5
@@ -98,6 +97,7 @@ def contiguous_mask(x, y, radius, gap=DEFAULT_GAP):
         raise ValueError(f"gap must be >= 0, got {gap!r}")
     # Built afresh at every monitor time and queried once: an unbalanced,
     # non-compact tree builds in half the time and answers the same pairs.
+    from scipy.spatial import cKDTree    # here: importing it costs a reader of stored runs 0.4 s
     tree = cKDTree(np.column_stack([x, y]), balanced_tree=False, compact_nodes=False)
     pairs = tree.query_pairs(2.0 * radius.max() + gap, output_type="ndarray")
     i, j = pairs[:, 0], pairs[:, 1]

@@ -251,7 +251,8 @@ def scheme_loop(h, hu, geom, phys, ctl, eff, ledger, track, t, t_stop):
     m = window_end(resting_from(h, hu, rest, n), n, eff) if windowed else n
     # the resting suffix m..n-1 (the prelayer, or any flat rest against the far wall)
     suffix_ratio, suffix_front = resting_part(h, geom, phys, ctl.front_threshold, m, n)
-    margin = MARGIN[0] if SCHEME == FIRST_ORDER else MARGIN[1]
+    # np.int64: not a literal, or each scheme's loop would compile its own window_start
+    margin = np.int64(MARGIN[0] if SCHEME == FIRST_ORDER else MARGIN[1])
     lo = np.int64(0)               # not the literal 0: window would compile twice
     held = 0                       # faces 0..held-1 held at the last look
     static_ratio = 0.0

@@ -13,6 +13,7 @@ Each is a branch-free loop over cells (so the compiler vectorises it):
   and the scratch of a run.
 """
 import numpy as np
+from numba import njit
 
 from . import ledger as L
 from .compiled import JIT, PASS, compiled
@@ -88,7 +89,7 @@ def face_inverse_widths(cfl_width):
     return out
 
 
-@compiled(**PASS)
+@njit(**PASS)  # an entry: the solver's first front, and the loop's (its wrapper is small)
 def front_position(h, centres, dx, i_front, threshold):
     """Outermost point where h exceeds ``threshold``, linearly interpolated.
 

@@ -15,7 +15,6 @@ from .effects import InertialFriction, PouliquenFriction, static_mu
 from .errors import DomainTooShortError, ParameterError, UnstableRunError
 from .loop import advance
 from .numerics import Numerics
-from .compiled import entry
 from .passes import front_position
 from .result import Result
 from .riemann import SOLVERS
@@ -104,8 +103,8 @@ def run(scene: Scene, numerics: Numerics | None = None, times=(), progress=None,
     E_initial = energy(grid, h, hu, gK, h_dry)
     M_initial = mass(grid, h)
     i0 = np.flatnonzero(h > threshold)
-    front0 = float(entry(front_position)(h, geom.centres, grid.dx,
-                                         int(i0[-1]) if i0.size else -1, threshold))
+    front0 = float(front_position(h, geom.centres, grid.dx, int(i0[-1]) if i0.size else -1,
+                                  threshold))
 
     ledger = np.zeros(L.SIZE)
     # grown on demand (SAMPLES_FULL), so a huge t_end costs no memory up front

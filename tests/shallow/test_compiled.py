@@ -13,13 +13,13 @@ import shallow
 from shallow import sources
 from shallow.compiled import JIT, CompiledOnly, CompiledOnlyError, compiled, entry
 from shallow.loop import LOOPS, scheme_loop
-from shallow.passes import front_position, total
+from shallow.passes import total
 from shallow.records import FIRST_ORDER, MUSCL_HANCOCK
 
 PACKAGE = pathlib.Path(shallow.__file__).parent
 #: The compiled functions Python calls (beside the loops, shallow.loop.LOOPS): the Riemann
 #: solvers' and the kernel's pure-function interfaces (tests, benchmarks, users).
-ENTRIES = {"roe_flux", "hlle_flux", "stable_width_over_speed"}
+ENTRIES = {"roe_flux", "hlle_flux", "stable_width_over_speed", "front_position"}
 
 
 def test_a_helper_called_from_python_raises_instead_of_crashing():
@@ -38,12 +38,11 @@ def test_an_entry_is_the_same_function_callable_from_python():
 
 def test_an_entry_inside_compiled_code_equals_the_helper():
     @njit
-    def inside(h, centres, dx, i, thr):
-        return front_position(h, centres, dx, i, thr)
+    def inside(values):
+        return total(values)
 
-    h = np.array([1.0, 0.8, 0.3, 0.0, 0.0])
-    centres = np.arange(5) + 0.5
-    assert inside(h, centres, 1.0, 2, 0.01) == entry(front_position)(h, centres, 1.0, 2, 0.01)
+    values = np.linspace(0.0, 1.0, 37)
+    assert inside(values) == entry(total)(values)
 
 
 def test_compiled_refuses_the_options_it_sets():

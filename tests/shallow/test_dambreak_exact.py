@@ -92,12 +92,11 @@ def test_ritter_convergence_order(solver, capsys):
 def test_front_series_ends_at_the_final_state(t_end, order):
     """The last front sample is the final state's front at t_end, not the last sampling
     time before it (a moving front would be up to ``sample_every`` stale)."""
-    from shallow.compiled import entry
     from shallow.passes import front_position
     scene = dambreak_scene(cells=800, t_end=t_end)
     r = run(scene, Numerics(order=order, sample_every=0.05))
     assert r.t == pytest.approx(t_end) and r.t_front[-1] == r.t
     thr = scene.eps + scene.front_threshold
     wet = np.flatnonzero(r.h > thr)
-    assert r.front[-1] == entry(front_position)(r.h, r.r, scene.grid.dx, int(wet[-1]), thr)
+    assert r.front[-1] == front_position(r.h, r.r, scene.grid.dx, int(wet[-1]), thr)
     assert np.all(np.diff(r.t_front) > 0)

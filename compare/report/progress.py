@@ -66,7 +66,8 @@ class Stages:
         """Say so when the first solver call will compile the kernels."""
         if not kernels_cached():
             self.say("compiling the shallow-water kernels (first run after install or an edit "
-                     "of the solver: about 30 s of one core, cached afterwards)")
+                     "of the solver: the two schemes side by side, about 15 s on two idle "
+                     "cores; cached afterwards)")
 
     def warm_up(self, numerics_list) -> None:
         """Compile (or load from the cache) the kernels in this process, before any fork.

@@ -196,6 +196,12 @@ def hs(bed="rough", chute=None):
     return js("data/grains/" + name)["beds"][bed]
 
 
+def hs_long(bed="rough"):
+    """The law fitted to the 300 and 600 d chutes (data/grains/incline_hstop_long.json,
+    ``hstop --length 300,600 --uniform-drop 1``)."""
+    return js("data/grains/incline_hstop_long.json")["beds"][bed]
+
+
 def hwall(angle, key, length=None, bed="rough"):
     """The upstream wall's push check of the incline fit: ``angle`` is ``bed_angle`` or
     ``effective_angle``, ``key`` ``rms`` or ``mean_residual`` (then of ``length``)."""
@@ -216,6 +222,12 @@ def hs_check(theta, length, feed=150.0, seed=0, bed="rough", drain=None):
             if hit:
                 return hit[0]
     raise LookupError(f"no length check at {theta}, {length}, feed {feed}, seed {seed}")
+
+
+def hl(theta, length, seed=0):
+    """The deposit a 150 sqrt(d/g) feed left at ``theta`` on the ``length`` chute (d):
+    ``hs_check(theta, length, 150, seed)['h_final']``."""
+    return hs_check(theta, length, 150.0, seed)["h_final"]
 
 
 def hs_sens(drop_max, bed="rough"):
@@ -270,7 +282,7 @@ def namespace():
             "txt": txt, "pct": pct, "paper": paper, "math": math, "abs": abs, "min": min, "max": max,
             "lim": lim, "ws": ws, "cl": cl, "mu": mu, "prof": prof, "mass": mass, "cmp": cmp,
             "law": law, "sw": sw, "inf": math.inf, "claim": claim, "hs": hs, "pred": pred,
-            "hs_check": hs_check, "hs_sens": hs_sens, "hwall": hwall, "pred_limit": pred_limit, "pm": pm,
+            "hs_check": hs_check, "hs_long": hs_long, "hl": hl, "hs_sens": hs_sens, "hwall": hwall, "pred_limit": pred_limit, "pm": pm,
             "pw": pw, "pt": pt, "pa": pa, "pacc": pacc}
 
 

@@ -82,6 +82,9 @@ def test_the_stored_fit_is_what_hstop_makes_of_the_stored_runs(path):
                                           drop_max=stored["beds"]["rough"]["uniform_drop_max"])))
     for bed, f in stored["beds"].items():
         g = again["beds"][bed]
+        if f is None:                      # no run of this bed on the chutes fitted
+            assert g is None
+            continue
         assert (f["law"] is None) == (g["law"] is None)
         if f["law"]:
             for k in ("theta1", "theta2", "L"):

@@ -2,8 +2,10 @@
 
 Every compiled function of the solver is one of two kinds.
 
-* An **entry** (``@njit(**JIT)``): Python calls it -- the time loop
-  (:mod:`shallow.loop`) and nothing else in a run.
+* An **entry** (``njit``): Python calls it -- in a run, the schemes' loops
+  (:data:`shallow.loop.LOOPS`) and the first front
+  (:func:`shallow.passes.front_position`, which the loop calls too); beside
+  them the Riemann solvers' and the kernel's pure-function interfaces.
 * A **compiled-only helper** (``@compiled(**JIT)`` or ``@compiled(**PASS)``):
   called from compiled code only (every pass, flux, source and scheme step).
   numba builds a CPython wrapper and a C callback for every function it
@@ -12,8 +14,8 @@ Every compiled function of the solver is one of two kinds.
   turned into machine code once per function and again inside each caller
   that links it. Helpers are compiled without them (numba's
   ``no_cpython_wrapper``/``no_cfunc_wrapper``): the compiled code is the same,
-  and a fresh cache compiles in about two thirds of the time
-  (``benchmarks/compile_cost.py``).
+  and a fresh cache compiles markedly faster (``benchmarks/compile_cost.py``;
+  the figures in docs/notebook/2026-12-25-compile-split-and-the-far-wall.md).
 
 A helper has no Python entry point, so calling it from Python raises
 :class:`CompiledOnlyError` (numba would jump to the missing wrapper and

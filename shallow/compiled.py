@@ -19,8 +19,8 @@ Every compiled function of the solver is one of two kinds.
 
 A helper has no Python entry point, so calling it from Python raises
 :class:`CompiledOnlyError` (numba would jump to the missing wrapper and
-crash the process). Python code that needs one -- the solver's first front
-position, the tests of the fluxes and sources -- calls :func:`entry` of it:
+crash the process). Python code that needs one -- the stand-alone
+``shallow.kernel.step``, the tests of the fluxes and sources -- calls :func:`entry` of it:
 a Python-callable dispatcher of the same function (same code, own cache
 file), compiled the first time it is called.
 
@@ -88,6 +88,23 @@ def compiled(**options):
     return decorate
 
 
+def function_copy(func, qualname, globals_update=None):
+    """A copy of the plain function ``func`` (the same code object) named ``qualname``.
+
+    numba names a function's cache file after its qualified name (and line), so a
+    copy has a cache file of its own; ``globals_update`` gives the copy its own
+    values of some globals (numba compiles a global as a constant).
+    """
+    namespace = func.__globals__ if not globals_update else dict(func.__globals__,
+                                                                  **globals_update)
+    copy = types.FunctionType(func.__code__, namespace, qualname.rsplit(".", 1)[-1],
+                              func.__defaults__, func.__closure__)
+    copy.__qualname__ = qualname
+    copy.__module__ = func.__module__
+    copy.__doc__ = func.__doc__
+    return copy
+
+
 @functools.lru_cache(maxsize=None)
 def entry(helper):
     """A Python-callable dispatcher of a compiled-only helper (``@njit(**JIT)``).
@@ -105,12 +122,7 @@ def entry(helper):
     """
     if not isinstance(helper, CompiledOnly):
         return helper
-    func = helper.py_func
-    copy = types.FunctionType(func.__code__, func.__globals__, func.__name__ + "_entry",
-                              func.__defaults__, func.__closure__)
-    copy.__qualname__ = func.__qualname__ + "_entry"
-    copy.__module__ = func.__module__
-    copy.__doc__ = func.__doc__
+    copy = function_copy(helper.py_func, helper.py_func.__qualname__ + "_entry")
     options = {k: v for k, v in helper.targetoptions.items() if k not in NO_WRAPPERS}
     options.pop("nopython", None)
     dispatcher = njit(**options)(copy)

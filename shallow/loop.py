@@ -57,12 +57,10 @@ with an external source, a slope's drive, an open end, or
 (tests/shallow/test_bitwise_regression.py) hold with it, and random piles
 give the same bits with and without it (tests/shallow/test_active_window.py).
 """
-import types
-
 import numpy as np
 from numba import njit
 
-from .compiled import JIT, PASS, compiled
+from .compiled import JIT, PASS, compiled, function_copy
 from .kernel import first_order_step
 from .muscl import muscl_step
 from .passes import cell_states, front_position, largest_speed_ratio, muscl_workspace, workspace
@@ -322,15 +320,11 @@ def compile_scheme_loop(order):
     numba takes a global as a compile-time constant and prunes the other
     scheme's branch, so a run of one scheme compiles only its own step, and
     the two schemes can compile side by side in two processes
-    (:func:`shallow.jitcache.compile_kernels`). Each copy has its own name,
-    hence its own cache file.
+    (:func:`shallow.jitcache.compile_side_by_side`). Each copy has its own name,
+    hence its own cache file (:func:`shallow.compiled.function_copy`).
     """
     name = {FIRST_ORDER: "first_order_loop", MUSCL_HANCOCK: "muscl_loop"}[order]
-    code = scheme_loop.__code__
-    copy = types.FunctionType(code, dict(globals(), SCHEME=order), name)
-    copy.__qualname__ = name
-    copy.__doc__ = scheme_loop.__doc__
-    return njit(**JIT)(copy)
+    return njit(**JIT)(function_copy(scheme_loop, name, {"SCHEME": order}))
 
 
 #: {Controls.order: the compiled loop of that scheme}.

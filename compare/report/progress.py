@@ -91,7 +91,8 @@ class Stages:
                 first_of_scheme = {}
                 for numerics, call in zip(numerics_list, calls):
                     first_of_scheme.setdefault(numerics.order, call)
-                jitcache.compile_side_by_side(first_of_scheme.values())
+                jitcache.compile_side_by_side(first_of_scheme.values())   # runs them here too
+                calls = [c for c in calls if c not in first_of_scheme.values()]
             for call in calls:
                 call()
             # the cache can hold some kernels and not others (an older run of one scheme)

@@ -88,8 +88,8 @@ def test_each_scheme_has_its_own_loop_with_one_branch():
         assert loop.py_func.__code__ is scheme_loop.__code__
 
 
-def test_every_helper_python_calls_is_reached_through_entry():
-    """The solver and the tests call helpers through entry(); sources.pouliquen_mu is one."""
+def test_a_source_helper_raises_when_called_from_python():
+    """The tests call sources.pouliquen_mu through entry(); directly, it raises."""
     assert isinstance(sources.pouliquen_mu, CompiledOnly)
     with pytest.raises(CompiledOnlyError):
         sources.pouliquen_mu(1.0, 0.0, None, 1.0)

@@ -281,6 +281,15 @@ def finite_size_fit(boxes: pd.DataFrame) -> dict:
     return best
 
 
+def law_limit(model, law, aspect, with_error=True) -> dict:
+    """The law's W -> inf values at ``aspect``: Coulomb at tan theta1, or an infinite runout
+    where that friction is (almost) nil (below :data:`MU_LIMIT_MIN`: a column spreads
+    without end)."""
+    if math.tan(math.radians(law["theta1"])) < MU_LIMIT_MIN:
+        return {"runout": math.inf, "runout_error": math.nan}
+    return model.values(aspect, friction_of(law, math.inf), with_error=with_error)
+
+
 def law_name(path) -> str:
     """The sensitivity model's name of a stored law: its chute length(s) (``L300``,
     ``L300+600``)."""
@@ -327,11 +336,7 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
         lim = res["limits"]
         a_lim = lim["aspect_measured"]["limit"]
         mu_inf = math.tan(math.radians(law["theta1"]))
-        if mu_inf < MU_LIMIT_MIN:
-            # the law's d -> 0 friction is (almost) nil: a column spreads without end
-            v = {"runout": math.inf, "runout_error": math.nan}
-        else:
-            v = model.values(a_lim, friction_of(law, math.inf))
+        v = law_limit(model, law, a_lim)
         limits.append({"aspect": float(aspect), "aspect_used": a_lim,
                        "grains_limit": lim["runout"]["limit"],
                        "grains_interval": lim["runout"]["interval"],
@@ -391,12 +396,9 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
             score(sens, boxes), law={k: other[k] for k in ("theta1", "theta2", "L", "beta",
                                                            "gamma")},
             source=other["source"], note="sensitivity: the law of another chute")
-        mu_other = math.tan(math.radians(other["theta1"]))
         for row in limits:        # its W -> inf limit too: Coulomb at its tan theta1
-            row[f"law_limit_{name}"] = (
-                math.inf if mu_other < MU_LIMIT_MIN else
-                model.values(row["aspect_used"], friction_of(other, math.inf),
-                             with_error=False)["runout"])
+            row[f"law_limit_{name}"] = law_limit(model, other, row["aspect_used"],
+                                                 with_error=False)["runout"]
     fss = finite_size_fit(boxes)
     table["finite_size_runout"] = fss["runout"]
     models["finite_size"] = dict(score(fss["runout"], boxes),

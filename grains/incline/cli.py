@@ -8,7 +8,7 @@ import os
 import sys
 
 from ..cliargs import float_list as _floats, int_list as _ints
-from .params import BEDS, InclineParams
+from .params import BEDS, PROTOCOLS, InclineParams
 
 _DEFAULTS = InclineParams(theta=20.0)
 
@@ -54,6 +54,18 @@ def add_parsers(sub) -> None:
     p.add_argument("--window", type=float, default=_DEFAULTS.window,
                    help=f"measuring window, fraction of the chute at its middle "
                         f"(default {_DEFAULTS.window:g})")
+    p.add_argument("--protocol", choices=PROTOCOLS, default=_DEFAULTS.protocol,
+                   help="stop (default): feed then drain, the steady flow and h_stop; start: "
+                        "the layer at rest between both walls, tilted to each theta and its "
+                        "slope raised at --tilt-rate until the window moves (h_start)")
+    p.add_argument("--tilt-rate", type=float, default=None,
+                   help=f"start: the slope's rise [deg per sqrt(d/g)] (default "
+                        f"{_DEFAULTS.tilt_rate:g})")
+    p.add_argument("--theta-max", type=float, default=None,
+                   help=f"start: the largest slope [deg] (default {_DEFAULTS.theta_max:g})")
+    p.add_argument("--frame-interval", type=float, default=_DEFAULTS.frame_interval,
+                   help=f"interval of stored frames [sqrt(d/g)] (default "
+                        f"{_DEFAULTS.frame_interval:g}; the first and last always)")
     p.add_argument("--iterations", type=int, default=_DEFAULTS.iterations,
                    help=f"contact-solver iterations (default {_DEFAULTS.iterations}, the "
                         "reference collapses')")
@@ -94,7 +106,15 @@ def cmd_incline(args) -> int:
     if args.workers < 1:
         raise ValueError("--workers must be at least 1")
     kw = dict(feed_time=args.feed_time, max_time=args.max_time, steady_span=args.steady_span,
-              window=args.window, iterations=args.iterations, drain=args.drain)
+              window=args.window, iterations=args.iterations, drain=args.drain,
+              frame_interval=args.frame_interval, protocol=args.protocol)
+    start_only = {"tilt_rate": args.tilt_rate, "theta_max": args.theta_max}
+    given = {k: v for k, v in start_only.items() if v is not None}
+    if args.protocol == "start":
+        kw.update(given)
+    elif given:
+        raise ValueError(f"--{next(iter(given)).replace('_', '-')} is an option of "
+                         "--protocol start")
     tasks = incline_tasks(args.thetas, args.seeds, args.out, beds=args.beds,
                           thicknesses=args.thicknesses, lengths=args.lengths, **kw)
     if args.dask or args.scheduler:
@@ -106,6 +126,11 @@ def cmd_incline(args) -> int:
                          progress=not args.no_progress)
     if args.json:
         print(json.dumps(rows, indent=1))
+    elif args.protocol == "start":
+        for r in rows:
+            print(f"{r['bed']:5s} L={r['length']:g} H={r['thickness']:g} from {r['theta']:g} "
+                  f"at {r['tilt_rate']:g} deg/t seed={r['seed']}: {r['stopped_by']} "
+                  f"theta_start={r['theta_start']} h={r['h_layer']}")
     else:
         for r in rows:
             hs = r["h_stop"] if r["h_stop"] is not None else r["h_stop_lower_bound"]

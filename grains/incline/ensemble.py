@@ -26,7 +26,7 @@ from ..ensemble import _format as _fmt
 from ..errors import InstabilityError
 from ..snapshots import sidecar_path
 from .params import InclineParams
-from .runner import result_line, run_incline
+from .runner import START_KEYS, result_line, run_incline
 from .store import finished_inclines, read_sidecar
 
 CSV_NAME = "incline.csv"
@@ -34,6 +34,20 @@ FAILURES_NAME = "failures.json"
 COLUMNS = ("theta", "bed", "seed", "thickness", "length", "grains", "feed_end", "steady",
            "steady_h", "steady_u", "froude", "drift_h", "drift_u", "stopped_by", "h_stop",
            "h_stop_lower_bound", "h_final", "final_time", "wall_s", "file")
+
+
+#: The columns of a directory of start-protocol runs.
+START_COLUMNS = START_KEYS + ("file",)
+
+
+def csv_columns(rows) -> tuple:
+    """The stop protocol's columns, the start protocol's, or both when a directory mixes them."""
+    start = {"theta_start" in r for r in rows}
+    if start == {True}:
+        return START_COLUMNS
+    if True in start:
+        return COLUMNS + tuple(c for c in START_COLUMNS if c not in COLUMNS)
+    return COLUMNS
 
 
 @dataclass(frozen=True)
@@ -45,6 +59,9 @@ class InclineTask:
 
 
 def run_file_name(p: InclineParams) -> str:
+    if p.protocol == "start":
+        return (f"{p.bed}_L{p.length:g}_H{p.thickness:g}_from{p.theta:g}_r{p.tilt_rate:g}"
+                f"_s{p.seed}.npz")
     return f"{p.bed}_L{p.length:g}_H{p.thickness:g}_t{p.theta:g}_s{p.seed}.npz"
 
 
@@ -121,9 +138,11 @@ class _Ledger:
     def flush(self):
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
-        w.writerow(COLUMNS)
-        for row in self.listed():
-            w.writerow([_fmt(row.get(c)) for c in COLUMNS])
+        rows = self.listed()
+        columns = csv_columns(rows)
+        w.writerow(columns)
+        for row in rows:
+            w.writerow([_fmt(row.get(c)) for c in columns])
         write_text(self.csv_path, buf.getvalue())
         if self.failures:
             write_json(self.failures_path, self.failures)

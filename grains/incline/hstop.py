@@ -67,6 +67,7 @@ import numpy as np
 
 from infra.paper import K as PAPER_K
 
+from .hstart import collect_start, fit_start, format_start
 from .store import finished_inclines
 
 #: Confidence level of every interval.
@@ -83,12 +84,14 @@ UNIFORM_DROP = 0.5
 CROWDED_MAX = 1e-3
 #: The thresholds :func:`fit_all` also fits with, to show what the choice does [d].
 DROP_SENSITIVITY = (0.5, 1.0, 2.0, math.inf)
-#: Where ``python -m grains hstop`` looks by default.
-DEFAULT_GLOB = os.path.join("data", "grains", "incline*")
+#: Where ``python -m grains hstop`` looks by default: the stop protocol's runs and the start
+#: protocol's (``hstart*``).
+DEFAULT_GLOBS = (os.path.join("data", "grains", "incline*"),
+                 os.path.join("data", "grains", "hstart*"))
 
 
 def default_dirs() -> list:
-    return sorted(d for d in glob.glob(DEFAULT_GLOB) if os.path.isdir(d))
+    return sorted(d for g in DEFAULT_GLOBS for d in glob.glob(g) if os.path.isdir(d))
 
 
 def collect(dirs) -> list:
@@ -96,6 +99,8 @@ def collect(dirs) -> list:
     rows = []
     for d in dirs:
         for side, meta in finished_inclines(d):
+            if meta.get("params", {}).get("protocol", "stop") != "stop":
+                continue        # the start protocol's runs: grains.incline.hstart
             rows.append({
                 "file": os.path.relpath(side), "bed": meta["bed"], "theta": float(meta["theta"]),
                 "seed": int(meta["seed"]), "thickness": float(meta["thickness"]),
@@ -396,6 +401,9 @@ def fit_bed(rows, n_boot: int = 2000, seed: int = 0, drop_max: float = UNIFORM_D
                 boot["beta"].append(fr[0])
                 boot["gamma"].append(fr[1])
     out["intervals"] = {k: _interval(v) for k, v in boot.items()}
+    # the resampled laws, for the start fit's intervals (fit_all takes them out)
+    out["_boot_laws"] = [dict(theta1=a, theta2=b, L=c)
+                         for a, b, c in zip(boot["theta1"], boot["theta2"], boot["L"])]
     out["bootstrap"] = {"resamples": n_boot, "law_fits": len(boot["theta1"]),
                         "confidence": CONFIDENCE, "seed": seed}
     return out
@@ -474,6 +482,10 @@ def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length=None,
     """
     rows = collect(dirs)
     if not rows:
+        if collect_start(dirs):
+            raise ValueError("only start-protocol runs under "
+                             f"{', '.join(map(str, dirs))}: their fit is set against the bed's "
+                             "h_stop law; give the stop protocol's directories too")
         raise ValueError(f"no finished incline runs under {', '.join(map(str, dirs))}")
     lengths = [r["length"] for r in rows]
     if main_length is None:
@@ -487,10 +499,16 @@ def fit_all(dirs, n_boot: int = 2000, seed: int = 0, main_length=None,
                              f"{', '.join(f'{v:g}' for v in sorted(set(lengths)))})")
     main_length = fitted[0]
     beds, sensitivity = {}, {}
+    starts = collect_start(dirs)
     for bed in sorted({r["bed"] for r in rows}):
         sel = [r for r in rows if r["bed"] == bed and r["length"] in fitted]
         beds[bed] = fit_bed(sel, n_boot, seed, drop_max=drop_max) if sel else None
         sensitivity[bed] = drop_sensitivity(sel) if sel else None
+        boot_laws = beds[bed].pop("_boot_laws", None) if beds[bed] else None
+        mine = [r for r in starts if r["bed"] == bed]
+        if beds[bed] is not None and mine:
+            beds[bed]["start"] = fit_start(mine, beds[bed].get("law"), n_boot, seed,
+                                           boot_laws=boot_laws, confidence=CONFIDENCE)
     return {"beds": beds, "main_length": main_length, "fitted_lengths": fitted,
             "drop_max_sensitivity": sensitivity,
             "length_check": length_check(rows),
@@ -566,6 +584,9 @@ def format_fit(fit: dict) -> str:
                              f"thicker than a uniform deposit left on a bed no steeper than "
                              f"their driving angle: no h_stop decreasing with the slope, of any "
                              f"form, holds them")
+    for bed, f in fit["beds"].items():
+        if f and f.get("start"):
+            lines.extend(format_start(bed, f["start"]))
     for bed, sens in fit.get("drop_max_sensitivity", {}).items():
         for s in sens or []:
             law = s["law"]

@@ -20,6 +20,14 @@ BEDS = ("floor", "rough")
 #: removes it when the feed stops, so the layer's tail drains away as in Pouliquen's (1999)
 #: chute when its supply is closed, and what stays behind the tail is h_stop.
 DRAINS = ("wall", "open")
+#: The two protocols: ``"stop"`` (rain, tilt to theta, recirculating feed, drain: the steady
+#: flow and the deposit h_stop, Pouliquen 1999) and ``"start"`` (rain, tilt to theta, then
+#: raise the slope at ``tilt_rate`` between both walls until the layer in the window moves:
+#: the start angle of a layer of that thickness, h_start(theta), as Pouliquen & Forterre
+#: 2002 and Daerr & Douady 1999 measured it by tilting a layer at rest slowly).
+PROTOCOLS = ("stop", "start")
+#: The parameters only the stop protocol uses.
+STOP_ONLY = ("feed_time", "max_time", "drain", "steady_span")
 #: The reference material of the collapses (``grains.continuum.REFERENCE_*``):
 #: 30 contact-solver iterations and the layered rain.
 REFERENCE_ITERATIONS = 30
@@ -75,6 +83,20 @@ class InclineParams:
         stopped [sqrt(d/g)].
     velocity_dtype : str
         dtype of stored velocities.
+    protocol : str
+        ``"stop"`` (the default: feed and drain) or ``"start"`` (:data:`PROTOCOLS`). With
+        ``"start"`` theta is the angle the layer is first tilted to, both walls stay (a
+        closed box: no exit whose collapse would reach the window), and the slope is raised
+        at ``tilt_rate`` until the window has moved ``start_displacement`` down the slope
+        or the slope reaches ``theta_max``; feed_time, max_time, drain and steady_span are
+        then not used and must keep their defaults.
+    tilt_rate : float
+        ``"start"``: rate of the slope's rise [degrees per sqrt(d/g)], in (0, 1].
+    theta_max : float
+        ``"start"``: the largest slope [degrees], in (theta, 60).
+    start_displacement : float
+        ``"start"``: the window's down-slope displacement that ends the run [d] (> 0); the
+        start angle at smaller displacements is read from the stored series.
     """
 
     theta: float
@@ -97,6 +119,10 @@ class InclineParams:
     rest_speed: float = 0.05
     rest_hold: float = 20.0
     velocity_dtype: str = "float16"
+    protocol: str = "stop"
+    tilt_rate: float = 0.02
+    theta_max: float = 40.0
+    start_displacement: float = 2.0
 
     def __post_init__(self):
         def bad(name, what):
@@ -104,7 +130,8 @@ class InclineParams:
 
         for name in ("theta", "thickness", "length", "feed_time", "max_time", "window",
                      "steady_span", "dt", "collision_slop", "polydispersity", "settle_energy",
-                     "monitor_interval", "frame_interval", "rest_speed", "rest_hold"):
+                     "monitor_interval", "frame_interval", "rest_speed", "rest_hold",
+                     "tilt_rate", "theta_max", "start_displacement"):
             value = getattr(self, name)
             if isinstance(value, bool) or not _finite(value):
                 bad(name, "must be a finite number")
@@ -123,6 +150,19 @@ class InclineParams:
             bad("bed", f"must be one of {BEDS}")
         if self.drain not in DRAINS:
             bad("drain", f"must be one of {DRAINS}")
+        if self.protocol not in PROTOCOLS:
+            bad("protocol", f"must be one of {PROTOCOLS}")
+        if self.protocol == "start":
+            if not 0 < self.tilt_rate <= 1:
+                bad("tilt_rate", "must be in (0, 1] degrees per sqrt(d/g)")
+            if not self.theta < self.theta_max < 60:
+                bad("theta_max", "must lie between theta and 60 degrees")
+            if self.start_displacement <= 0:
+                bad("start_displacement", "must be positive")
+            defaults = {f.name: f.default for f in fields(self)}
+            for name in STOP_ONLY:
+                if getattr(self, name) != defaults[name]:
+                    bad(name, "is not used by the start protocol (leave its default)")
         if self.seed < 0:
             bad("seed", "must be >= 0")
         if self.feed_time < 0:
@@ -172,6 +212,17 @@ class InclineParams:
     def expected_grains(self) -> int:
         """Grains rained in: fill length x thickness at the packing guess."""
         return max(1, round(PACKING_GUESS * self.length * self.thickness / self.mean_grain_area))
+
+    def slope_at(self, t: float) -> float:
+        """The bed's slope at flow time t [degrees]: theta, raised at tilt_rate by ``"start"``."""
+        if self.protocol != "start":
+            return self.theta
+        return min(self.theta + self.tilt_rate * t, self.theta_max)
+
+    @property
+    def ramp_time(self) -> float:
+        """``"start"``: flow time at which the slope reaches theta_max [sqrt(d/g)]."""
+        return (self.theta_max - self.theta) / self.tilt_rate
 
     @property
     def steps_per_monitor(self) -> int:

@@ -27,6 +27,15 @@ Phases
     window never moved more than ``NO_FLOW_DISPLACEMENT`` down the slope is
     ``"no_flow"``: its thickness is only a lower bound of h_stop.
 
+``ramp`` (``protocol = "start"`` instead of feed and drain)
+    Gravity tilted to theta, both walls kept (a closed box, so no exit face collapses
+    towards the window), then the slope raised at ``tilt_rate``: over each monitor
+    interval gravity stands at the slope of the interval's middle (steps of
+    ``tilt_rate * monitor_interval``, 0.01 degrees by default). The run stops when the
+    window has moved ``start_displacement`` down the slope (``stopped_by = "started"``)
+    or the slope reaches ``theta_max`` (``"max_angle"``: the layer's start angle is
+    above it); :mod:`grains.incline.start` reads the start angle from the series.
+
 Outputs (``OUT.npz`` + sidecar ``OUT.json`` of format ``grains-incline``):
 the window series at every monitor time, velocity profiles every
 ``PROFILE_EVERY`` monitors and averaged over the steady span, and frames of
@@ -58,6 +67,7 @@ from ..stability import MAX_SPEED
 from . import store
 from .chute import ChuteScene, bed_level, leaving, start_chute
 from .params import InclineParams
+from .start import start_summary
 from .window import PROFILE_LAYERS, linear_drift, measure, thirds, window_edges
 
 #: Steady flow: largest relative drift of the window thickness over the steady span.
@@ -74,7 +84,7 @@ DRAINED_SOLID = 0.5 * math.pi / 4
 PROFILE_EVERY = 20
 #: Names of the scalar window series, in the npz member ``series`` (columns).
 SERIES = ("t", "phase", "h_top", "h_cm", "h_solid", "u", "speed_max", "grains")
-PHASE_CODE = {"feed": 0, "drain": 1}
+PHASE_CODE = {"feed": 0, "drain": 1, "ramp": 2}
 
 
 @dataclass(frozen=True)
@@ -199,9 +209,12 @@ def _prepare(state: InclineState, progress: bool, checkpoint) -> None:
     state.settle_time = scene.time
     state.grains = scene.total
     scene.tilt(p.theta)
-    scene.open_downstream()
+    if p.protocol == "start":
+        state.phase = "ramp"
+    else:
+        scene.open_downstream()
+        state.phase = "feed"
     scene.reset_clock()
-    state.phase = "feed"
     arrays = scene.state_arrays()
     _monitor(state, arrays)
     _frame(state, arrays)
@@ -269,6 +282,37 @@ def _flow(state: InclineState, progress: bool, checkpoint) -> None:
         _frame(state, arrays if arrays is not None else scene.state_arrays())
 
 
+def _ramp(state: InclineState, progress: bool, checkpoint) -> None:
+    """The start protocol: raise the slope until the window moves (module docstring)."""
+    p, scene = state.params, state.scene
+    n = p.steps_per_monitor
+    dt_monitor = n * p.dt
+    bar = tqdm(desc=f"tilt from {p.theta:g} H={p.thickness:g} {p.bed} s{p.seed}", unit="t",
+               total=round(p.ramp_time), leave=False, disable=not progress,
+               initial=round(state.t))
+    arrays = None
+    while state.phase == "ramp":
+        scene.tilt(p.slope_at(state.t + 0.5 * dt_monitor))
+        scene.step(p.dt, n)
+        state.t += dt_monitor
+        arrays = scene.state_arrays()
+        _check(arrays, scene.radius, p.length)
+        _monitor(state, arrays)
+        if len(state.series) % p.monitors_per_frame == 0:
+            _frame(state, arrays)
+        if state.displacement >= p.start_displacement:
+            state.stopped_by = "started"
+        elif state.t >= p.ramp_time - 1e-9:
+            state.stopped_by = "max_angle"
+        if state.stopped_by:
+            state.phase = "done"
+        bar.update(round(state.t) - bar.n)
+        checkpoint(state)
+    bar.close()
+    if not state.frame_t or state.frame_t[-1] != state.t:
+        _frame(state, arrays if arrays is not None else scene.state_arrays())
+
+
 def _start_drain(state: InclineState, why: str) -> None:
     state.phase = "drain"
     state.feed_end = why
@@ -300,6 +344,14 @@ def summarise(state: InclineState) -> dict:
     s = np.asarray(state.series, float)
     t, phase = s[:, 0], s[:, 1]
     col = {name: s[:, k] for k, name in enumerate(SERIES)}
+    if p.protocol == "start":
+        out = {"stopped_by": state.stopped_by, "window_displacement": state.displacement,
+               "slope_final": p.slope_at(float(t[-1])), "removed": state.removed,
+               "recirculated": state.recirculated}
+        out.update(start_summary(t, col["u"], col["h_top"], p.slope_at))
+        out.update(final_time=float(t[-1]), h_final=float(s[-1, 2]), steady=False,
+                   h_stop=None, h_stop_lower_bound=None)
+        return out
     feed = (phase == PHASE_CODE["feed"]) & (t > 0)
     span = feed & (t >= min(p.feed_time, state.drain_start) - p.steady_span)
     out = {"feed_end": state.feed_end, "stopped_by": state.stopped_by,
@@ -346,6 +398,8 @@ def _meta(state: InclineState, wall_s: float) -> dict:
             "units": {"length": "d", "time": "sqrt(d/g)", "velocity": "sqrt(g d)",
                       "x": "down the slope from the chute's middle",
                       "y": "normal to the bed, from the floor (rough bed tops at 0.5)"}}
+    if p.protocol == "start":
+        meta.update(protocol=p.protocol, tilt_rate=p.tilt_rate, theta_max=p.theta_max)
     meta.update(summarise(state))
     meta.update(provenance())
     return meta
@@ -395,6 +449,8 @@ def run_incline(params: InclineParams, out=None, resume: bool = False, progress:
             _prepare(state, progress, checkpoint)
         if state.phase in ("feed", "drain"):
             _flow(state, progress, checkpoint)
+        elif state.phase == "ramp":
+            _ramp(state, progress, checkpoint)
     except InstabilityError:
         _discard(state, out)
         raise
@@ -440,7 +496,14 @@ def _discard(state: InclineState, out) -> None:
 
 def result_line(meta: dict) -> dict:
     """The headline results of a run (the CLI's --json and the ensemble CSV)."""
+    if meta.get("params", {}).get("protocol", "stop") == "start":
+        return {k: meta.get(k) for k in START_KEYS}
     keys = ("theta", "bed", "seed", "thickness", "length", "grains", "feed_end", "steady",
             "steady_h", "steady_u", "froude", "drift_h", "drift_u", "stopped_by", "h_stop",
             "h_stop_lower_bound", "h_final", "final_time", "wall_s")
     return {k: meta.get(k) for k in keys}
+
+
+#: The headline results of a start-protocol run (``theta`` is the angle the ramp began at).
+START_KEYS = ("theta", "tilt_rate", "bed", "seed", "thickness", "length", "grains", "stopped_by",
+              "theta_start", "start_spread", "h_layer", "slope_final", "final_time", "wall_s")

@@ -308,3 +308,115 @@ def test_a_heap_thicker_than_a_deposit_on_a_gentler_bed_conflicts_with_every_dec
              {"driving_angle": 22.0, "h_window": 2.5}]    # > h_stop(22) at 22 (<=): conflict
     assert monotone_conflicts(heaps, points) == [heaps[0], heaps[3]]
     assert monotone_conflicts(heaps, []) == []
+
+
+# --- the start protocol (h_start) ------------------------------------------------------------
+
+START = dict(thickness=4.0, length=40.0, protocol="start", tilt_rate=0.25, theta_max=45.0,
+             frame_interval=1e6)
+
+
+def test_start_params_validate():
+    with pytest.raises(ValueError, match="protocol"):
+        InclineParams(theta=20, protocol="sideways")
+    with pytest.raises(ValueError, match="theta_max"):
+        InclineParams(theta=20, protocol="start", theta_max=15)
+    with pytest.raises(ValueError, match="tilt_rate"):
+        InclineParams(theta=20, protocol="start", tilt_rate=0)
+    for name, value in (("feed_time", 50.0), ("max_time", 50.0), ("drain", "open"),
+                        ("steady_span", 30.0)):
+        with pytest.raises(ValueError, match=f"{name} is not used by the start protocol"):
+            InclineParams(theta=20, protocol="start", **{name: value})
+    p = InclineParams(theta=20, protocol="start", tilt_rate=0.1, theta_max=30)
+    assert p.slope_at(0) == 20 and p.slope_at(50) == pytest.approx(25)
+    assert p.slope_at(1e6) == 30 and p.ramp_time == pytest.approx(100)
+    # the stop protocol's slope does not move; sidecars made before the protocol existed
+    # are the stop protocol's
+    assert InclineParams(theta=20).slope_at(1e3) == 20
+    old = {k: v for k, v in InclineParams(theta=20).to_dict().items()
+           if k not in ("protocol", "tilt_rate", "theta_max", "start_displacement")}
+    assert InclineParams.from_dict(old) == InclineParams(theta=20)
+
+
+def test_start_summary_on_a_constructed_series():
+    from grains.incline.start import start_summary, window_displacement
+    # at rest until t = 10, then the window moves at 0.5 sqrt(g d): X = 0.5 (t - 10)
+    t = np.arange(0.0, 20.01, 0.5)
+    u = np.where(t > 10.0, 0.5, 0.0)
+    x = window_displacement(t, u)
+    assert x[t <= 10].max() == 0 and x[-1] == pytest.approx(0.5 * 10)
+    slope = lambda tt: 12.0 + 0.1 * tt
+    h = np.where(t <= 10.0, 6.0, 7.0)
+    s = start_summary(t, u, h, slope)
+    # X reaches D at t = 10 + 2 D (the right-endpoint rule is exact for this step)
+    for level, angle in s["theta_start_at"].items():
+        assert angle == pytest.approx(12.0 + 0.1 * (10.0 + 2.0 * float(level)), abs=1e-12)
+    assert s["theta_start"] == s["theta_start_at"]["1"]
+    assert s["start_spread"] == pytest.approx(0.1 * 2 * (2.0 - 0.25))
+    # the layer's thickness is the layer at rest's
+    assert s["h_layer"] == pytest.approx(6.0) and s["h_layer_std"] == 0
+    never = start_summary(t, np.zeros_like(t), h, slope)
+    assert never["theta_start"] is None and never["start_spread"] is None
+
+
+def test_the_shift_form_recovers_theta3():
+    from grains.incline.hstart import fit_theta3, start_angle, stop_angle
+    law = {"theta1": 17.0, "theta2": 30.0, "L": 1.5}
+    h = np.array([2.0, 3.0, 5.0, 8.0, 16.0, 32.0])
+    th = start_angle(h, 21.5, law)
+    assert fit_theta3(h, th, law) == pytest.approx(21.5, abs=1e-10)
+    # theta3 = theta1 is the stop law itself: no gap
+    assert np.allclose(start_angle(h, 17.0, law), stop_angle(h, law), atol=1e-12)
+    assert np.all(np.diff(th) < 0)          # thicker layers start on gentler slopes
+    from grains.incline.hstop import h_stop_law
+    assert np.allclose(h_stop_law(stop_angle(h, law), 17.0, 30.0, 1.5), h, rtol=1e-10)
+
+
+@pytest.fixture(scope="module")
+def start_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("start") / "run.npz"
+    p = InclineParams(theta=20, **START)
+    return p, out, run_incline(p, out=out)
+
+
+def test_a_small_start_run(start_run):
+    from grains.incline.start import start_summary
+    p, out, meta = start_run
+    a = load_arrays(out)
+    s = a["series"].astype(float)
+    # both walls stay: nothing leaves the closed box, every grain is there at the end
+    assert meta["removed"] == 0 and meta["recirculated"] == 0
+    assert np.isfinite(a["x"]).all() and len(a["frame_t"]) == 2
+    assert set(s[:, 1]) == {2.0}                              # one phase: the ramp
+    assert meta["stopped_by"] in ("started", "max_angle")
+    if meta["stopped_by"] == "started":
+        assert meta["window_displacement"] >= p.start_displacement
+        assert p.theta < meta["theta_start"] <= meta["slope_final"] <= p.theta_max
+    else:
+        assert s[-1, 0] == pytest.approx(p.ramp_time)
+    # the sidecar's start angles are what the stored series gives
+    again = start_summary(s[:, 0], s[:, 5], s[:, 2], p.slope_at)
+    for level, angle in meta["theta_start_at"].items():
+        assert (angle is None) == (again["theta_start_at"][level] is None)
+        if angle is not None:
+            assert again["theta_start_at"][level] == pytest.approx(angle, abs=1e-4)
+
+
+def test_cli_start_protocol_and_its_fit(tmp_path, capsys):
+    args = ["incline", "--protocol", "start", "--thetas", "20", "--thicknesses", "4",
+            "--lengths", "40", "--tilt-rate", "0.25", "--theta-max", "45",
+            "--frame-interval", "1e6", "--out", str(tmp_path / "s"), "--no-progress", "--json"]
+    assert main(args) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert len(rows) == 1 and rows[0]["tilt_rate"] == 0.25 and "theta_start" in rows[0]
+    import pandas as pd
+    listed = pd.read_csv(tmp_path / "s" / "incline.csv")
+    assert list(listed.columns)[:2] == ["theta", "tilt_rate"]
+    assert listed["file"][0] == "rough_L40_H4_from20_r0.25_s0.npz"
+    # alone, start runs have no stop law to be set against: one clear line
+    with pytest.raises(ValueError, match="only start-protocol runs"):
+        hstop.fit_all([str(tmp_path / "s")], n_boot=10)
+    # options of the other protocol are refused
+    assert main(["incline", "--thetas", "20", "--tilt-rate", "0.1", "--out",
+                 str(tmp_path / "x")]) == 2
+    assert "--tilt-rate is an option of --protocol start" in capsys.readouterr().err

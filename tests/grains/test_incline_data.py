@@ -33,8 +33,12 @@ def test_there_are_stored_runs_on_both_beds():
 @pytest.mark.parametrize("side, meta", RUNS, ids=[os.path.basename(s) for s, _ in RUNS])
 def test_a_stored_run_is_its_arrays(side, meta):
     p = InclineParams.from_dict(meta["params"])
-    # sidecars made before --drain existed have no drain: theirs was the wall
-    assert p.to_dict() == {"drain": "wall", **meta["params"]}
+    # sidecars made before --drain existed have no drain: theirs was the wall; made before
+    # --protocol, theirs is the stop protocol (its defaults)
+    stop = {k: v for k, v in InclineParams(theta=p.theta).to_dict().items()
+            if k in ("protocol", "tilt_rate", "theta_max", "start_displacement")}
+    assert p.to_dict() == {**stop, "drain": "wall", **meta["params"]}
+    assert p.protocol == "stop"
     a = load_arrays(side)                         # checks the npz's sha256 against the sidecar
     s = a["series"].astype(float)
     last = s[-1]

@@ -356,9 +356,21 @@ def _width_fits(a_used, means, splines, draws) -> tuple:
 
     Returns (joint, per_aspect): the joint mu of every draw, and per aspect (its mu
     alone, the mu of every draw of it), with :func:`fit_mu` on the width's splines."""
-    joint = [fit_mu(a_used, d, None, splines)[0] for d in draws]
-    per_aspect = [(fit_mu([a_used[i]], [means[i]], None, [splines[i]])[0],
-                   [fit_mu([a_used[i]], [t], None, [splines[i]])[0] for t in draws[:, i]])
+    # A bootstrap over two or three seeds draws the same mean again and again: each
+    # distinct draw (the same floats, bit for bit) is fitted once, so the result is the
+    # one every draw fitted alone would give.
+    memo = {}
+
+    def fit(idx, targets):
+        key = (idx, tuple(float(t) for t in targets))
+        if key not in memo:
+            memo[key] = fit_mu([a_used[i] for i in idx], list(targets), None,
+                               [splines[i] for i in idx])[0]
+        return memo[key]
+
+    every = tuple(range(len(a_used)))
+    joint = [fit(every, d) for d in draws]
+    per_aspect = [(fit((i,), [means[i]]), [fit((i,), [t]) for t in draws[:, i]])
                   for i in range(len(a_used))]
     return joint, per_aspect
 

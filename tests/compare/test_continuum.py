@@ -309,3 +309,25 @@ def test_real_data_shallow_water_within_half_a_percent_beside_every_limit(tmp_pa
     assert np.all((lim["runout_low"] <= lim["runout"]) & (lim["runout"] <= lim["runout_high"]))
     joint = res["mu"][(res["mu"]["scope"] == "joint") & ~np.isfinite(res["mu"]["width"])].iloc[0]
     assert joint["low"] <= joint["mu"] <= joint["high"]
+
+
+def test_the_width_fits_fit_each_distinct_draw_once_and_give_every_draw_its_own_fit():
+    """The memo of _width_fits: exactly (bit for bit) the fit each draw would get alone."""
+    from scipy.interpolate import CubicSpline
+    from compare.calibrate import MU_GRID
+    lm = np.log(MU_GRID)
+    a_used = [4.0, 7.7]
+    splines = [CubicSpline(lm, np.log(2.0 * a / np.asarray(MU_GRID) + 1.0)) for a in a_used]
+    rng = np.random.default_rng(3)
+    seeds = [np.array([9.0, 9.6, 10.1]), np.array([15.2, 16.0])]
+    draws = np.array([[rng.choice(s, len(s)).mean() for s in seeds] for _ in range(60)])
+    means = [float(s.mean()) for s in seeds]
+    joint, per_aspect = cc._width_fits(a_used, means, splines, draws)
+    assert joint == [cc.fit_mu(a_used, d, None, splines)[0] for d in draws]
+    for i in range(len(a_used)):
+        alone, boot = per_aspect[i]
+        assert alone == cc.fit_mu([a_used[i]], [means[i]], None, [splines[i]])[0]
+        assert boot == [cc.fit_mu([a_used[i]], [t], None, [splines[i]])[0]
+                        for t in draws[:, i]]
+    # and the draws do repeat (what the memo saves): three seeds give few distinct means
+    assert len({float(t) for t in draws[:, 0]}) < 30

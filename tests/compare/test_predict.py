@@ -24,6 +24,39 @@ def test_friction_of_a_box_and_its_limit():
     assert isinstance(lim, CoulombFriction) and lim.mu == pytest.approx(math.tan(math.radians(18)))
 
 
+def test_a_law_with_a_start_branch_keeps_it_down_to_its_limit():
+    law = dict(LAW, theta3=21.0)
+    f = core.friction_of(law, 60.0)
+    assert isinstance(f, PouliquenFriction) and f.theta3 == 21.0
+    lim = core.friction_of(law, math.inf)
+    # d -> 0 with hysteresis is not Coulomb: a layer at rest starts at tan theta3
+    assert isinstance(lim, PouliquenFriction) and lim.theta3 == 21.0
+    assert lim.grain_size == core.LIMIT_GRAIN_SIZE
+    plain = core.without_start(law)
+    assert "theta3" not in plain and isinstance(core.friction_of(plain, math.inf),
+                                                CoulombFriction)
+    # theta3 = theta1 is no start branch at all
+    assert isinstance(core.friction_of(dict(LAW, theta3=18.0), math.inf), CoulombFriction)
+
+
+def test_load_law_takes_the_start_branch_only_above_the_stop_law(tmp_path):
+    path = tmp_path / "fit.json"
+    for theta3, used in ((21.0, True), (16.5, False)):
+        start = {"shift": {"theta3": theta3, "rms_residual_deg": 0.5},
+                 "intervals": {"theta3": [theta3 - 1, theta3 + 1]}, "tilt_rate": 0.01}
+        path.write_text(json.dumps({"beds": {"rough": {
+            "law": {"theta1": 18, "theta2": 28, "L": 2},
+            "flow_rule": {"beta": 0.6, "gamma": 0.2}, "start": start}}}))
+        law = core.load_law(path, "rough")
+        assert law["start_measured"]["used"] is used
+        assert law.get("theta3") == (theta3 if used else None)
+        text = table_text({"law": dict(law, bed="rough"), "boxes": [], "limits": [],
+                           "models": {}, "accuracy": {"largest_runout_rel_error": 0.0,
+                                                      "target": 0.005, "held": True,
+                                                      "how": "-"}})
+        assert ("theta3 21.00" in text) if used else ("NOT used" in text)
+
+
 def test_load_law_names_a_missing_bed(tmp_path):
     path = tmp_path / "fit.json"
     path.write_text(json.dumps({"beds": {"floor": {"law": None, "flow_rule": None}}}))
@@ -117,6 +150,8 @@ def test_saved_prediction_agrees_with_its_own_table_and_law():
     assert core.score(boxes["law_runout"], grains)["rms_log"] == pytest.approx(rms)
     stored = core.load_law(result["law"]["source"], result["law"]["bed"])
     assert {k: stored[k] for k in LAW} == {k: result["law"][k] for k in LAW}
+    assert stored.get("theta3") == result["law"].get("theta3")
+    assert ("measured_law_no_start" in result["models"]) == ("theta3" in result["law"])
     assert "measured_law" in table_text(result)
 
 

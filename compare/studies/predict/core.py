@@ -12,8 +12,12 @@ runs: a = 4, 7.7, 9.1 ..., widths 30-180 d), at the seed mean of the columns'
 measured aspect, the model gives the runout (front where h falls to the dry
 threshold), the front thicker than 0.1 r0, t_inf and h_inf, each on the
 report's accurate setting with its half-grid (Richardson) error.
+The start branch (theta3, ``python -m grains incline --protocol start``: a layer at rest
+tilted until it moves) is part of the measured law when the fit holds it (``start`` in the
+fit, theta3 >= theta1); ``measured_law_no_start`` is the same prediction without it.
 The law's own W -> inf value is d -> 0, where mu_stop(h) and mu_dyn(h, Fr)
-both tend to mu1 = tan theta1: Coulomb friction at tan theta1 (run as such);
+both tend to mu1 = tan theta1: Coulomb friction at tan theta1 (run as such), or with a
+start branch the law at a vanishing grain size (mu_start -> tan theta3);
 it is set beside the grains' limit from :func:`grains.measure.continuum.continuum`.
 
 Beside it, scored the same way (rms of ln(model / grain seed mean) over the
@@ -59,6 +63,8 @@ from ...accuracy import ACCURATE, get_setting, richardson_error
 from ...calibrate import MU_BOUNDS, PAPER_MU, column_point
 from ..continuum import thick_front_of
 
+#: The parameters of a law, as reported (theta3 only when a start branch was measured).
+LAW_KEYS = ("theta1", "theta2", "L", "beta", "gamma", "theta3")
 #: Default store of the prediction (``python -m compare predict --compute``).
 RESULT_FILE = os.path.join("data", "predict", "prediction.json")
 #: Default store of the measured law (``python -m grains hstop --out``).
@@ -92,18 +98,46 @@ def load_law(path=LAW_FILE, bed="rough") -> dict:
                          f"(beds: {', '.join(k for k, v in beds.items() if v and v.get('law'))})")
     law = dict(f["law"])
     law.update(f["flow_rule"])
-    return {"bed": bed, "theta1": law["theta1"], "theta2": law["theta2"], "L": law["L"],
-            "beta": law["beta"], "gamma": law["gamma"], "intervals": f.get("intervals", {}),
-            "source": os.fspath(path)}
+    out = {"bed": bed, "theta1": law["theta1"], "theta2": law["theta2"], "L": law["L"],
+           "beta": law["beta"], "gamma": law["gamma"], "intervals": f.get("intervals", {}),
+           "source": os.fspath(path)}
+    start = (f.get("start") or {}).get("shift")
+    if start:
+        # the start branch measured on the same bed (grains.incline.hstart): used when it lies
+        # above the stop law, as the law requires (theta3 >= theta1); otherwise said, not used
+        out["start_measured"] = {"theta3": start["theta3"],
+                                 "interval": f["start"]["intervals"]["theta3"],
+                                 "rms_residual_deg": start["rms_residual_deg"],
+                                 "tilt_rate": f["start"]["tilt_rate"],
+                                 "used": bool(start["theta3"] >= law["theta1"])}
+        if out["start_measured"]["used"]:
+            out["theta3"] = start["theta3"]
+    return out
+
+
+def without_start(law: dict) -> dict:
+    """The law without its start branch (theta3 = theta1: no hysteresis)."""
+    return {k: v for k, v in law.items() if k != "theta3"}
+
+
+#: The grain size [r0] that stands for d -> 0 in a law with a start branch (W = 2e9 d).
+LIMIT_GRAIN_SIZE = 1e-9
 
 
 def friction_of(law: dict, width: float):
     """The law as a shallow-water effect for a box ``width`` diameters wide (d = 2/W r0);
-    ``width = inf`` gives its d -> 0 limit, Coulomb at tan theta1."""
-    if not math.isfinite(width):
+    ``width = inf`` gives its d -> 0 limit: Coulomb at tan theta1, or, with a start branch
+    (theta3 > theta1), the law at d = :data:`LIMIT_GRAIN_SIZE`, where mu_stop and mu_dyn are
+    mu1 and mu_start is mu3 (a layer at rest starts at tan theta3, one moving slows at
+    tan theta1)."""
+    theta3 = law.get("theta3")
+    hysteresis = theta3 is not None and theta3 > law["theta1"]
+    if not math.isfinite(width) and not hysteresis:
         return CoulombFriction(math.tan(math.radians(law["theta1"])))
+    d = 2.0 / width if math.isfinite(width) else LIMIT_GRAIN_SIZE
     return PouliquenFriction(theta1=law["theta1"], theta2=law["theta2"], L=law["L"],
-                             beta=law["beta"], gamma=law["gamma"], grain_size=2.0 / width)
+                             beta=law["beta"], gamma=law["gamma"], grain_size=d,
+                             theta3=theta3 if hysteresis else None)
 
 
 class Model:
@@ -243,7 +277,10 @@ def _fit_hindcast(law: dict, boxes, model: Model) -> dict:
 
     def law_at(q):
         t1, ln_L = q
-        return dict(law, theta1=float(t1), theta2=float(t1) + gap, L=float(math.exp(ln_L)))
+        out = dict(law, theta1=float(t1), theta2=float(t1) + gap, L=float(math.exp(ln_L)))
+        if "theta3" in law:           # the start branch moves with theta1 (its gap kept)
+            out["theta3"] = float(t1) + law["theta3"] - law["theta1"]
+        return out
 
     def j(q):
         if not 1.0 < q[0] < 60.0 or not -8 < q[1] < 8:
@@ -372,8 +409,7 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
         wide = ~narrow.to_numpy()
         models["hindcast"] = dict(score(np.asarray(hind)[wide], boxes[~narrow]),
                                   fitted_on_widths=[float(w) for w in hindcast_widths],
-                                  law={k: fitted[k] for k in ("theta1", "theta2", "L", "beta",
-                                                              "gamma")},
+                                  law={k: fitted[k] for k in LAW_KEYS if k in fitted},
                                   note="scored on the wide boxes only")
     # mu(I), fitted to these collapses elsewhere (a stored calibration)
     if inertial_path:
@@ -394,12 +430,23 @@ def predict(data_dir, law_path=LAW_FILE, bed="rough", setting=ACCURATE, inertial
                 for a, w in zip(boxes["aspect_used"], boxes["width"])]
         table[f"law_{name}_runout"] = sens
         models[f"measured_law_{name}"] = dict(
-            score(sens, boxes), law={k: other[k] for k in ("theta1", "theta2", "L", "beta",
-                                                           "gamma")},
+            score(sens, boxes), law={k: other[k] for k in LAW_KEYS if k in other},
             source=other["source"], note="sensitivity: the law of another chute")
         for row in limits:        # its W -> inf limit too: Coulomb at its tan theta1
             row[f"law_limit_{name}"] = law_limit(model, other, row["aspect_used"],
                                                  with_error=False)["runout"]
+    # sensitivity: the same law without its start branch (what the hysteresis does)
+    if "theta3" in law:
+        plain = without_start(law)
+        sens = [model.values(a, friction_of(plain, w), with_error=False)["runout"]
+                for a, w in zip(boxes["aspect_used"], boxes["width"])]
+        table["law_no_start_runout"] = sens
+        models["measured_law_no_start"] = dict(
+            score(sens, boxes), law={k: plain[k] for k in LAW_KEYS if k in plain},
+            note="sensitivity: the measured law without its start branch (theta3 = theta1)")
+        for row in limits:
+            row["law_limit_no_start"] = law_limit(model, plain, row["aspect_used"],
+                                                  with_error=False)["runout"]
     fss = finite_size_fit(boxes)
     table["finite_size_runout"] = fss["runout"]
     models["finite_size"] = dict(score(fss["runout"], boxes),

@@ -45,9 +45,24 @@ def draw(fit: dict, path: str) -> None:
             ax.plot(th, h_stop_law(th, lw["theta1"], lw["theta2"], lw["L"]), "-", color=c,
                     label=f"fit: theta1 {lw['theta1']:.1f}, theta2 {lw['theta2']:.1f}, "
                           f"L {lw['L']:.2f}")
-    ax.set_ylim(0, 20)
+        st = f.get("start")
+        if st and st["points"]:
+            ax.plot([p["theta_start"] for p in st["points"]], [p["h"] for p in st["points"]],
+                    ">", color=c, mfc="none",
+                    label=f"{bed}: layer at rest starts (tilted {st['tilt_rate']:g} deg/t)")
+            if st.get("shift"):
+                lw, t3 = st["shift"]["law"], st["shift"]["theta3"]
+                m1, m2 = (math.tan(math.radians(lw[k])) for k in ("theta1", "theta2"))
+                m3 = math.tan(math.radians(t3))
+                th = np.linspace(t3 + 0.2, 35.0, 200)
+                t = np.tan(np.radians(th))
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    hs = lw["L"] * (m3 + m2 - m1 - t) / (t - m3)
+                ax.plot(th, np.where(hs > 0, hs, np.nan), "--", color=c,
+                        label=f"h_start: theta3 {t3:.1f} (stop law shifted)")
+    ax.set_ylim(0, 34)
     ax.set_xlabel("theta [deg]")
-    ax.set_ylabel("h_stop [d]")
+    ax.set_ylabel("h_stop, h_start [d]")
     ax.legend(fontsize=6)
     ax = axes[1]
     for k, (bed, f) in enumerate(fit["beds"].items()):
@@ -69,6 +84,8 @@ def draw(fit: dict, path: str) -> None:
               for f in fit["beds"].values() if f for s in f["steady_flows"]}
     for d in fit["dirs"]:
         for side, meta in finished_inclines(d):
+            if meta["params"].get("protocol", "stop") != "stop":
+                continue
             key = (float(meta["theta"]), int(meta["seed"]), float(meta["thickness"]))
             if key not in steady or meta["bed"] != "rough":
                 continue

@@ -9,11 +9,25 @@ def _f(v, nd=2):
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.{nd}f}"
 
 
+def _start_text(law: dict) -> str:
+    """The start branch: used, measured but not usable, or not measured."""
+    m = law.get("start_measured")
+    if not m:
+        return "; no start branch measured (theta3 = theta1)"
+    iv = m.get("interval")
+    ci = "" if not iv else f" [{iv[0]:.2f}, {iv[1]:.2f}]"
+    if m["used"]:
+        return (f", theta3 {m['theta3']:.2f}{ci} deg (start branch, tilted at "
+                f"{m['tilt_rate']:g} deg per sqrt(d/g))")
+    return (f"; start branch NOT used: measured theta3 {m['theta3']:.2f}{ci} deg is below "
+            f"theta1")
+
+
 def table_text(result: dict) -> str:
     law = result["law"]
     lines = [f"law ({law['bed']} bed, {law['source']}): theta1 {law['theta1']:.2f} deg, "
              f"theta2 {law['theta2']:.2f} deg, L {law['L']:.3g} d, beta {law['beta']:.3g}, "
-             f"gamma {law['gamma']:.3g}",
+             f"gamma {law['gamma']:.3g}" + _start_text(law),
              "aspect  width  seeds  grains runout (se)  law (disc. err)  t_inf grains/law  "
              "h_inf grains/law  thick front grains/law"]
     for b in result["boxes"]:
@@ -23,14 +37,16 @@ def table_text(result: dict) -> str:
             f"  {_f(b['grains_duration_99'])}/{_f(b['law_duration_99'])}"
             f"  {_f(b['grains_final_height'], 3)}/{_f(b['law_final_height'], 3)}"
             f"  {_f(b['grains_runout_thick_r0'])}/{_f(b['law_runout_thick_r0'])}")
-    lines.append("W -> inf: aspect  grains limit [interval]  law (Coulomb at tan theta1)")
+    lines.append("W -> inf: aspect  grains limit [interval]  law (d -> 0: "
+                 + ("mu_start tan theta3, mu_stop and mu_dyn tan theta1)" if "theta3" in law
+                    else "Coulomb at tan theta1)"))
     for l in result["limits"]:
         lo, hi = l["grains_interval"]
         lines.append(f"  {l['aspect']:g}  {_f(l['grains_limit'])} [{_f(lo)}, {_f(hi)}]"
                      f"{'' if l['grains_limit_fixed'] else ' (not fixed)'}  "
                      f"{'infinite' if l.get('law_limit_infinite') else _f(l['law_limit'])}"
                      + "".join(f"; {k[len('law_limit_'):]} {_f(v)}" for k, v in l.items()
-                               if k.startswith("law_limit_L")))
+                               if k.startswith("law_limit_L") or k == "law_limit_no_start"))
     lines.append("model            rms log misfit  boxes within 2 se")
     for name, m in result["models"].items():
         lines.append(f"  {name:15s} {_f(m['rms_log'], 3)}          {m['within_2se']}/{m['boxes']}"

@@ -23,8 +23,9 @@ layer's thickness as h_stop, and ``gap = theta_start - stop_angle`` [degrees], a
 
 Intervals: a bootstrap over the start runs, each resample with one resample of the
 stop law (``boot_laws``, from the h_stop fit's own bootstrap), so theta3's interval
-carries the stop law's uncertainty too. The angle at other displacements of the window
-(0.25-2 d) is fitted the same way (``threshold_sensitivity``); runs at other tilt rates
+carries the stop law's uncertainty too. The slope of the first motion reaching other
+displacements (0.25-2 d: below a grain the slips count) is fitted the same way
+(``threshold_sensitivity``); runs at other tilt rates
 and chute lengths are set beside the fitted ones (``rate_check``, ``length_check``).
 ``max_angle`` runs (no start up to theta_max) are lower bounds, listed.
 """
@@ -33,7 +34,7 @@ import math
 
 import numpy as np
 
-from .start import MAIN_THRESHOLD, THRESHOLDS
+from .start import THRESHOLDS
 from .store import finished_inclines
 
 
@@ -50,7 +51,9 @@ def collect_start(dirs) -> list:
                          "theta_max": float(meta["theta_max"]), "stopped_by": meta["stopped_by"],
                          "theta_start": meta.get("theta_start"),
                          "theta_start_at": meta.get("theta_start_at", {}),
-                         "spread": meta.get("start_spread"), "h": float(meta["h_layer"])})
+                         "slips": len(meta.get("slips", [])),
+                         "start_displacement": float(meta["params"]["start_displacement"]),
+                         "h": float(meta["h_layer"])})
     rows.sort(key=lambda r: (r["bed"], r["length"], r["tilt_rate"], r["thickness"], r["seed"]))
     return rows
 
@@ -132,7 +135,7 @@ def fit_start(rows, law, n_boot: int = 2000, seed: int = 0, boot_laws=None,
     main = [r for r in rows if r["tilt_rate"] == rate and r["length"] == length]
     started = [r for r in main if r["stopped_by"] == "started" and r["theta_start"] is not None]
     out = {"tilt_rate": rate, "length": length, "runs": len(main),
-           "threshold": MAIN_THRESHOLD,
+           "threshold": _most_common(r["start_displacement"] for r in main) if main else None,
            "outcomes": {k: sum(r["stopped_by"] == k for r in main)
                         for k in ("started", "max_angle")},
            "lower_bounds": [{"thickness": r["thickness"], "seed": r["seed"], "h": r["h"],
@@ -143,7 +146,7 @@ def fit_start(rows, law, n_boot: int = 2000, seed: int = 0, boot_laws=None,
     points = []
     for r in started:
         p = {"thickness": r["thickness"], "seed": r["seed"], "h": r["h"],
-             "theta_start": r["theta_start"], "spread": r["spread"]}
+             "theta_start": r["theta_start"], "slips": r["slips"]}
         if law is not None:
             p["stop_angle"] = float(stop_angle(r["h"], law))
             p["gap"] = r["theta_start"] - p["stop_angle"]
@@ -190,15 +193,14 @@ def format_start(bed: str, f: dict) -> list:
     """Plain-text lines of :func:`fit_start`'s result."""
     lines = [f"{bed}, start protocol (tilted at {f['tilt_rate']:g} deg per sqrt(d/g), "
              f"{f['length']:g} d chute): {f['runs']} runs, outcomes {f['outcomes']}; the "
-             f"start angle where the window has moved {f['threshold']:g} d"]
+             f"start angle: where one motion of the window runs {f['threshold']:g} d"]
     for p in f["points"]:
-        extra = ""
+        extra = f", after {p['slips']} slips"
         if "gap" in p:
             extra = (f", stop angle {p['stop_angle']:.2f} deg: gap {p['gap']:+.2f} deg, "
                      f"h/h_stop {p['h_over_h_stop']:.3g}")
-        spread = "" if p["spread"] is None else f" (spread 0.25-2 d {p['spread']:.2f})"
         lines.append(f"  H{p['thickness']:g} s{p['seed']}: h {p['h']:.2f} d starts at "
-                     f"{p['theta_start']:.2f} deg{spread}{extra}")
+                     f"{p['theta_start']:.2f} deg{extra}")
     for b in f["lower_bounds"]:
         lines.append(f"  H{b['thickness']:g} s{b['seed']}: no start up to "
                      f"{b['theta_start_above']:g} deg")
@@ -210,7 +212,7 @@ def format_start(bed: str, f: dict) -> list:
                      f"{f['shift']['rms_residual_deg']:.2f} deg; gap theta_start - stop angle "
                      f"{f['gap']['mean']:+.2f} ({f['gap']['min']:+.2f} to "
                      f"{f['gap']['max']:+.2f}) deg")
-        lines.append("  theta3 at other window displacements: " + ", ".join(
+        lines.append("  theta3 at the first motion of: " + ", ".join(
             f"{s['threshold']:g} d: " + ("-" if s["theta3"] is None else f"{s['theta3']:.2f}")
             for s in f["threshold_sensitivity"]))
     if f.get("free"):

@@ -87,16 +87,18 @@ class InclineParams:
         ``"stop"`` (the default: feed and drain) or ``"start"`` (:data:`PROTOCOLS`). With
         ``"start"`` theta is the angle the layer is first tilted to, both walls stay (a
         closed box: no exit whose collapse would reach the window), and the slope is raised
-        at ``tilt_rate`` until the window has moved ``start_displacement`` down the slope
-        or the slope reaches ``theta_max``; feed_time, max_time, drain and steady_span are
+        at ``tilt_rate`` until one uninterrupted motion of the window has moved it
+        ``start_displacement`` down the slope or the slope reaches ``theta_max``; feed_time, max_time, drain and steady_span are
         then not used and must keep their defaults.
     tilt_rate : float
         ``"start"``: rate of the slope's rise [degrees per sqrt(d/g)], in (0, 1].
     theta_max : float
         ``"start"``: the largest slope [degrees], in (theta, 60).
     start_displacement : float
-        ``"start"``: the window's down-slope displacement that ends the run [d] (> 0); the
-        start angle at smaller displacements is read from the stored series.
+        ``"start"``: the down-slope displacement of one motion of the window (between two
+        monitors at rest, ``rest_speed``) that is a start and ends the run [d] (> 0); the
+        slips before it and the angle at smaller displacements are read from the series
+        (:mod:`grains.incline.start`).
     """
 
     theta: float

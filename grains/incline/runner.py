@@ -31,10 +31,14 @@ Phases
     Gravity tilted to theta, both walls kept (a closed box, so no exit face collapses
     towards the window), then the slope raised at ``tilt_rate``: over each monitor
     interval gravity stands at the slope of the interval's middle (steps of
-    ``tilt_rate * monitor_interval``, 0.01 degrees by default). The run stops when the
-    window has moved ``start_displacement`` down the slope (``stopped_by = "started"``)
+    ``tilt_rate * monitor_interval``, 0.01 degrees by default). The run stops when one
+    motion of the window has moved it ``start_displacement`` down the slope
+    (``stopped_by = "started"``)
     or the slope reaches ``theta_max`` (``"max_angle"``: the layer's start angle is
-    above it); :mod:`grains.incline.start` reads the start angle from the series.
+    above it), the window's motion counted in events (:class:`grains.incline.start.Events`:
+    the layer slips and stops again before it starts, so only one uninterrupted motion
+    of ``start_displacement`` is a start); :mod:`grains.incline.start` reads the start
+    angle from the series.
 
 Outputs (``OUT.npz`` + sidecar ``OUT.json`` of format ``grains-incline``):
 the window series at every monitor time, velocity profiles every
@@ -67,7 +71,7 @@ from ..stability import MAX_SPEED
 from . import store
 from .chute import ChuteScene, bed_level, leaving, start_chute
 from .params import InclineParams
-from .start import start_summary
+from .start import Events, start_summary
 from .window import PROFILE_LAYERS, linear_drift, measure, thirds, window_edges
 
 #: Steady flow: largest relative drift of the window thickness over the steady span.
@@ -123,6 +127,7 @@ class InclineState:
     removed: int = 0
     displacement: float = 0.0
     rest_since: float = math.nan
+    events: Events = None
     stopped_by: str = ""
     wall_s: float = 0.0
     resumed: int = 0
@@ -291,16 +296,18 @@ def _ramp(state: InclineState, progress: bool, checkpoint) -> None:
                total=round(p.ramp_time), leave=False, disable=not progress,
                initial=round(state.t))
     arrays = None
+    if state.events is None:            # from the monitor at the tilt (t = 0)
+        state.events = Events(p.rest_speed, last_t=state.series[-1][0])
     while state.phase == "ramp":
         scene.tilt(p.slope_at(state.t + 0.5 * dt_monitor))
         scene.step(p.dt, n)
         state.t += dt_monitor
         arrays = scene.state_arrays()
         _check(arrays, scene.radius, p.length)
-        _monitor(state, arrays)
+        sample = _monitor(state, arrays)
         if len(state.series) % p.monitors_per_frame == 0:
             _frame(state, arrays)
-        if state.displacement >= p.start_displacement:
+        if state.events.update(state.t, sample.u, sample.speed_max) >= p.start_displacement:
             state.stopped_by = "started"
         elif state.t >= p.ramp_time - 1e-9:
             state.stopped_by = "max_angle"
@@ -348,7 +355,9 @@ def summarise(state: InclineState) -> dict:
         out = {"stopped_by": state.stopped_by, "window_displacement": state.displacement,
                "slope_final": p.slope_at(float(t[-1])), "removed": state.removed,
                "recirculated": state.recirculated}
-        out.update(start_summary(t, col["u"], col["h_top"], p.slope_at))
+        out.update(start_summary(t, col["u"], col["h_top"], col["speed_max"], p.slope_at,
+                                 p.rest_speed, p.start_displacement))
+        out["slip_count"] = len(out["slips"])
         out.update(final_time=float(t[-1]), h_final=float(s[-1, 2]), steady=False,
                    h_stop=None, h_stop_lower_bound=None)
         return out
@@ -506,4 +515,4 @@ def result_line(meta: dict) -> dict:
 
 #: The headline results of a start-protocol run (``theta`` is the angle the ramp began at).
 START_KEYS = ("theta", "tilt_rate", "bed", "seed", "thickness", "length", "grains", "stopped_by",
-              "theta_start", "start_spread", "h_layer", "slope_final", "final_time", "wall_s")
+              "theta_start", "h_layer", "slip_count", "slope_final", "final_time", "wall_s")

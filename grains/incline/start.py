@@ -2,87 +2,116 @@
 
 A layer rained at rest between the chute's two walls is tilted to theta and its
 slope raised at a constant rate (``InclineParams.protocol == "start"``, the run
-loop in :mod:`grains.incline.runner`). Its start angle is the slope at which the
-window (the middle 0.3 of the chute, 52 d from either wall on 150 d) has moved a
-given distance D down the slope, the window's mass-weighted speed integrated
-over time (:func:`window_displacement`):
+loop in :mod:`grains.incline.runner`). On the way the window (the middle 0.3 of the
+chute) does not creep smoothly: it slips, a few tenths of a grain at a time, and
+stops again (the walls of the closed box take up the slip), until one slip runs on.
+So the window's motion is cut into **events**: runs of consecutive monitors at which
+some window grain moves faster than ``rest_speed`` (the stop protocol's rest test),
+each with its displacement, the window's mass-weighted speed u integrated over it
+(each monitor interval at the speed measured at its end, :class:`Events`):
 
-    X(t) = integral_0^t u(t') dt',      theta_start(D) = theta(t_D),   X(t_D) = D,
+    X_event = sum over the event's monitors of u_k (t_k - t_(k-1)).
 
-with ``theta(t) = theta0 + rate t``. Read at several D (:data:`THRESHOLDS`, in d):
-below a tenth of a grain X is the creep and settling of a layer at rest; a layer
-that has started runs through every D within a few sqrt(d/g), so the angles at
-0.25-2 d agree when the onset is sharp, and their spread is stated with the result.
-The layer's thickness h is the window's mean h_top before X first reaches the
-smallest threshold (the layer at rest): (h, theta_start) is one point of
+The layer has **started** when one event has moved the window ``D`` down the slope
+(``start_displacement``, 2 d by default: the slips that stop move it less than a
+grain); ``theta_start`` is the slope at the start of that event (its last monitor at
+rest). The slope at which an event first reaches other D (:data:`THRESHOLDS`) is
+stored beside it (``theta_start_at``: the smaller D count the slips too), with every
+slip before the start (``slips``: slope, displacement). The layer's thickness h is
+the window's mean h_top before that event: (h, theta_start) is one point of
 h_start(theta), the thickness above which a layer at rest on a slope theta flows
 (Pouliquen & Forterre 2002).
 """
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
-#: Displacements of the window at which the start angle is read [d].
-THRESHOLDS = (0.1, 0.25, 0.5, 1.0, 2.0)
-#: The threshold of the headline start angle ``theta_start`` [d]: a grain diameter.
-MAIN_THRESHOLD = 1.0
+#: Displacements of one event at which the start angle is also read [d].
+THRESHOLDS = (0.25, 0.5, 1.0, 2.0)
+#: A slip that moves the window less than this is rattling, not listed [d].
+SLIP_LISTED = 0.05
 
 
-def window_displacement(t, u) -> np.ndarray:
-    """X(t) from the first monitor [d]: each interval at the speed measured at its end.
+@dataclass
+class Events:
+    """The window's motion cut into events (module docstring), fed one monitor at a time.
 
-    The rule the run's own stop test accumulates (``InclineState.displacement``), so the
-    run stops where this reaches ``start_displacement``.
+    Attributes
+    ----------
+    rest_speed : float
+        A monitor is at rest when the window's largest grain speed is below it [sqrt(g d)].
+    start : float or None
+        Time of the last monitor at rest before the current event (None at rest).
+    moved : float
+        Displacement of the current event [d] (0 at rest).
+    done : list of (t_start, t_end, displacement)
+        The events that ended.
     """
-    t, u = np.asarray(t, float), np.asarray(u, float)
-    if len(t) < 2:
-        return np.zeros(len(t))
-    return np.concatenate([[0.0], np.cumsum(u[1:] * np.diff(t))])
+
+    rest_speed: float
+    start: float = None
+    moved: float = 0.0
+    last_t: float = None
+    done: list = field(default_factory=list)
+
+    def update(self, t: float, u: float, speed_max: float) -> float:
+        """Take the monitor at time t; return the current event's displacement [d]."""
+        if self.last_t is None:          # the first monitor: the tilt's instant, no interval
+            self.last_t = t
+            return 0.0
+        dt, self.last_t, previous = t - self.last_t, t, self.last_t
+        if speed_max >= self.rest_speed:
+            if self.start is None:
+                self.start, self.moved = previous, 0.0
+            self.moved += u * dt
+        elif self.start is not None:
+            self.done.append((self.start, previous, self.moved))
+            self.start, self.moved = None, 0.0
+        return self.moved
 
 
-def crossing_time(t, x, level: float):
-    """First time X reaches ``level`` (linear between monitors), or None."""
-    t, x = np.asarray(t, float), np.asarray(x, float)
-    above = np.flatnonzero(x >= level)
-    if not len(above):
-        return None
-    k = int(above[0])
-    if k == 0:
-        return float(t[0])
-    x0, x1 = x[k - 1], x[k]
-    return float(t[k - 1] + (level - x0) / (x1 - x0) * (t[k] - t[k - 1]))
-
-
-def start_summary(t, u, h_top, slope_at) -> dict:
+def start_summary(t, u, h_top, speed_max, slope_at, rest_speed: float,
+                  start_displacement: float) -> dict:
     """The start angles of one run's window series (see the module docstring).
 
     Parameters
     ----------
-    t, u, h_top : ndarray (m,)
-        Monitor times [sqrt(d/g)], window speed [sqrt(g d)] and thickness [d] of the ramp.
+    t, u, h_top, speed_max : ndarray (m,)
+        Monitor times [sqrt(d/g)], window speed and largest grain speed [sqrt(g d)] and
+        thickness [d] of the ramp.
     slope_at : callable
         Slope [degrees] at a flow time (``InclineParams.slope_at``).
+    rest_speed, start_displacement : float
+        The run's (``InclineParams``).
 
     Returns
     -------
     dict
-        ``theta_start`` (at :data:`MAIN_THRESHOLD`, None if never reached),
-        ``theta_start_at`` {threshold: angle or None}, ``start_spread`` (largest minus
-        smallest angle over the thresholds 0.25-2 d, None unless all reached), ``h_layer``
-        (the layer at rest, d) and ``h_layer_std``.
+        ``theta_start`` (None if no event reached start_displacement), ``t_start``,
+        ``theta_start_at`` {D: slope at the start of the first event reaching D, or None},
+        ``slips`` (the events before: slope at their start, displacement), ``h_layer`` and
+        ``h_layer_std`` (the window before the start event) [d].
     """
-    t, u, h_top = (np.asarray(a, float) for a in (t, u, h_top))
-    x = window_displacement(t, u)
-    at = {}
-    for level in THRESHOLDS:
-        tc = crossing_time(t, x, level)
-        at[f"{level:g}"] = None if tc is None else float(slope_at(tc))
-    t_rest = crossing_time(t, x, THRESHOLDS[0])
-    rest = t <= (t_rest if t_rest is not None else math.inf)
-    h = h_top[rest] if rest.any() else h_top[:1]
-    sharp = [at[f"{v:g}"] for v in THRESHOLDS if v >= 0.25]
-    spread = (max(sharp) - min(sharp)) if all(v is not None for v in sharp) else None
-    return {"theta_start": at[f"{MAIN_THRESHOLD:g}"], "theta_start_at": at,
-            "start_spread": spread, "h_layer": float(np.mean(h)),
-            "h_layer_std": float(np.std(h)), "displacement_final": float(x[-1])}
+    t, u, h_top, speed_max = (np.asarray(a, float) for a in (t, u, h_top, speed_max))
+    ev = Events(rest_speed)
+    first = {level: None for level in THRESHOLDS}
+    t_start = None
+    for tk, uk, vk in zip(t, u, speed_max):
+        moved = ev.update(tk, uk, vk)
+        for level in THRESHOLDS:
+            if first[level] is None and moved >= level:
+                first[level] = ev.start
+        if moved >= start_displacement:
+            t_start = ev.start
+            break
+    at = {f"{level:g}": None if first[level] is None else float(slope_at(first[level]))
+          for level in THRESHOLDS}
+    before = t <= (t_start if t_start is not None else math.inf)
+    h = h_top[before] if before.any() else h_top[:1]
+    slips = [{"slope": float(slope_at(a)), "displacement": float(x)}
+             for a, _, x in ev.done if x >= SLIP_LISTED]
+    return {"theta_start": None if t_start is None else float(slope_at(t_start)),
+            "t_start": t_start, "theta_start_at": at, "slips": slips,
+            "h_layer": float(np.mean(h)), "h_layer_std": float(np.std(h))}

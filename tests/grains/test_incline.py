@@ -339,24 +339,30 @@ def test_start_params_validate():
 
 
 def test_start_summary_on_a_constructed_series():
-    from grains.incline.start import start_summary, window_displacement
-    # at rest until t = 10, then the window moves at 0.5 sqrt(g d): X = 0.5 (t - 10)
-    t = np.arange(0.0, 20.01, 0.5)
-    u = np.where(t > 10.0, 0.5, 0.0)
-    x = window_displacement(t, u)
-    assert x[t <= 10].max() == 0 and x[-1] == pytest.approx(0.5 * 10)
+    from grains.incline.start import Events, start_summary
+    # a slip of 0.5 d at t = 10-11, rest, then at t = 20 a motion at 0.5 sqrt(g d) that runs on
+    t = np.arange(0.0, 40.01, 0.5)
+    moving = ((t > 10.0) & (t <= 11.0)) | (t > 20.0)
+    u = np.where(moving, 0.5, 0.0)
+    u[(t > 10.0) & (t <= 11.0)] = 0.5
+    vmax = np.where(moving, 1.0, 0.0)
+    h = np.where(t <= 20.0, 6.0, 7.0)
     slope = lambda tt: 12.0 + 0.1 * tt
-    h = np.where(t <= 10.0, 6.0, 7.0)
-    s = start_summary(t, u, h, slope)
-    # X reaches D at t = 10 + 2 D (the right-endpoint rule is exact for this step)
-    for level, angle in s["theta_start_at"].items():
-        assert angle == pytest.approx(12.0 + 0.1 * (10.0 + 2.0 * float(level)), abs=1e-12)
-    assert s["theta_start"] == s["theta_start_at"]["1"]
-    assert s["start_spread"] == pytest.approx(0.1 * 2 * (2.0 - 0.25))
-    # the layer's thickness is the layer at rest's
+    s = start_summary(t, u, h, vmax, slope, rest_speed=0.05, start_displacement=2.0)
+    # the start: the motion that began at the last rest, t = 20 (the slip is not a start)
+    assert s["t_start"] == 20.0 and s["theta_start"] == pytest.approx(14.0, abs=1e-12)
+    assert s["slips"] == [{"slope": pytest.approx(13.0), "displacement": pytest.approx(0.5)}]
+    # smaller displacements: the slip already reached 0.25 and 0.5 d
+    assert s["theta_start_at"] == {"0.25": pytest.approx(13.0), "0.5": pytest.approx(13.0),
+                                   "1": pytest.approx(14.0), "2": pytest.approx(14.0)}
+    # the layer's thickness is the layer's before the start
     assert s["h_layer"] == pytest.approx(6.0) and s["h_layer_std"] == 0
-    never = start_summary(t, np.zeros_like(t), h, slope)
-    assert never["theta_start"] is None and never["start_spread"] is None
+    never = start_summary(t, np.zeros_like(t), h, np.zeros_like(t), slope, 0.05, 2.0)
+    assert never["theta_start"] is None and never["slips"] == []
+    # the tracker the run uses is the one the summary replays
+    ev = Events(0.05)
+    moved = [ev.update(tk, uk, vk) for tk, uk, vk in zip(t, u, vmax)]
+    assert max(moved) == pytest.approx(0.5 * (40.0 - 20.0)) and len(ev.done) == 1
 
 
 def test_the_shift_form_recovers_theta3():
@@ -395,7 +401,8 @@ def test_a_small_start_run(start_run):
     else:
         assert s[-1, 0] == pytest.approx(p.ramp_time)
     # the sidecar's start angles are what the stored series gives
-    again = start_summary(s[:, 0], s[:, 5], s[:, 2], p.slope_at)
+    again = start_summary(s[:, 0], s[:, 5], s[:, 2], s[:, 6], p.slope_at, p.rest_speed,
+                          p.start_displacement)
     for level, angle in meta["theta_start_at"].items():
         assert (angle is None) == (again["theta_start_at"][level] is None)
         if angle is not None:

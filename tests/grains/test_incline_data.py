@@ -23,6 +23,9 @@ FIT = os.path.join(DATA, "incline_hstop.json")
 #: Every stored fit: the main chute's and the other chutes' (``hstop --length``).
 FITS = sorted(glob.glob(os.path.join(DATA, "incline_hstop*.json")))
 RUNS = [(side, meta) for d in DIRS for side, meta in finished_inclines(d)]
+#: The start protocol's runs (h_start): data/grains/hstart_*.
+START_DIRS = sorted(d for d in glob.glob(os.path.join(DATA, "hstart_*")) if os.path.isdir(d))
+START_RUNS = [(side, meta) for d in START_DIRS for side, meta in finished_inclines(d)]
 COL = {name: k for k, name in enumerate(SERIES)}
 
 
@@ -103,3 +106,47 @@ def test_the_stored_fit_is_what_hstop_makes_of_the_stored_runs(path):
                                                                rel=1e-12)
             assert g["heaps"].get("bounds_violated") == f["heaps"].get("bounds_violated")
             assert g["heaps"].get("monotone_conflicts") == f["heaps"].get("monotone_conflicts")
+        assert (f.get("start") is None) == (g.get("start") is None)
+        if f.get("start"):
+            fs, gs = f["start"], g["start"]
+            assert gs["outcomes"] == fs["outcomes"] and len(gs["points"]) == len(fs["points"])
+            assert (fs["shift"] is None) == (gs["shift"] is None)
+            if fs["shift"]:
+                assert gs["shift"]["theta3"] == pytest.approx(fs["shift"]["theta3"], rel=1e-12)
+                assert gs["intervals"]["theta3"] == pytest.approx(fs["intervals"]["theta3"],
+                                                                  rel=1e-12)
+
+
+def test_there_are_stored_start_runs():
+    assert len(START_RUNS) >= 12 and {m["params"]["protocol"] for _, m in START_RUNS} == {"start"}
+
+
+@pytest.mark.parametrize("side, meta", START_RUNS, ids=[os.path.basename(s) for s, _ in START_RUNS])
+def test_a_stored_start_run_is_its_arrays(side, meta):
+    from grains.incline.start import Events, start_summary
+    p = InclineParams.from_dict(meta["params"])
+    assert p.to_dict() == meta["params"] and p.protocol == "start"
+    a = load_arrays(side)
+    s = a["series"].astype(float)
+    t = s[:, COL["t"]]
+    assert set(s[:, COL["phase"]]) == {2.0}                 # the ramp only
+    # a closed box: every grain is still there in the last frame
+    assert np.isfinite(a["x"][-1]).all() and a["x"].shape[1] == meta["grains"]
+    ev = Events(p.rest_speed)
+    moved = [ev.update(*row) for row in s[:, [COL["t"], COL["u"], COL["speed_max"]]]]
+    if meta["stopped_by"] == "started":
+        # the run stopped at the first monitor where one motion reached start_displacement
+        # (float32 series: to a thousandth of a grain)
+        assert moved[-1] >= p.start_displacement - 1e-3
+        assert max(moved[:-1]) < p.start_displacement + 1e-3
+        assert p.theta <= meta["theta_start"] <= meta["slope_final"]
+    else:
+        assert meta["stopped_by"] == "max_angle"
+        assert t[-1] == pytest.approx(p.ramp_time, abs=1e-6)
+    again = start_summary(t, s[:, COL["u"]], s[:, COL["h_top"]], s[:, COL["speed_max"]],
+                          p.slope_at, p.rest_speed, p.start_displacement)
+    assert (again["theta_start"] is None) == (meta["theta_start"] is None)
+    if meta["theta_start"] is not None:
+        assert again["theta_start"] == pytest.approx(meta["theta_start"], abs=1e-3)
+    assert len(again["slips"]) == meta["slip_count"]
+    assert again["h_layer"] == pytest.approx(meta["h_layer"], rel=1e-5)

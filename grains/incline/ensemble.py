@@ -40,9 +40,10 @@ COLUMNS = ("theta", "bed", "seed", "thickness", "length", "grains", "feed_end", 
 START_COLUMNS = START_KEYS + ("file",)
 
 
-def csv_columns(rows) -> tuple:
-    """The stop protocol's columns, the start protocol's, or both when a directory mixes them."""
-    start = {"theta_start" in r for r in rows}
+def csv_columns(rows, protocols=()) -> tuple:
+    """The stop protocol's columns, the start protocol's, or both when a directory mixes them
+    (with no finished run yet: the protocols of the runs to come)."""
+    start = {"theta_start" in r for r in rows} or {p == "start" for p in protocols}
     if start == {True}:
         return START_COLUMNS
     if True in start:
@@ -139,7 +140,7 @@ class _Ledger:
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         rows = self.listed()
-        columns = csv_columns(rows)
+        columns = csv_columns(rows, [t.params.protocol for t in self.tasks])
         w.writerow(columns)
         for row in rows:
             w.writerow([_fmt(row.get(c)) for c in columns])

@@ -151,13 +151,17 @@ def fit_start(rows, law, n_boot: int = 2000, seed: int = 0, boot_laws=None,
             p["stop_angle"] = float(stop_angle(r["h"], law))
             p["gap"] = r["theta_start"] - p["stop_angle"]
             hs = float(h_stop_law(r["theta_start"], law["theta1"], law["theta2"], law["L"]))
-            p["h_over_h_stop"] = r["h"] / hs if hs > 0 else math.inf
+            # None where the start angle is at or above theta2 (the stop law has h_stop 0)
+            p["h_over_h_stop"] = r["h"] / hs if hs > 0 else None
         points.append(p)
     out["points"] = points
     h = np.array([r["h"] for r in started])
     th = np.array([r["theta_start"] for r in started])
     free = _fit_law(th, h) if len(started) else None
     out["free"] = None if free is None else dict(zip(("theta3", "theta4", "L"), free))
+    if out["free"]:
+        # at its bounds (theta4 -> 90 degrees or L -> 0) the free form fits no h_start curve
+        out["free"]["degenerate"] = bool(free[1] > 89.0 or free[2] < 1e-3)
     if law is None or not len(started):
         out["shift"] = None
         return out
@@ -197,8 +201,10 @@ def format_start(bed: str, f: dict) -> list:
     for p in f["points"]:
         extra = f", after {p['slips']} slips"
         if "gap" in p:
+            ratio = ("h_stop 0 there" if p["h_over_h_stop"] is None
+                     else f"h/h_stop {p['h_over_h_stop']:.3g}")
             extra = (f", stop angle {p['stop_angle']:.2f} deg: gap {p['gap']:+.2f} deg, "
-                     f"h/h_stop {p['h_over_h_stop']:.3g}")
+                     f"{ratio}")
         lines.append(f"  H{p['thickness']:g} s{p['seed']}: h {p['h']:.2f} d starts at "
                      f"{p['theta_start']:.2f} deg{extra}")
     for b in f["lower_bounds"]:
@@ -218,7 +224,8 @@ def format_start(bed: str, f: dict) -> list:
     if f.get("free"):
         g = f["free"]
         lines.append(f"  free form: theta3 {g['theta3']:.2f}, theta4 {g['theta4']:.2f} deg, "
-                     f"L {g['L']:.3g} d")
+                     f"L {g['L']:.3g} d" + (" (degenerate: at its bounds)" if g["degenerate"]
+                                             else ""))
     for name in ("rate_check", "length_check"):
         key = "tilt_rate" if name == "rate_check" else "length"
         for c in f[name]:

@@ -427,3 +427,36 @@ def test_cli_start_protocol_and_its_fit(tmp_path, capsys):
     assert main(["incline", "--thetas", "20", "--tilt-rate", "0.1", "--out",
                  str(tmp_path / "x")]) == 2
     assert "--tilt-rate is an option of --protocol start" in capsys.readouterr().err
+
+
+def test_fit_start_on_constructed_runs():
+    from grains.incline.hstart import fit_start, start_angle
+    law = {"theta1": 17.0, "theta2": 30.0, "L": 1.5}
+    rows = []
+    for h in (3.0, 5.0, 8.0, 16.0):
+        for seed in (0, 1):
+            for rate in (0.01, 0.03):
+                th = float(start_angle(h, 21.0, law)) + (0.5 if rate == 0.03 else 0.0)
+                rows.append({"bed": "rough", "seed": seed, "thickness": h, "length": 150.0,
+                             "tilt_rate": rate, "theta0": 10.0, "theta_max": 40.0,
+                             "stopped_by": "started", "theta_start": th, "h": h, "slips": 1,
+                             "start_displacement": 2.0,
+                             "theta_start_at": {"0.25": th - 1, "0.5": th, "1": th, "2": th}})
+    rows.append(dict(rows[0], tilt_rate=0.01, thickness=1.0, h=1.0, stopped_by="max_angle",
+                     theta_start=None))
+    f = fit_start(rows + [dict(rows[0], tilt_rate=0.01)], law, n_boot=50,
+                  boot_laws=[law] * 7)
+    # the most common rate is fitted, exactly; the other is the rate check
+    assert f["tilt_rate"] == 0.01 and f["shift"]["theta3"] == pytest.approx(21.0, abs=1e-9)
+    assert f["shift"]["rms_residual_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert f["intervals"]["theta3"] == pytest.approx([21.0, 21.0], abs=1e-9)
+    assert f["outcomes"] == {"started": 9, "max_angle": 1}
+    assert f["lower_bounds"] == [{"thickness": 1.0, "seed": 0, "h": 1.0,
+                                  "theta_start_above": 40.0}]
+    assert all(p["gap"] > 0 for p in f["points"])
+    check = {c["thickness"]: c["by_tilt_rate"] for c in f["rate_check"]}
+    assert check[8.0][1]["theta_start_mean"] - check[8.0][0]["theta_start_mean"] == \
+        pytest.approx(0.5)
+    # the slips count below a grain: theta3 read there is lower
+    sens = {s["threshold"]: s["theta3"] for s in f["threshold_sensitivity"]}
+    assert sens[0.25] < sens[2.0] == pytest.approx(21.0, abs=1e-9)

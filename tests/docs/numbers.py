@@ -238,6 +238,36 @@ def hs_sens(drop_max, bed="rough"):
     raise LookupError(f"no fit at drop_max {drop_max}")
 
 
+def hst(check=None, thickness=None, value=None, key="theta_start_mean", bed="rough"):
+    """The start protocol's fit of the incline (``hs()['start']``), or one entry of its
+    ``rate_check`` / ``length_check`` (``check``): the seed mean at ``thickness`` and the tilt
+    rate or chute length ``value``."""
+    f = js("data/grains/incline_hstop.json")["beds"][bed]["start"]
+    if check is None:
+        return f
+    by = "by_tilt_rate" if check == "rate_check" else "by_length"
+    field = by[3:]
+    for c in f[check]:
+        if c["thickness"] == thickness:
+            hit = [b for b in c[by] if b[field] == value]
+            if hit:
+                return hit[0][key]
+    raise LookupError(f"no {check} entry at H = {thickness}, {value}")
+
+
+def hst_points(key, bed="rough"):
+    """One field over the fitted start runs (``hst()['points']``)."""
+    return [p[key] for p in hst(bed=bed)["points"]]
+
+
+def pstart(stat="max"):
+    """What the start branch does to the prediction: the largest (``max``) or smallest
+    (``min``) change of a box's runout, law with theta3 against without, in %."""
+    changes = [100.0 * (b["law_runout"] / b["law_no_start_runout"] - 1.0)
+               for b in pred()["boxes"]]
+    return {"max": max, "min": min}[stat](changes)
+
+
 def pred_limit(aspect):
     """The stored prediction's W -> inf entry at ``aspect``."""
     hit = [l for l in pred()["limits"] if l["aspect"] == aspect]
@@ -282,7 +312,7 @@ def namespace():
             "txt": txt, "pct": pct, "paper": paper, "math": math, "abs": abs, "min": min, "max": max,
             "lim": lim, "ws": ws, "cl": cl, "mu": mu, "prof": prof, "mass": mass, "cmp": cmp,
             "law": law, "sw": sw, "inf": math.inf, "claim": claim, "hs": hs, "pred": pred,
-            "hs_check": hs_check, "hs_long": hs_long, "hl": hl, "hs_sens": hs_sens, "hwall": hwall, "pred_limit": pred_limit, "pm": pm,
+            "hs_check": hs_check, "hs_long": hs_long, "hst": hst, "hst_points": hst_points, "pstart": pstart, "hl": hl, "hs_sens": hs_sens, "hwall": hwall, "pred_limit": pred_limit, "pm": pm,
             "pw": pw, "pt": pt, "pa": pa, "pacc": pacc}
 
 

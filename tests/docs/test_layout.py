@@ -3,9 +3,10 @@ import re
 
 from tests.docs.test_paths import ROOT
 
-# results.md: 30 KB until 25 Dec 2026, 31 since the chute-length answer of issue 37 (trimmed
-# first; every line left is a result with its tag)
-LIMITS = {"README.md": 8 * 1024, "docs/results.md": 31 * 1024, "docs/shallow.md": 25 * 1024,
+# results.md: 30 KB until 25 Dec 2026, 31 since the chute-length answer of issue 37, 32 since
+# its h_start (each time trimmed first, by 1.1 KB the last; every line left is a result with
+# its tag)
+LIMITS = {"README.md": 8 * 1024, "docs/results.md": 32 * 1024, "docs/shallow.md": 25 * 1024,
           "docs/grains.md": 25 * 1024, "docs/compare.md": 25 * 1024}
 
 

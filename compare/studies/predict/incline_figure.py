@@ -17,7 +17,7 @@ def draw(fit: dict, path: str) -> None:
     from grains.incline.hstop import h_stop_law
     from grains.incline.store import finished_inclines, load_arrays
 
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 5.2))
     ax = axes[0]
     for k, (bed, f) in enumerate(fit["beds"].items()):
         if not f:
@@ -63,7 +63,8 @@ def draw(fit: dict, path: str) -> None:
     ax.set_ylim(0, 34)
     ax.set_xlabel("theta [deg]")
     ax.set_ylabel("h_stop, h_start [d]")
-    ax.legend(fontsize=6)
+    # below the panel: inside it the legend would hide the thick layers' start points
+    ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     ax = axes[1]
     for k, (bed, f) in enumerate(fit["beds"].items()):
         if not f or not f.get("flow_rule") or not f["steady_flows"]:

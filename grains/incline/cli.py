@@ -63,6 +63,9 @@ def add_parsers(sub) -> None:
                         f"{_DEFAULTS.tilt_rate:g})")
     p.add_argument("--theta-max", type=float, default=None,
                    help=f"start: the largest slope [deg] (default {_DEFAULTS.theta_max:g})")
+    p.add_argument("--start-displacement", type=float, default=None,
+                   help=f"start: the window's displacement in one motion that is a start [d] "
+                        f"(default {_DEFAULTS.start_displacement:g})")
     p.add_argument("--frame-interval", type=float, default=_DEFAULTS.frame_interval,
                    help=f"interval of stored frames [sqrt(d/g)] (default "
                         f"{_DEFAULTS.frame_interval:g}; the first and last always)")
@@ -108,7 +111,8 @@ def cmd_incline(args) -> int:
     kw = dict(feed_time=args.feed_time, max_time=args.max_time, steady_span=args.steady_span,
               window=args.window, iterations=args.iterations, drain=args.drain,
               frame_interval=args.frame_interval, protocol=args.protocol)
-    start_only = {"tilt_rate": args.tilt_rate, "theta_max": args.theta_max}
+    start_only = {"tilt_rate": args.tilt_rate, "theta_max": args.theta_max,
+                  "start_displacement": args.start_displacement}
     given = {k: v for k, v in start_only.items() if v is not None}
     if args.protocol == "start":
         kw.update(given)

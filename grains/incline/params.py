@@ -88,8 +88,9 @@ class InclineParams:
         ``"start"`` theta is the angle the layer is first tilted to, both walls stay (a
         closed box: no exit whose collapse would reach the window), and the slope is raised
         at ``tilt_rate`` until one uninterrupted motion of the window has moved it
-        ``start_displacement`` down the slope or the slope reaches ``theta_max``; feed_time, max_time, drain and steady_span are
-        then not used and must keep their defaults.
+        ``start_displacement`` down the slope or the slope reaches ``theta_max``;
+        feed_time, max_time, drain and steady_span are then not used and must keep their
+        defaults.
     tilt_rate : float
         ``"start"``: rate of the slope's rise [degrees per sqrt(d/g)], in (0, 1].
     theta_max : float

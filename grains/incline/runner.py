@@ -33,12 +33,11 @@ Phases
     interval gravity stands at the slope of the interval's middle (steps of
     ``tilt_rate * monitor_interval``, 0.01 degrees by default). The run stops when one
     motion of the window has moved it ``start_displacement`` down the slope
-    (``stopped_by = "started"``)
-    or the slope reaches ``theta_max`` (``"max_angle"``: the layer's start angle is
-    above it), the window's motion counted in events (:class:`grains.incline.start.Events`:
-    the layer slips and stops again before it starts, so only one uninterrupted motion
-    of ``start_displacement`` is a start); :mod:`grains.incline.start` reads the start
-    angle from the series.
+    (``stopped_by = "started"``) or the slope reaches ``theta_max`` (``"max_angle"``: the
+    layer's start angle is above it). The window's motion is counted in events
+    (:class:`grains.incline.start.Events`): the layer slips and stops again before it
+    starts, so only one uninterrupted motion of ``start_displacement`` is a start;
+    :mod:`grains.incline.start` reads the start angle from the series.
 
 Outputs (``OUT.npz`` + sidecar ``OUT.json`` of format ``grains-incline``):
 the window series at every monitor time, velocity profiles every

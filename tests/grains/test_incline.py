@@ -460,3 +460,40 @@ def test_fit_start_on_constructed_runs():
     # the slips count below a grain: theta3 read there is lower
     sens = {s["threshold"]: s["theta3"] for s in f["threshold_sensitivity"]}
     assert sens[0.25] < sens[2.0] == pytest.approx(21.0, abs=1e-9)
+
+
+def test_a_start_run_resumed_keeps_its_ramp_and_its_events(tmp_path, monkeypatch):
+    """The ramp's state is in the checkpoint: the resumed run keeps the series before the
+    cut, the slope's clock and the events, so its stop is the one its whole series gives.
+    (A resumed pymunk run is another realisation after the cut, not the same steps:
+    grains.checkpoint.)"""
+    import grains.incline.runner as runner
+    from grains.incline.start import start_summary
+    p = InclineParams(theta=20, **START)
+    run_incline(p, out=tmp_path / "whole.npz")
+    whole = load_arrays(tmp_path / "whole.npz")["series"]
+    half = len(whole) // 2
+    assert half > 5
+    calls = {"n": 0}
+    real = runner._monitor
+
+    def interrupted(state, arrays):
+        calls["n"] += 1
+        if calls["n"] == half:
+            raise KeyboardInterrupt
+        return real(state, arrays)
+
+    monkeypatch.setattr(runner, "_monitor", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        run_incline(p, out=tmp_path / "cut.npz", checkpoints=CheckpointPolicy(0))
+    monkeypatch.setattr(runner, "_monitor", real)
+    meta = run_incline(p, out=tmp_path / "cut.npz", resume=True)
+    assert meta["resumed"] == 1
+    s = load_arrays(tmp_path / "cut.npz")["series"]
+    assert np.array_equal(s[:half - 1], whole[:half - 1])        # before the cut: the same
+    assert np.allclose(np.diff(s[:, 0]), p.monitor_interval)    # one clock through the cut
+    again = start_summary(s[:, 0], s[:, 5], s[:, 2], s[:, 6], p.slope_at, p.rest_speed,
+                          p.start_displacement)
+    assert meta["stopped_by"] == "started"
+    assert again["theta_start"] == pytest.approx(meta["theta_start"], abs=1e-3)
+    assert len(again["slips"]) == meta["slip_count"]

@@ -320,9 +320,10 @@ def finite_size_fit(boxes: pd.DataFrame) -> dict:
 
 
 def law_limit(model, law, aspect, with_error=True) -> dict:
-    """The law's W -> inf values at ``aspect``: Coulomb at tan theta1, or an infinite runout
-    where that friction is (almost) nil (below :data:`MU_LIMIT_MIN`: a column spreads
-    without end)."""
+    """The law's W -> inf values at ``aspect`` (:func:`friction_of` at ``width = inf``:
+    Coulomb at tan theta1, with a start branch its d -> 0 law), or an infinite runout where
+    the moving friction tan theta1 is (almost) nil (below :data:`MU_LIMIT_MIN`: a column
+    spreads without end)."""
     if math.tan(math.radians(law["theta1"])) < MU_LIMIT_MIN:
         return {"runout": math.inf, "runout_error": math.nan}
     return model.values(aspect, friction_of(law, math.inf), with_error=with_error)

@@ -34,6 +34,7 @@ import math
 
 import numpy as np
 
+from .law import _fit_law, h_stop_law
 from .start import THRESHOLDS
 from .store import finished_inclines
 
@@ -126,8 +127,6 @@ def fit_start(rows, law, n_boot: int = 2000, seed: int = 0, boot_laws=None,
     ``rate``, ``length``: the tilt rate and chute length fitted (default: the most
     common); the other runs go to the rate and length checks.
     """
-    from .hstop import _fit_law, h_stop_law
-
     if not rows:
         return None
     rate = _most_common(r["tilt_rate"] for r in rows) if rate is None else rate

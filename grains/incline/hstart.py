@@ -64,20 +64,35 @@ def _most_common(values):
     return max(sorted(set(values)), key=values.count)
 
 
+def _tans(law):
+    """tan theta1, tan theta2 and L [d] of a stop law {theta1, theta2, L}."""
+    return (math.tan(math.radians(law["theta1"])), math.tan(math.radians(law["theta2"])),
+            law["L"])
+
+
 def stop_angle(h, law) -> np.ndarray:
     """The slope [degrees] at which the stop law's h_stop equals h [d]."""
-    t1, t2, L = (law[k] for k in ("theta1", "theta2", "L"))
-    m1, m2 = math.tan(math.radians(t1)), math.tan(math.radians(t2))
+    m1, m2, L = _tans(law)
     h = np.asarray(h, float)
     return np.degrees(np.arctan(m1 + (m2 - m1) * L / (h + L)))
 
 
 def start_angle(h, theta3, law) -> np.ndarray:
     """The shift form's start slope [degrees] of a layer h [d] thick."""
-    t1, t2, L = (law[k] for k in ("theta1", "theta2", "L"))
-    m1, m2 = math.tan(math.radians(t1)), math.tan(math.radians(t2))
+    m1, m2, L = _tans(law)
     h = np.asarray(h, float)
     return np.degrees(np.arctan(math.tan(math.radians(theta3)) + (m2 - m1) * L / (h + L)))
+
+
+def h_start_law(theta_deg, theta3, law) -> np.ndarray:
+    """The shift form's h_start(theta) [d], the inverse of :func:`start_angle` (NaN at and
+    below theta3 and where it is not positive)."""
+    m1, m2, L = _tans(law)
+    m3 = math.tan(math.radians(theta3))
+    t = np.tan(np.radians(np.asarray(theta_deg, float)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = L * (m3 + m2 - m1 - t) / (t - m3)
+    return np.where((t > m3) & (h > 0), h, np.nan)
 
 
 def fit_theta3(h, theta_start, law):
@@ -85,8 +100,7 @@ def fit_theta3(h, theta_start, law):
     h, th = np.asarray(h, float), np.asarray(theta_start, float)
     if not len(h):
         return None
-    t1, t2, L = (law[k] for k in ("theta1", "theta2", "L"))
-    m1, m2 = math.tan(math.radians(t1)), math.tan(math.radians(t2))
+    m1, m2, L = _tans(law)
     mu3 = float(np.mean(np.tan(np.radians(th)) - (m2 - m1) * L / (h + L)))
     return math.degrees(math.atan(mu3))
 

@@ -374,6 +374,8 @@ def test_the_shift_form_recovers_theta3():
     # theta3 = theta1 is the stop law itself: no gap
     assert np.allclose(start_angle(h, 17.0, law), stop_angle(h, law), atol=1e-12)
     assert np.all(np.diff(th) < 0)          # thicker layers start on gentler slopes
+    from grains.incline.hstart import h_start_law
+    assert np.allclose(h_start_law(th, 21.5, law), h, rtol=1e-10)   # its inverse
     from grains.incline.hstop import h_stop_law
     assert np.allclose(h_stop_law(stop_angle(h, law), 17.0, 30.0, 1.5), h, rtol=1e-10)
 

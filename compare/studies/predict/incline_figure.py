@@ -5,8 +5,6 @@ Reads the saved fit (``python -m grains hstop --out``) and the stored runs' mean
 """
 from __future__ import annotations
 
-import math
-
 
 def draw(fit: dict, path: str) -> None:
     import matplotlib
@@ -14,6 +12,7 @@ def draw(fit: dict, path: str) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
+    from grains.incline.hstart import h_start_law
     from grains.incline.hstop import h_stop_law
     from grains.incline.store import finished_inclines, load_arrays
 
@@ -51,14 +50,9 @@ def draw(fit: dict, path: str) -> None:
                     ">", color=c, mfc="none",
                     label=f"{bed}: layer at rest starts (tilted {st['tilt_rate']:g} deg/t)")
             if st.get("shift"):
-                lw, t3 = st["shift"]["law"], st["shift"]["theta3"]
-                m1, m2 = (math.tan(math.radians(lw[k])) for k in ("theta1", "theta2"))
-                m3 = math.tan(math.radians(t3))
+                t3 = st["shift"]["theta3"]
                 th = np.linspace(t3 + 0.2, 35.0, 200)
-                t = np.tan(np.radians(th))
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    hs = lw["L"] * (m3 + m2 - m1 - t) / (t - m3)
-                ax.plot(th, np.where(hs > 0, hs, np.nan), "--", color=c,
+                ax.plot(th, h_start_law(th, t3, st["shift"]["law"]), "--", color=c,
                         label=f"h_start: theta3 {t3:.1f} (stop law shifted)")
     ax.set_ylim(0, 34)
     ax.set_xlabel("theta [deg]")
